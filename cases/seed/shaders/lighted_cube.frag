@@ -1,0 +1,8 @@
+// LightedCube.js fragment shader: the interpolated colour of the vertices.
+#ifdef GL_ES
+precision mediump float;
+#endif
+varying vec4 v_Color;
+void main() {
+  gl_FragColor = v_Color;
+}

@@ -1,0 +1,65 @@
+// Shader interface profiles (PROFILES.md): how the quantities of the model reach a shader's
+// attributes and uniforms. The scene never changes with the profile; only its delivery does.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "shadecheck/reference/scene.h"
+
+namespace shadecheck {
+
+enum class Quantity {
+  // attributes
+  position, normal, color,
+  // webgl-guide (world space)
+  mvp_matrix, model_matrix, normal_matrix4, light_color, light_direction, light_position,
+  ambient_light, specular_light, shininess, eye_position, attenuation,
+  // icg (eye space)
+  model_view_matrix, projection_matrix, normal_matrix3_eye, light_position_eye, ambient_product,
+  diffuse_product, specular_product,
+};
+
+struct ProfileEntry {
+  std::string name;
+  Quantity quantity;
+  bool attribute = false;
+  unsigned gl_type = 0;   // GL_FLOAT_VEC4 etc. as declared by a conforming shader
+  int components = 0;     // attributes: how many floats are supplied per vertex
+  float w = 1.0f;         // attributes supplied with 4 components: the fourth
+  std::string meaning;
+};
+
+struct Profile {
+  std::string name;
+  std::string description;
+  std::vector<ProfileEntry> entries;
+  std::vector<std::pair<std::string, std::string>> aliases;  // alias -> canonical name
+
+  // The entry a declared name denotes (directly or through an alias); nullptr if unknown.
+  [[nodiscard]] const ProfileEntry* find(std::string_view declared) const;
+  // Up to three known names closest to `declared` (edit distance), for interface errors.
+  [[nodiscard]] std::vector<std::string> nearest(std::string_view declared) const;
+};
+
+// "webgl-guide" | "icg"; nullptr for an unknown name.
+const Profile* builtin_profile(std::string_view name);
+std::vector<std::string> builtin_profile_names();
+
+// The value of a uniform quantity for a scene, as floats (matrices column-major), or the reason
+// the case cannot supply it.
+struct Supplied {
+  std::vector<float> data;
+  std::string why_not;  // non-empty: the case cannot supply this quantity
+};
+Supplied supply_uniform(Quantity q, const ref::Scene& scene);
+
+// Per-vertex data of an attribute quantity, `components` floats per vertex.
+std::vector<float> supply_attribute(const ProfileEntry& e, const ref::Scene& scene);
+
+const char* gl_type_name(unsigned gl_type);
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
+}  // namespace shadecheck

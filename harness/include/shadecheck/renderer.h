@@ -1,0 +1,109 @@
+// The GL side, common to every backend: build programs, check and bind their interface through a
+// profile, draw a scene into an offscreen framebuffer, read it back.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shadecheck/backend.h"
+#include "shadecheck/errors.h"
+#include "shadecheck/image.h"
+#include "shadecheck/profile.h"
+#include "shadecheck/reference/scene.h"
+
+namespace shadecheck {
+
+struct ShaderFile {
+  std::string path;  // as the user named it; used in every message
+  std::string text;
+};
+
+// A shader that does not compile or link, or whose interface the profile cannot bind. Bad input
+// of the shader's, carrying the verdict it earns.
+class ShaderError : public InputError {
+ public:
+  enum class Kind { compile, link, interface };
+  ShaderError(Kind kind, Diagnostic d, std::string log = {})
+      : InputError(std::move(d)), kind_(kind), log_(std::move(log)) {}
+  [[nodiscard]] Kind kind() const { return kind_; }
+  [[nodiscard]] const std::string& log() const { return log_; }
+
+ private:
+  Kind kind_;
+  std::string log_;
+};
+
+// A declared, active variable of a linked program.
+struct ActiveVar {
+  std::string name;
+  unsigned type = 0;
+  int size = 0;
+  int location = -1;
+};
+
+struct Program {
+  unsigned id = 0;
+  unsigned coverage_id = 0;  // the same vertex shader with a constant fragment shader
+  std::vector<ActiveVar> attributes, uniforms;
+  std::vector<ActiveVar> coverage_attributes, coverage_uniforms;
+  ShaderFile vertex, fragment;  // kept for declaration lines in messages
+};
+
+// Rewrites a driver's info log so that "0:12(5): error: ..." reads "shader.vert:12:5: error: ...".
+std::string rewrite_info_log(const std::string& log, const std::string& path, int line_offset = 0);
+
+// "#version 300 es" -> {300, true}; no directive -> {110, false} (desktop GLSL's default)
+struct GlslVersion {
+  int number = 110;
+  bool es = false;
+  bool declared = false;
+};
+GlslVersion glsl_version_of(const std::string& source);
+
+struct Frame {
+  Image color;                      // what the shader wrote, top row first
+  std::vector<std::uint8_t> covered;  // 1 where GL produced a fragment (the coverage pass)
+  double draw_seconds = 0.0;
+};
+
+class Renderer {
+ public:
+  explicit Renderer(Backend& backend);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Compiles and links (cached by source text); throws ShaderError.
+  const Program& program(const ShaderFile& vertex, const ShaderFile& fragment);
+
+  // Checks the program's interface against the profile: an unknown name or a wrong type is a
+  // ShaderError (interface); a known quantity the case cannot supply is an InputError naming
+  // `case_file`.
+  void check_interface(const Program& prog, const Profile& profile, const ref::Scene& scene,
+                       const std::string& case_file) const;
+
+  Frame draw(const Program& prog, const Profile& profile, const ref::Scene& scene, Target target);
+
+  [[nodiscard]] const DriverInfo& info() const { return backend_.info(); }
+
+ private:
+  struct Target_ {
+    unsigned fbo = 0, color = 0, depth = 0;
+  };
+  unsigned compile(unsigned stage, const ShaderFile& file);
+  unsigned link(unsigned vs, unsigned fs, const std::string& vs_path, const std::string& fs_path);
+  const Target_& framebuffer(int w, int h, Target t);
+  void draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, const std::vector<ActiveVar>& unis,
+                 const Profile& profile, const ref::Scene& scene);
+
+  Backend& backend_;
+  const gl::Api& gl_;
+  std::map<std::string, std::unique_ptr<Program>> programs_;
+  std::map<std::tuple<int, int, int>, Target_> targets_;
+  unsigned vao_ = 0;
+};
+
+}  // namespace shadecheck

@@ -1,0 +1,28 @@
+// Reporters: the terminal line per case, results.json (schema "shadecheck.results", version 1),
+// and the images of a case.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "shadecheck/runner.h"
+
+namespace shadecheck {
+
+inline constexpr int kResultsSchemaVersion = 1;
+
+std::string terminal_line(const CaseResult& r);
+std::string summary_line(const RunReport& report);
+nlohmann::json results_json(const RunReport& report);
+void write_results_json(const RunReport& report, const std::string& path);
+
+// Writes expected.png, actual.png, error.png (heat map), coverage.png, and for RGBA32F also
+// expected.exr and actual.exr, into `dir`; returns the file names written.
+std::vector<std::string> write_case_images(const std::string& dir, const ref::Expected& ex, const Image& actual,
+                                           const CompareResult& cmp, Target target, const Tolerance& tol);
+
+// OpenImageIO: write an RGBA float image (PNG as 8 bits, EXR as float). Throws EnvironmentError.
+void write_image(const std::string& path, int width, int height, int channels, const float* data);
+
+}  // namespace shadecheck

@@ -1,0 +1,79 @@
+// The runner: every case (and every mutant against the cases it names) on every target, in one
+// context, with compiled programs reused. Per-case state lives in CaseResult, never in globals,
+// so a case can later run in a child process.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shadecheck/case_file.h"
+#include "shadecheck/compare.h"
+#include "shadecheck/reference/raster.h"
+#include "shadecheck/renderer.h"
+
+namespace shadecheck {
+
+struct RunOptions {
+  std::vector<std::string> paths;
+  std::string filter = "*";           // glob over case names
+  std::string out_dir;                // empty: write nothing
+  std::vector<Target> targets = {Target::rgba32f, Target::rgba8};
+  std::string backend = "osmesa";
+  BackendOptions backend_options;
+  bool write_images = true;
+};
+
+struct Timings {
+  double reference = 0.0, draw = 0.0, compare = 0.0, write = 0.0;
+  [[nodiscard]] double total() const { return reference + draw + compare + write; }
+};
+
+struct CaseResult {
+  std::string id;          // "seed.lighted_cube[rgba8]" or "seed.lighted_cube@mutants.x[rgba8]"
+  std::string case_name;
+  std::string mutant;      // empty for the case's own shaders
+  std::string mistake;
+  std::string case_file, case_hash;
+  std::string vertex_path, fragment_path;
+  Target target = Target::rgba32f;
+  std::string effects;
+  Verdict verdict = Verdict::pass;
+  std::string reason;
+  std::string log;         // driver log of a compile or link error
+  bool has_compare = false;
+  CompareResult cmp;
+  Tolerance tolerance;
+  Timings time;
+  std::vector<std::string> images;  // written files, relative to the output folder
+};
+
+struct MutantSummary {
+  std::string name, mistake, file;
+  int runs = 0, failed = 0;
+  [[nodiscard]] bool caught() const { return failed > 0; }
+};
+
+struct RunReport {
+  DriverInfo driver;
+  std::string lp_num_threads;
+  std::string cpu;
+  std::vector<CaseResult> results;
+  std::vector<MutantSummary> mutants;
+  double wall_seconds = 0.0;
+  std::vector<std::string> input_errors;  // bad case files and such, each "file:line: message"
+  // 0 all good, 1 a case failed or a mutant was not caught, 2 bad input or environment
+  [[nodiscard]] int exit_code() const;
+};
+
+// Runs one case on one target with the given shaders: the case's own (mutant == nullptr) or a
+// mutant's. `expected` is the reference's image of the case, shared by every run of it.
+CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& expected, const MutantSpec* mutant,
+                    Target t, const std::string& out_dir, bool write_images);
+
+// Loads the suite and runs it. Throws EnvironmentError when no context can be made; input errors
+// of single files are collected in the report and the rest goes on.
+RunReport run_suite(const RunOptions& options);
+
+std::string cpu_model();
+
+}  // namespace shadecheck

@@ -1,0 +1,484 @@
+#include "shadecheck/case_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <toml++/toml.h>
+
+#include "shadecheck/profile.h"
+#include "shadecheck/reference/mesh.h"
+
+namespace shadecheck {
+
+namespace fs = std::filesystem;
+using ref::dvec3;
+using ref::dvec4;
+
+std::string fnv1a64_hex(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+bool glob_match(const std::string& p, const std::string& t) {
+  // '*' any run, '?' one character
+  std::size_t pi = 0, ti = 0, star = std::string::npos, mark = 0;
+  while (ti < t.size()) {
+    if (pi < p.size() && (p[pi] == '?' || p[pi] == t[ti])) { ++pi; ++ti; }
+    else if (pi < p.size() && p[pi] == '*') { star = pi++; mark = ti; }
+    else if (star != std::string::npos) { pi = star + 1; ti = ++mark; }
+    else return false;
+  }
+  while (pi < p.size() && p[pi] == '*') ++pi;
+  return pi == p.size();
+}
+
+Tolerance default_tolerance(Target t) {
+  Tolerance tol;
+  tol.fail = t == Target::rgba8 ? 1.0 : 1e-5;
+  return tol;
+}
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Reads typed values out of a parsed TOML document, naming file and line in every error.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const toml::node* node, const std::string& msg) const {
+    throw InputError(file_, node ? static_cast<int>(node->source().begin.line) : 0, msg);
+  }
+  [[noreturn]] void fail_line(int line, const std::string& msg) const { throw InputError(file_, line, msg); }
+
+  // Rejects keys not in `allowed` (catches typos such as 'lihgt').
+  void only(const toml::table& t, const std::string& where, std::initializer_list<const char*> allowed) const {
+    for (const auto& [k, v] : t) {
+      const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return k.str() == a; });
+      if (!known) {
+        std::string list;
+        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(&v, fmt::format("unknown key '{}' in {} (known keys: {})", k.str(), where, list));
+      }
+    }
+  }
+
+  const toml::table* table(const toml::table& t, const char* key, bool required, const std::string& where) const {
+    const toml::node* n = t.get(key);
+    if (!n) {
+      if (required) fail_line(line_of(t), fmt::format("missing table [{}]{}", key, where.empty() ? "" : " in " + where));
+      return nullptr;
+    }
+    if (!n->is_table()) fail(n, fmt::format("'{}' must be a table", key));
+    return n->as_table();
+  }
+
+  double number(const toml::node& n, const std::string& what) const {
+    double v;
+    if (auto i = n.value_exact<std::int64_t>()) v = static_cast<double>(*i);
+    else if (auto d = n.value_exact<double>()) v = *d;
+    else fail(&n, fmt::format("{} must be a number", what));
+    if (!std::isfinite(v)) fail(&n, fmt::format("{} is {}: parameters must be finite", what, v));
+    return v;
+  }
+
+  std::optional<double> opt_number(const toml::table& t, const char* key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    return number(*n, fmt::format("'{}'", key));
+  }
+  double number(const toml::table& t, const char* key, double fallback) const {
+    return opt_number(t, key).value_or(fallback);
+  }
+  double req_number(const toml::table& t, const char* key, const std::string& where) const {
+    auto v = opt_number(t, key);
+    if (!v) fail_line(line_of(t), fmt::format("missing number '{}' in {}", key, where));
+    return *v;
+  }
+
+  std::vector<double> numbers(const toml::node& n, const std::string& what, std::size_t min, std::size_t max) const {
+    const toml::array* a = n.as_array();
+    if (!a) fail(&n, fmt::format("{} must be an array of numbers", what));
+    if (a->size() < min || a->size() > max)
+      fail(&n, min == max ? fmt::format("{} must have {} numbers, not {}", what, min, a->size())
+                          : fmt::format("{} must have {} to {} numbers, not {}", what, min, max, a->size()));
+    std::vector<double> out;
+    for (const toml::node& e : *a) out.push_back(number(e, what));
+    return out;
+  }
+
+  std::optional<dvec3> opt_vec3(const toml::table& t, const char* key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    auto v = numbers(*n, fmt::format("'{}'", key), 3, 3);
+    return dvec3(v[0], v[1], v[2]);
+  }
+  dvec3 vec3(const toml::table& t, const char* key, dvec3 fallback) const { return opt_vec3(t, key).value_or(fallback); }
+  dvec3 req_vec3(const toml::table& t, const char* key, const std::string& where) const {
+    auto v = opt_vec3(t, key);
+    if (!v) fail_line(line_of(t), fmt::format("missing '{}' (3 numbers) in {}", key, where));
+    return *v;
+  }
+
+  // A colour or reflection coefficient: each channel in [lo, hi].
+  dvec3 color(const toml::table& t, const char* key, dvec3 fallback, double hi) const {
+    auto v = opt_vec3(t, key);
+    if (!v) return fallback;
+    for (int c = 0; c < 3; ++c)
+      if ((*v)[c] < 0.0 || (*v)[c] > hi)
+        fail(t.get(key), hi == 1.0 ? fmt::format("'{}' channels must lie in [0, 1]", key)
+                                   : fmt::format("'{}' channels must be >= 0", key));
+    return *v;
+  }
+
+  std::optional<std::string> opt_string(const toml::table& t, const char* key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    auto s = n->value_exact<std::string>();
+    if (!s) fail(n, fmt::format("'{}' must be a string", key));
+    return *s;
+  }
+  std::string req_string(const toml::table& t, const char* key, const std::string& where) const {
+    auto s = opt_string(t, key);
+    if (!s) fail_line(line_of(t), fmt::format("missing string '{}' in {}", key, where));
+    return *s;
+  }
+  std::string choice(const toml::table& t, const char* key, std::initializer_list<const char*> options,
+                     const char* fallback) const {
+    auto s = opt_string(t, key);
+    if (!s) return fallback;
+    for (const char* o : options)
+      if (*s == o) return *s;
+    std::string list;
+    for (const char* o : options) list += (list.empty() ? "" : ", ") + std::string(o);
+    fail(t.get(key), fmt::format("'{}' must be one of {}, not '{}'", key, list, *s));
+  }
+  bool boolean(const toml::table& t, const char* key, bool fallback) const {
+    const toml::node* n = t.get(key);
+    if (!n) return fallback;
+    auto b = n->value_exact<bool>();
+    if (!b) fail(n, fmt::format("'{}' must be true or false", key));
+    return *b;
+  }
+  int integer(const toml::table& t, const char* key, int fallback, int lo, int hi) const {
+    const toml::node* n = t.get(key);
+    if (!n) return fallback;
+    auto i = n->value_exact<std::int64_t>();
+    if (!i || *i < lo || *i > hi) fail(n, fmt::format("'{}' must be an integer in [{}, {}]", key, lo, hi));
+    return static_cast<int>(*i);
+  }
+
+  // A shader path relative to the case file.
+  ShaderFile shader(const toml::table& t, const char* key, const std::string& where) const {
+    const std::string rel = req_string(t, key, where);
+    const fs::path p = fs::path(file_).parent_path() / rel;
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) fail(t.get(key), fmt::format("cannot read shader '{}' ({}): no such file", rel, p.string()));
+    return {p.lexically_normal().string(), read_text(p.string())};
+  }
+
+  static int line_of(const toml::table& t) { return static_cast<int>(t.source().begin.line); }
+  [[nodiscard]] const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+ref::Mesh read_mesh(const Reader& r, const toml::table& t) {
+  r.only(t, "[mesh]", {"kind", "color", "stacks", "slices", "divisions"});
+  const std::string kind = r.choice(t, "kind", {"cube", "sphere", "plane"}, "cube");
+  ref::Mesh m;
+  if (kind == "cube") m = ref::make_cube();
+  else if (kind == "sphere") m = ref::make_sphere(r.integer(t, "stacks", 16, 2, 4096), r.integer(t, "slices", 32, 3, 4096));
+  else m = ref::make_plane(r.integer(t, "divisions", 1, 1, 4096));
+  if (const toml::node* n = t.get("color")) {
+    auto v = r.numbers(*n, "'color'", 3, 4);
+    for (double c : v)
+      if (c < 0.0 || c > 1.0) r.fail(n, "'color' channels must lie in [0, 1]");
+    ref::set_uniform_color(m, dvec4(v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0));
+  }
+  return m;
+}
+
+ref::dmat4 read_model(const Reader& r, const toml::table& t) {
+  r.only(t, "[transform]", {"model"});
+  ref::dmat4 M(1.0);
+  const toml::node* n = t.get("model");
+  if (!n) return M;
+  const toml::array* ops = n->as_array();
+  if (!ops) r.fail(n, "'model' must be an array of transforms, e.g. [{ rotate = [30, 0, 1, 0] }]");
+  // Listed outermost first: M = op1 * op2 * ..., as the book's setRotate(...).translate(...)
+  for (const toml::node& op : *ops) {
+    const toml::table* o = op.as_table();
+    if (!o || o->size() != 1) r.fail(&op, "each model transform is one of { translate = [x, y, z] }, { rotate = [degrees, x, y, z] }, { scale = [x, y, z] }");
+    const auto first = o->begin();
+    const std::string key(first->first.str());
+    const toml::node& val = first->second;
+    if (key == "translate") {
+      auto v = r.numbers(val, "'translate'", 3, 3);
+      M = glm::translate(M, dvec3(v[0], v[1], v[2]));
+    } else if (key == "scale") {
+      auto v = r.numbers(val, "'scale'", 3, 3);
+      if (v[0] == 0.0 || v[1] == 0.0 || v[2] == 0.0) r.fail(&val, "'scale' must not be zero on any axis (the normal matrix would not exist)");
+      M = glm::scale(M, dvec3(v[0], v[1], v[2]));
+    } else if (key == "rotate") {
+      auto v = r.numbers(val, "'rotate'", 4, 4);
+      const dvec3 axis(v[1], v[2], v[3]);
+      if (glm::length(axis) == 0.0) r.fail(&val, "'rotate' needs a non-zero axis");
+      M = glm::rotate(M, glm::radians(v[0]), glm::normalize(axis));
+    } else {
+      r.fail(&val, fmt::format("unknown model transform '{}' (translate, rotate or scale)", key));
+    }
+  }
+  return M;
+}
+
+ref::Camera read_camera(const Reader& r, const toml::table& t, double aspect_default) {
+  r.only(t, "[camera]", {"projection", "fovy", "aspect", "near", "far", "left", "right", "bottom", "top", "eye",
+                         "target", "up"});
+  ref::Camera c;
+  const std::string proj = r.choice(t, "projection", {"perspective", "orthographic"}, "perspective");
+  const double near = r.number(t, "near", 1.0), far = r.number(t, "far", 100.0);
+  if (!(far > near)) r.fail_line(Reader::line_of(t), "[camera] needs far > near");
+  if (proj == "perspective") {
+    const double fovy = r.number(t, "fovy", 30.0), aspect = r.number(t, "aspect", aspect_default);
+    if (!(fovy > 0.0 && fovy < 180.0)) r.fail(t.get("fovy"), "'fovy' must lie in (0, 180) degrees");
+    if (!(near > 0.0)) r.fail(t.get("near"), "'near' must be > 0 for a perspective camera");
+    if (!(aspect > 0.0)) r.fail(t.get("aspect"), "'aspect' must be > 0");
+    c.projection = glm::perspective(glm::radians(fovy), aspect, near, far);
+  } else {
+    c.orthographic = true;
+    const double l = r.number(t, "left", -1.0), rr = r.number(t, "right", 1.0);
+    const double b = r.number(t, "bottom", -1.0), tp = r.number(t, "top", 1.0);
+    if (!(rr > l) || !(tp > b)) r.fail_line(Reader::line_of(t), "[camera] needs right > left and top > bottom");
+    c.projection = glm::ortho(l, rr, b, tp, near, far);
+  }
+  c.eye = r.vec3(t, "eye", dvec3(0.0, 0.0, 5.0));
+  const dvec3 target = r.vec3(t, "target", dvec3(0.0));
+  const dvec3 up = r.vec3(t, "up", dvec3(0.0, 1.0, 0.0));
+  if (glm::length(glm::cross(target - c.eye, up)) == 0.0)
+    r.fail_line(Reader::line_of(t), "[camera] 'up' must not be parallel to the view direction (or eye equal to target)");
+  c.view = glm::lookAt(c.eye, target, up);
+  return c;
+}
+
+ref::Light read_light(const Reader& r, const toml::table& t) {
+  r.only(t, "[[light]]", {"type", "direction", "position", "ambient", "diffuse", "specular"});
+  ref::Light l;
+  const std::string type = r.choice(t, "type", {"directional", "point"}, "directional");
+  if (type == "directional") {
+    l.kind = ref::LightKind::directional;
+    if (t.get("position")) r.fail(t.get("position"), "a directional light has a 'direction', not a 'position'");
+    const dvec3 d = r.req_vec3(t, "direction", "[[light]]");
+    if (glm::length(d) == 0.0) r.fail(t.get("direction"), "'direction' must not be the zero vector");
+    l.direction = glm::normalize(d);  // as the book's lightDirection.normalize()
+  } else {
+    l.kind = ref::LightKind::point;
+    if (t.get("direction")) r.fail(t.get("direction"), "a point light has a 'position', not a 'direction'");
+    l.position = r.req_vec3(t, "position", "[[light]]");
+  }
+  l.ambient = r.color(t, "ambient", dvec3(0.0), HUGE_VAL);
+  l.diffuse = r.color(t, "diffuse", dvec3(0.0), HUGE_VAL);
+  l.specular = r.color(t, "specular", dvec3(0.0), HUGE_VAL);
+  return l;
+}
+
+Tolerance read_tolerance(const Reader& r, const toml::table* t, Target target) {
+  Tolerance tol = default_tolerance(target);
+  if (!t) return tol;
+  const char* name = target_name(target);
+  const toml::table* s = r.table(*t, name, false, "[tolerance]");
+  if (!s) return tol;
+  const std::string where = fmt::format("[tolerance.{}]", name);
+  r.only(*s, where, {"fail", "warn", "fail_percent", "hard_fail"});
+  tol.fail = r.number(*s, "fail", tol.fail);
+  tol.warn = r.number(*s, "warn", tol.warn);
+  tol.fail_percent = r.number(*s, "fail_percent", tol.fail_percent);
+  tol.hard_fail = r.number(*s, "hard_fail", tol.hard_fail);
+  if (tol.fail < 0.0 || tol.fail_percent < 0.0 || tol.fail_percent > 100.0)
+    r.fail(s, "thresholds must be >= 0 and 'fail_percent' within [0, 100]");
+  return tol;
+}
+
+void load_case(const Reader& r, const toml::table& doc, const std::string& text, Suite& suite) {
+  r.only(doc, "the case file", {"case", "shader", "image", "mesh", "transform", "camera", "material", "lighting",
+                                "light", "tolerance"});
+  CaseSpec c;
+  c.file = r.file();
+  c.file_hash = fnv1a64_hex(text);
+  const toml::table& head = *r.table(doc, "case", true, "");
+  r.only(head, "[case]", {"name", "description", "targets"});
+  c.name = r.req_string(head, "name", "[case]");
+  if (c.name.empty() || c.name.find_first_of(" \t/\\@") != std::string::npos)
+    r.fail(head.get("name"), "'name' must be a dotted name without spaces, slashes or '@' (e.g. seed.lighted_cube)");
+  c.description = r.opt_string(head, "description").value_or("");
+  c.targets = {Target::rgba32f, Target::rgba8};
+  if (const toml::node* n = head.get("targets")) {
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) r.fail(n, "'targets' must be a non-empty array of \"rgba32f\" and \"rgba8\"");
+    c.targets.clear();
+    for (const toml::node& e : *a) {
+      auto s = e.value_exact<std::string>();
+      if (s && *s == "rgba32f") c.targets.push_back(Target::rgba32f);
+      else if (s && *s == "rgba8") c.targets.push_back(Target::rgba8);
+      else r.fail(&e, "'targets' entries must be \"rgba32f\" or \"rgba8\"");
+    }
+  }
+
+  const toml::table& sh = *r.table(doc, "shader", true, "");
+  r.only(sh, "[shader]", {"profile", "vertex", "fragment"});
+  c.profile = r.req_string(sh, "profile", "[shader]");
+  if (!builtin_profile(c.profile)) {
+    std::string known;
+    for (const auto& n : builtin_profile_names()) known += (known.empty() ? "" : ", ") + n;
+    r.fail(sh.get("profile"), fmt::format("unknown profile '{}' (known: {})", c.profile, known));
+  }
+  c.vertex = r.shader(sh, "vertex", "[shader]");
+  c.fragment = r.shader(sh, "fragment", "[shader]");
+
+  ref::Scene& s = c.scene;
+  if (const toml::table* img = r.table(doc, "image", false, "")) {
+    r.only(*img, "[image]", {"width", "height", "clear"});
+    s.width = r.integer(*img, "width", 256, 1, 8192);
+    s.height = r.integer(*img, "height", 256, 1, 8192);
+    if (const toml::node* n = img->get("clear")) {
+      auto v = r.numbers(*n, "'clear'", 4, 4);
+      s.clear_color = dvec4(v[0], v[1], v[2], v[3]);
+    }
+  }
+  s.mesh = read_mesh(r, *r.table(doc, "mesh", true, ""));
+  if (const toml::table* t = r.table(doc, "transform", false, "")) s.model = read_model(r, *t);
+  s.camera = read_camera(r, *r.table(doc, "camera", true, ""), static_cast<double>(s.width) / s.height);
+
+  const toml::table& mat = *r.table(doc, "material", true, "");
+  r.only(mat, "[material]", {"base", "ka", "kd", "ks", "shininess", "alpha"});
+  s.material.base_from_vertex = r.choice(mat, "base", {"vertex", "material"}, "material") == "vertex";
+  if (s.material.base_from_vertex && s.mesh.colors.empty())
+    r.fail(mat.get("base"), "base = \"vertex\" needs a colour on the mesh ([mesh] color = [r, g, b])");
+  if (s.material.base_from_vertex && (mat.get("ka") || mat.get("kd")))
+    r.fail(mat.get("ka") ? mat.get("ka") : mat.get("kd"), "with base = \"vertex\" the mesh colour is k_a and k_d; drop 'ka' and 'kd'");
+  s.material.ka = r.color(mat, "ka", dvec3(0.0), 1.0);
+  s.material.kd = r.color(mat, "kd", dvec3(0.0), 1.0);
+  s.material.ks = r.color(mat, "ks", dvec3(0.0), 1.0);
+  s.material.shininess = r.number(mat, "shininess", 1.0);
+  if (s.material.shininess < 0.0) r.fail(mat.get("shininess"), "'shininess' must be >= 0");
+  s.material.alpha = r.number(mat, "alpha", 1.0);
+
+  const toml::table* lit = r.table(doc, "lighting", false, "");
+  if (lit) {
+    r.only(*lit, "[lighting]", {"frequency", "specular", "two_sided", "global_ambient", "attenuation", "cull"});
+    s.frequency = r.choice(*lit, "frequency", {"per-vertex", "per-fragment"}, "per-vertex") == "per-vertex"
+                      ? ref::Frequency::per_vertex : ref::Frequency::per_fragment;
+    s.specular_model = r.choice(*lit, "specular", {"phong", "blinn"}, "phong") == "phong" ? ref::SpecularModel::phong
+                                                                                          : ref::SpecularModel::blinn;
+    s.two_sided = r.boolean(*lit, "two_sided", false);
+    const std::string cull = r.choice(*lit, "cull", {"none", "back", "front"}, "none");
+    s.cull = cull == "none" ? ref::CullMode::none : cull == "back" ? ref::CullMode::back : ref::CullMode::front;
+    s.global_ambient = r.color(*lit, "global_ambient", dvec3(0.0), HUGE_VAL);
+    if (auto att = r.opt_vec3(*lit, "attenuation")) {
+      if (att->x < 0.0 || att->y < 0.0 || att->z < 0.0)
+        r.fail(lit->get("attenuation"), "'attenuation' coefficients (a, b, c) must be >= 0");
+      if (att->x == 0.0 && att->y == 0.0 && att->z == 0.0)
+        r.fail(lit->get("attenuation"), "'attenuation' a = b = c = 0 makes 1/(a + b d + c d^2) infinite at every distance");
+      s.attenuation = {true, att->x, att->y, att->z};
+    }
+  }
+  if (const toml::node* n = doc.get("light")) {
+    const toml::array* a = n->as_array();
+    if (!a || !a->is_array_of_tables()) r.fail(n, "lights are given as [[light]] tables");
+    for (const toml::node& e : *a) s.lights.push_back(read_light(r, *e.as_table()));
+  }
+  const toml::table* tol = r.table(doc, "tolerance", false, "");
+  if (tol) r.only(*tol, "[tolerance]", {"rgba32f", "rgba8"});
+  c.tolerance_rgba32f = read_tolerance(r, tol, Target::rgba32f);
+  c.tolerance_rgba8 = read_tolerance(r, tol, Target::rgba8);
+
+  for (const CaseSpec& other : suite.cases)
+    if (other.name == c.name)
+      r.fail(head.get("name"), fmt::format("case name '{}' is also used by {}", c.name, other.file));
+  suite.cases.push_back(std::move(c));
+}
+
+void load_mutant(const Reader& r, const toml::table& doc, const std::string& text, Suite& suite) {
+  r.only(doc, "the mutant file", {"mutant"});
+  const toml::table& t = *r.table(doc, "mutant", true, "");
+  r.only(t, "[mutant]", {"name", "mistake", "vertex", "fragment", "cases"});
+  MutantSpec m;
+  m.file = r.file();
+  m.file_hash = fnv1a64_hex(text);
+  m.name = r.req_string(t, "name", "[mutant]");
+  m.mistake = r.req_string(t, "mistake", "[mutant]");
+  m.vertex = r.shader(t, "vertex", "[mutant]");
+  m.fragment = r.shader(t, "fragment", "[mutant]");
+  const toml::node* n = t.get("cases");
+  if (!n || !n->is_array() || n->as_array()->empty())
+    r.fail_line(n ? static_cast<int>(n->source().begin.line) : Reader::line_of(t),
+                "[mutant] needs 'cases', a non-empty array of case-name patterns such as [\"seed.*\"]");
+  for (const toml::node& e : *n->as_array()) {
+    auto s = e.value_exact<std::string>();
+    if (!s) r.fail(&e, "'cases' entries must be strings");
+    m.case_patterns.push_back(*s);
+  }
+  suite.mutants.push_back(std::move(m));
+}
+
+}  // namespace
+
+void load_file(const std::string& path, Suite& suite) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "no such case file");
+  const std::string text = read_text(path);
+  toml::table doc;
+  try {
+    doc = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path, static_cast<int>(e.source().begin.line), "syntax error: " + std::string(e.description()));
+  }
+  const Reader r(path);
+  if (doc.contains("mutant")) load_mutant(r, doc, text, suite);
+  else if (doc.contains("case")) load_case(r, doc, text, suite);
+  else throw InputError(path, 1, "neither a case (a [case] table) nor a mutant (a [mutant] table)");
+}
+
+std::vector<std::string> list_case_files(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      std::vector<std::string> files;
+      for (const auto& e : fs::recursive_directory_iterator(p))
+        if (e.is_regular_file() && e.path().extension() == ".toml") files.push_back(e.path().string());
+      std::sort(files.begin(), files.end());
+      out.insert(out.end(), files.begin(), files.end());
+    } else if (fs::is_regular_file(p, ec)) {
+      out.push_back(p);
+    } else {
+      throw InputError(p, 0, "no such case file or folder");
+    }
+  }
+  return out;
+}
+
+Suite load_suite(const std::vector<std::string>& paths) {
+  Suite suite;
+  for (const std::string& f : list_case_files(paths)) load_file(f, suite);
+  return suite;
+}
+
+}  // namespace shadecheck

@@ -1,0 +1,94 @@
+// shadecheck: the command line.
+//   shadecheck run [PATH...] [--filter GLOB] [--out DIR] [--target rgba8|rgba32f|all] [--backend osmesa|egl]
+// Exit codes: 0 all good, 1 some case failed (or a mutant was not caught), 2 bad input or environment.
+#include <cstdlib>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "shadecheck/errors.h"
+#include "shadecheck/report.h"
+#include "shadecheck/runner.h"
+
+namespace {
+
+int run_command(shadecheck::RunOptions opt, const std::string& target, const std::string& api, int gl_threads) {
+  using namespace shadecheck;
+  if (target == "rgba8") opt.targets = {Target::rgba8};
+  else if (target == "rgba32f") opt.targets = {Target::rgba32f};
+  opt.backend_options.api = api == "gles2" ? ContextApi::gles2 : api == "gles3" ? ContextApi::gles3 : ContextApi::gl_compat;
+  // Fixed thread count for llvmpipe, unless the environment sets one: runs are reproducible.
+  if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", std::to_string(gl_threads).c_str(), 1);
+  RunReport report;
+  try {
+    report = run_suite(opt);
+  } catch (const EnvironmentError& e) {
+    std::cerr << "shadecheck: " << e.what() << "\n";
+    return 2;
+  }
+  std::cout << fmt::format("shadecheck {} | {} ({}) | {} | {} | LP_NUM_THREADS={} | {}\n", SHADECHECK_VERSION,
+                           report.driver.backend, report.driver.context, report.driver.renderer, report.driver.version,
+                           report.lp_num_threads, report.cpu);
+  for (const std::string& e : report.input_errors) std::cout << "ERROR  " << e << "\n";
+  for (const CaseResult& r : report.results) std::cout << terminal_line(r) << "\n";
+  for (const MutantSummary& m : report.mutants) {
+    if (m.runs == 0) continue;
+    std::cout << fmt::format("{:<15} {} ({}): failed {} of {} runs\n", m.caught() ? "MUTANT CAUGHT" : "MUTANT MISSED",
+                             m.name, m.mistake, m.failed, m.runs);
+  }
+  std::cout << summary_line(report) << "\n";
+  if (!opt.out_dir.empty()) {
+    try {
+      write_results_json(report, opt.out_dir + "/results.json");
+      std::cout << "Results: " << opt.out_dir << "/results.json\n";
+    } catch (const std::exception& e) {
+      std::cerr << "shadecheck: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  return report.exit_code();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"shadecheck: conformance harness for Phong lighting shaders"};
+  app.set_version_flag("--version", std::string("shadecheck ") + SHADECHECK_VERSION);
+  app.require_subcommand(1);
+
+  shadecheck::RunOptions opt;
+  std::string target = "all", api = "gl";
+  int gl_threads = 2;
+  bool no_images = false;
+  CLI::App* run = app.add_subcommand("run", "Run cases: reference against GL, per-pixel report and verdict");
+  run->add_option("paths", opt.paths, "case files or folders (searched recursively for *.toml)")->default_str("cases");
+  run->add_option("--filter", opt.filter, "glob over case names")->capture_default_str();
+  run->add_option("--out", opt.out_dir, "output folder for results.json and images");
+  run->add_option("--target", target, "framebuffer: rgba8, rgba32f or all")
+      ->check(CLI::IsMember({"rgba8", "rgba32f", "all"}))
+      ->capture_default_str();
+  run->add_option("--backend", opt.backend, "GL backend: osmesa or egl")
+      ->check(CLI::IsMember({"osmesa", "egl"}))
+      ->capture_default_str();
+  run->add_option("--api", api, "context: gl (desktop compatibility), gles2, gles3 (EGL only)")
+      ->check(CLI::IsMember({"gl", "gles2", "gles3"}))
+      ->capture_default_str();
+  run->add_option("--gl-threads", gl_threads, "LP_NUM_THREADS for llvmpipe, unless set in the environment")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  run->add_flag("--no-images", no_images, "write results.json only");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  if (run->parsed()) {
+    if (opt.paths.empty()) opt.paths = {"cases"};
+    opt.write_images = !no_images;
+    return run_command(opt, target, api, gl_threads);
+  }
+  return 2;
+}

@@ -1,0 +1,264 @@
+#include "shadecheck/profile.h"
+
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "shadecheck/reference/effects.h"
+
+namespace shadecheck {
+
+using ref::dmat3;
+using ref::dmat4;
+using ref::dvec3;
+using ref::dvec4;
+
+const ProfileEntry* Profile::find(std::string_view declared) const {
+  std::string_view wanted = declared;
+  for (const auto& [alias, canonical] : aliases)
+    if (alias == declared) wanted = canonical;
+  for (const ProfileEntry& e : entries)
+    if (e.name == wanted) return &e;
+  return nullptr;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (same ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::vector<std::string> Profile::nearest(std::string_view declared) const {
+  std::vector<std::pair<std::size_t, std::string>> scored;
+  for (const ProfileEntry& e : entries) scored.emplace_back(edit_distance(declared, e.name), e.name);
+  for (const auto& [alias, canonical] : aliases) scored.emplace_back(edit_distance(declared, alias), alias);
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<std::string> out;
+  for (const auto& [d, n] : scored) {
+    if (out.size() == 3) break;
+    if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+  }
+  return out;
+}
+
+namespace {
+
+Profile make_webgl_guide() {
+  Profile p;
+  p.name = "webgl-guide";
+  p.description = "Matsuda & Lea, WebGL Programming Guide, chapter 8 (GLSL ES 1.00, world space)";
+  p.entries = {
+      {"a_Position", Quantity::position, true, GL_FLOAT_VEC4, 3, 1.0f, "object-space position"},
+      {"a_Normal", Quantity::normal, true, GL_FLOAT_VEC4, 3, 1.0f, "object-space normal"},
+      {"a_Color", Quantity::color, true, GL_FLOAT_VEC4, 3, 1.0f, "base colour, serving as k_a and k_d"},
+      {"u_MvpMatrix", Quantity::mvp_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "projection x view x model"},
+      {"u_ModelMatrix", Quantity::model_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "model -> world"},
+      {"u_NormalMatrix", Quantity::normal_matrix4, false, GL_FLOAT_MAT4, 0, 1.0f, "transpose(inverse(model))"},
+      {"u_LightColor", Quantity::light_color, false, GL_FLOAT_VEC3, 0, 1.0f, "diffuse light colour L_d"},
+      {"u_LightDirection", Quantity::light_direction, false, GL_FLOAT_VEC3, 0, 1.0f,
+       "world-space unit vector toward a directional light"},
+      {"u_LightPosition", Quantity::light_position, false, GL_FLOAT_VEC3, 0, 1.0f,
+       "world-space position of a point light"},
+      {"u_AmbientLight", Quantity::ambient_light, false, GL_FLOAT_VEC3, 0, 1.0f, "ambient light colour"},
+      {"u_SpecularLight", Quantity::specular_light, false, GL_FLOAT_VEC3, 0, 1.0f, "k_s (.) L_s"},
+      {"u_Shininess", Quantity::shininess, false, GL_FLOAT, 0, 1.0f, "shininess alpha"},
+      {"u_EyePosition", Quantity::eye_position, false, GL_FLOAT_VEC3, 0, 1.0f, "world-space eye position"},
+      {"u_Attenuation", Quantity::attenuation, false, GL_FLOAT_VEC3, 0, 1.0f, "(a, b, c) of 1/(a + b d + c d^2)"},
+  };
+  p.aliases = {{"u_DiffuseLight", "u_LightColor"}};
+  return p;
+}
+
+Profile make_icg() {
+  Profile p;
+  p.name = "icg";
+  p.description = "Angel & Shreiner, Interactive Computer Graphics 8th ed. (GLSL ES 3.00, eye space)";
+  p.entries = {
+      {"aPosition", Quantity::position, true, GL_FLOAT_VEC4, 3, 1.0f, "object-space position"},
+      {"aNormal", Quantity::normal, true, GL_FLOAT_VEC4, 4, 0.0f, "object-space normal, w = 0"},
+      {"uModelViewMatrix", Quantity::model_view_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "view x model"},
+      {"uProjectionMatrix", Quantity::projection_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "projection"},
+      {"uNormalMatrix", Quantity::normal_matrix3_eye, false, GL_FLOAT_MAT3, 0, 1.0f,
+       "transpose(inverse(upper 3x3 of view x model))"},
+      {"uLightPosition", Quantity::light_position_eye, false, GL_FLOAT_VEC4, 0, 1.0f,
+       "eye space; w = 0 direction toward a directional light, w = 1 point light"},
+      {"uAmbientProduct", Quantity::ambient_product, false, GL_FLOAT_VEC4, 0, 1.0f, "k_a (.) L_a"},
+      {"uDiffuseProduct", Quantity::diffuse_product, false, GL_FLOAT_VEC4, 0, 1.0f, "k_d (.) L_d"},
+      {"uSpecularProduct", Quantity::specular_product, false, GL_FLOAT_VEC4, 0, 1.0f, "k_s (.) L_s"},
+      {"uShininess", Quantity::shininess, false, GL_FLOAT, 0, 1.0f, "shininess alpha"},
+      {"uAttenuation", Quantity::attenuation, false, GL_FLOAT_VEC3, 0, 1.0f, "(a, b, c)"},
+  };
+  p.aliases = {{"vPosition", "aPosition"},           {"vNormal", "aNormal"},
+               {"ambientProduct", "uAmbientProduct"}, {"diffuseProduct", "uDiffuseProduct"},
+               {"specularProduct", "uSpecularProduct"}, {"lightPosition", "uLightPosition"},
+               {"shininess", "uShininess"},           {"modelViewMatrix", "uModelViewMatrix"},
+               {"projectionMatrix", "uProjectionMatrix"}, {"normalMatrix", "uNormalMatrix"}};
+  return p;
+}
+
+std::vector<float> floats(const dvec3& v) {
+  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+}
+std::vector<float> floats(const dvec4& v) {
+  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z), static_cast<float>(v.w)};
+}
+template <typename M> std::vector<float> floats_mat(const M& m) {
+  const double* p = glm::value_ptr(m);
+  std::vector<float> out;
+  for (std::size_t i = 0; i < sizeof(M) / sizeof(double); ++i) out.push_back(static_cast<float>(p[i]));
+  return out;
+}
+
+Supplied ok(std::vector<float> v) { return {std::move(v), {}}; }
+Supplied no(std::string why) { return {{}, std::move(why)}; }
+
+// The one light a single-light quantity refers to.
+const ref::Light* single_light(const ref::Scene& s, std::string& why) {
+  if (s.lights.size() != 1) {
+    why = "the case has " + std::to_string(s.lights.size()) + " lights; this quantity describes exactly one";
+    return nullptr;
+  }
+  return &s.lights[0];
+}
+
+// The base colour when it serves as both k_a and k_d: the material's, or the mesh's.
+dvec3 ambient_sum(const ref::Scene& s) {
+  dvec3 a = s.global_ambient;
+  for (const ref::Light& l : s.lights) a += l.ambient;
+  return a;
+}
+
+}  // namespace
+
+const Profile* builtin_profile(std::string_view name) {
+  static const Profile webgl = make_webgl_guide();
+  static const Profile icg = make_icg();
+  if (name == webgl.name) return &webgl;
+  if (name == icg.name) return &icg;
+  return nullptr;
+}
+
+std::vector<std::string> builtin_profile_names() { return {"webgl-guide", "icg"}; }
+
+const char* gl_type_name(unsigned t) {
+  switch (t) {
+    case GL_FLOAT: return "float";
+    case GL_FLOAT_VEC2: return "vec2";
+    case GL_FLOAT_VEC3: return "vec3";
+    case GL_FLOAT_VEC4: return "vec4";
+    case GL_FLOAT_MAT3: return "mat3";
+    case GL_FLOAT_MAT4: return "mat4";
+    case GL_INT: return "int";
+    case GL_BOOL: return "bool";
+    case GL_SAMPLER_2D: return "sampler2D";
+    default: return "another type";
+  }
+}
+
+Supplied supply_uniform(Quantity q, const ref::Scene& s) {
+  const dmat4& M = s.model;
+  const dmat4& V = s.camera.view;
+  const dmat4& P = s.camera.projection;
+  std::string why;
+  switch (q) {
+    case Quantity::mvp_matrix: return ok(floats_mat(P * V * M));
+    case Quantity::model_matrix: return ok(floats_mat(M));
+    case Quantity::normal_matrix4: return ok(floats_mat(glm::transpose(glm::inverse(M))));
+    case Quantity::model_view_matrix: return ok(floats_mat(V * M));
+    case Quantity::projection_matrix: return ok(floats_mat(P));
+    case Quantity::normal_matrix3_eye: return ok(floats_mat(ref::normal_matrix(V * M)));
+    case Quantity::light_color: {
+      const ref::Light* l = single_light(s, why);
+      return l ? ok(floats(l->diffuse)) : no(why);
+    }
+    case Quantity::light_direction: {
+      const ref::Light* l = single_light(s, why);
+      if (!l) return no(why);
+      if (l->kind != ref::LightKind::directional) return no("the case's light is a point light, not a directional one");
+      return ok(floats(l->direction));
+    }
+    case Quantity::light_position: {
+      const ref::Light* l = single_light(s, why);
+      if (!l) return no(why);
+      if (l->kind != ref::LightKind::point) return no("the case's light is directional; it has no position");
+      return ok(floats(l->position));
+    }
+    case Quantity::light_position_eye: {
+      const ref::Light* l = single_light(s, why);
+      if (!l) return no(why);
+      if (l->kind == ref::LightKind::point) return ok(floats(V * dvec4(l->position, 1.0)));
+      return ok(floats(dvec4(glm::normalize(dmat3(V) * l->direction), 0.0)));
+    }
+    case Quantity::ambient_light: return ok(floats(ambient_sum(s)));
+    case Quantity::specular_light: {
+      const ref::Light* l = single_light(s, why);
+      return l ? ok(floats(s.material.ks * l->specular)) : no(why);
+    }
+    case Quantity::shininess: return ok({static_cast<float>(s.material.shininess)});
+    case Quantity::eye_position: return ok(floats(s.camera.eye));
+    case Quantity::attenuation:
+      if (!s.attenuation.enabled) return ok({1.0f, 0.0f, 0.0f});
+      return ok(floats(dvec3(s.attenuation.a, s.attenuation.b, s.attenuation.c)));
+    case Quantity::ambient_product:
+    case Quantity::diffuse_product: {
+      const ref::Light* l = single_light(s, why);
+      if (!l) return no(why);
+      dvec3 k = q == Quantity::ambient_product ? s.material.ka : s.material.kd;
+      if (s.material.base_from_vertex) {
+        if (s.mesh.colors.empty()) return no("the case's base colour is missing");
+        const dvec4 c0 = s.mesh.colors.front();
+        for (const dvec4& c : s.mesh.colors)
+          if (c != c0) return no("the case's base colour varies per vertex; icg has no colour attribute");
+        k = dvec3(c0);
+      }
+      const dvec3 L = q == Quantity::ambient_product ? ambient_sum(s) : l->diffuse;
+      return ok(floats(dvec4(k * L, 1.0)));
+    }
+    case Quantity::specular_product: {
+      const ref::Light* l = single_light(s, why);
+      return l ? ok(floats(dvec4(s.material.ks * l->specular, 1.0))) : no(why);
+    }
+    case Quantity::position:
+    case Quantity::normal:
+    case Quantity::color: break;
+  }
+  return no("not a uniform quantity");
+}
+
+std::vector<float> supply_attribute(const ProfileEntry& e, const ref::Scene& s) {
+  const ref::Mesh& m = s.mesh;
+  std::vector<float> out;
+  out.reserve(m.positions.size() * static_cast<std::size_t>(e.components));
+  const auto put = [&](const dvec4& v) {
+    for (int c = 0; c < e.components; ++c) out.push_back(static_cast<float>(v[c]));
+  };
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    switch (e.quantity) {
+      case Quantity::position: put(dvec4(m.positions[i], 1.0)); break;
+      case Quantity::normal: put(dvec4(i < m.normals.size() ? m.normals[i] : dvec3(0.0), e.w)); break;
+      case Quantity::color: {
+        dvec4 c = i < m.colors.size() ? m.colors[i] : dvec4(s.material.kd, s.material.alpha);
+        put(c);
+        break;
+      }
+      default: break;
+    }
+  }
+  return out;
+}
+
+}  // namespace shadecheck

@@ -1,0 +1,392 @@
+#include "shadecheck/renderer.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <regex>
+#include <sstream>
+
+namespace shadecheck {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The line on which `name` is declared (as a whole word on a line that declares a variable).
+int declaration_line(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  std::string line;
+  const std::regex word("\\b" + name + "\\b");
+  for (int n = 1; std::getline(in, line); ++n)
+    if (std::regex_search(line, word) &&
+        std::regex_search(line, std::regex(R"(\b(uniform|attribute|in)\b)")))
+      return n;
+  return 0;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+std::string strip_array_suffix(std::string name) {
+  if (name.size() > 3 && name.compare(name.size() - 3, 3, "[0]") == 0) name.resize(name.size() - 3);
+  return name;
+}
+
+}  // namespace
+
+std::string rewrite_info_log(const std::string& log, const std::string& path, int line_offset) {
+  // Mesa: "0:12(5): error: ..."; other drivers: "ERROR: 0:12: ..."
+  static const std::regex mesa(R"((\d+):(\d+)\((\d+)\):)");
+  static const std::regex other(R"(ERROR: (\d+):(\d+):)");
+  std::string out;
+  std::istringstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (std::regex_search(line, m, mesa)) {
+      const int l = std::stoi(m[2]) - line_offset;
+      line = m.prefix().str() + path + ":" + std::to_string(l) + ":" + m[3].str() + ":" + m.suffix().str();
+    } else if (std::regex_search(line, m, other)) {
+      const int l = std::stoi(m[2]) - line_offset;
+      line = m.prefix().str() + path + ":" + std::to_string(l) + ": error:" + m.suffix().str();
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
+GlslVersion glsl_version_of(const std::string& source) {
+  static const std::regex re(R"(^[ \t]*#[ \t]*version[ \t]+(\d+)[ \t]*(es)?)", std::regex::multiline);
+  GlslVersion v;
+  std::smatch m;
+  if (std::regex_search(source, m, re)) {
+    v.number = std::stoi(m[1]);
+    v.es = m[2].matched || v.number == 100;
+    v.declared = true;
+  }
+  return v;
+}
+
+Renderer::Renderer(Backend& backend) : backend_(backend), gl_(backend.api()) {
+  if (gl_.GenVertexArrays) {
+    gl_.GenVertexArrays(1, &vao_);
+    gl_.BindVertexArray(vao_);
+  }
+}
+
+Renderer::~Renderer() {
+  for (auto& [key, p] : programs_) {
+    gl_.DeleteProgram(p->id);
+    gl_.DeleteProgram(p->coverage_id);
+  }
+  for (auto& [key, t] : targets_) {
+    gl_.DeleteFramebuffers(1, &t.fbo);
+    gl_.DeleteRenderbuffers(1, &t.color);
+    gl_.DeleteRenderbuffers(1, &t.depth);
+  }
+  if (vao_) gl_.DeleteVertexArrays(1, &vao_);
+}
+
+unsigned Renderer::compile(unsigned stage, const ShaderFile& file) {
+  const GLuint sh = gl_.CreateShader(stage);
+  const char* src = file.text.c_str();
+  const auto len = static_cast<GLint>(file.text.size());
+  gl_.ShaderSource(sh, 1, &src, &len);
+  gl_.CompileShader(sh);
+  GLint ok = 0, log_len = 0;
+  gl_.GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+  gl_.GetShaderiv(sh, GL_INFO_LOG_LENGTH, &log_len);
+  std::string log(static_cast<std::size_t>(std::max(log_len, 1)), '\0');
+  gl_.GetShaderInfoLog(sh, static_cast<GLsizei>(log.size()), nullptr, log.data());
+  log.resize(std::strlen(log.c_str()));
+  if (!ok) {
+    gl_.DeleteShader(sh);
+    const std::string rewritten = rewrite_info_log(log, file.path);
+    // The first error line, as the headline
+    std::smatch m;
+    int line = 0;
+    std::string first = rewritten.substr(0, rewritten.find('\n'));
+    if (std::regex_search(rewritten, m, std::regex(":(\\d+):(\\d+): (error: [^\n]*)"))) {
+      line = std::stoi(m[1]);
+      first = m[3];
+    }
+    throw ShaderError(ShaderError::Kind::compile,
+                      {file.path, line, std::string(stage == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+                                            " shader does not compile: " + first},
+                      rewritten);
+  }
+  return sh;
+}
+
+unsigned Renderer::link(unsigned vs, unsigned fs, const std::string& vs_path, const std::string& fs_path) {
+  const GLuint p = gl_.CreateProgram();
+  gl_.AttachShader(p, vs);
+  gl_.AttachShader(p, fs);
+  gl_.LinkProgram(p);
+  GLint ok = 0, log_len = 0;
+  gl_.GetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    gl_.GetProgramiv(p, GL_INFO_LOG_LENGTH, &log_len);
+    std::string log(static_cast<std::size_t>(std::max(log_len, 1)), '\0');
+    gl_.GetProgramInfoLog(p, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    log.resize(std::strlen(log.c_str()));
+    gl_.DeleteProgram(p);
+    const std::string first = log.substr(0, log.find('\n'));
+    throw ShaderError(ShaderError::Kind::link,
+                      {vs_path, 0, "program (" + vs_path + " + " + fs_path + ") does not link: " + first}, log);
+  }
+  return p;
+}
+
+namespace {
+std::vector<ActiveVar> active(const gl::Api& gl, GLuint p, bool attributes) {
+  GLint count = 0;
+  gl.GetProgramiv(p, attributes ? GL_ACTIVE_ATTRIBUTES : GL_ACTIVE_UNIFORMS, &count);
+  std::vector<ActiveVar> out;
+  for (GLint i = 0; i < count; ++i) {
+    char name[256];
+    GLsizei len = 0;
+    GLint size = 0;
+    GLenum type = 0;
+    if (attributes) {
+      gl.GetActiveAttrib(p, static_cast<GLuint>(i), sizeof name, &len, &size, &type, name);
+    } else {
+      gl.GetActiveUniform(p, static_cast<GLuint>(i), sizeof name, &len, &size, &type, name);
+    }
+    ActiveVar v;
+    v.name = strip_array_suffix(std::string(name, static_cast<std::size_t>(len)));
+    v.type = type;
+    v.size = size;
+    v.location = attributes ? gl.GetAttribLocation(p, name) : gl.GetUniformLocation(p, name);
+    if (v.name.rfind("gl_", 0) == 0) continue;  // built-ins
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::string coverage_fragment_source(const GlslVersion& v) {
+  std::string head;
+  if (v.declared) head = "#version " + std::to_string(v.number) + (v.es && v.number >= 300 ? " es" : "") + "\n";
+  const bool modern = v.es ? v.number >= 300 : v.number >= 130;
+  if (v.es) head += "precision mediump float;\n";
+  if (modern) return head + "out vec4 shadecheck_coverage;\nvoid main() { shadecheck_coverage = vec4(1.0); }\n";
+  return head + "void main() { gl_FragColor = vec4(1.0); }\n";
+}
+}  // namespace
+
+const Program& Renderer::program(const ShaderFile& vertex, const ShaderFile& fragment) {
+  const std::string key = vertex.text + '\0' + fragment.text;
+  if (auto it = programs_.find(key); it != programs_.end()) return *it->second;
+  const GLuint vs = compile(GL_VERTEX_SHADER, vertex);
+  GLuint fs = 0;
+  try {
+    fs = compile(GL_FRAGMENT_SHADER, fragment);
+  } catch (...) {
+    gl_.DeleteShader(vs);
+    throw;
+  }
+  auto prog = std::make_unique<Program>();
+  prog->vertex = vertex;
+  prog->fragment = fragment;
+  try {
+    prog->id = link(vs, fs, vertex.path, fragment.path);
+    const ShaderFile cov{"<shadecheck coverage shader>", coverage_fragment_source(glsl_version_of(vertex.text))};
+    const GLuint cfs = compile(GL_FRAGMENT_SHADER, cov);
+    prog->coverage_id = link(vs, cfs, vertex.path, cov.path);
+    gl_.DeleteShader(cfs);
+  } catch (...) {
+    gl_.DeleteShader(vs);
+    gl_.DeleteShader(fs);
+    if (prog->id) gl_.DeleteProgram(prog->id);
+    throw;
+  }
+  gl_.DeleteShader(vs);
+  gl_.DeleteShader(fs);
+  prog->attributes = active(gl_, prog->id, true);
+  prog->uniforms = active(gl_, prog->id, false);
+  prog->coverage_attributes = active(gl_, prog->coverage_id, true);
+  prog->coverage_uniforms = active(gl_, prog->coverage_id, false);
+  auto& slot = programs_[key];
+  slot = std::move(prog);
+  return *slot;
+}
+
+void Renderer::check_interface(const Program& prog, const Profile& profile, const ref::Scene& scene,
+                               const std::string& case_file) const {
+  const auto where = [&](const std::string& name, int& line) -> const std::string& {
+    line = declaration_line(prog.vertex.text, name);
+    if (line > 0) return prog.vertex.path;
+    line = declaration_line(prog.fragment.text, name);
+    return line > 0 ? prog.fragment.path : prog.vertex.path;
+  };
+  const auto check = [&](const ActiveVar& v, bool attribute) {
+    int line = 0;
+    const std::string& file = where(v.name, line);
+    const char* kind = attribute ? "attribute" : "uniform";
+    const ProfileEntry* e = profile.find(v.name);
+    if (!e || e->attribute != attribute) {
+      throw ShaderError(ShaderError::Kind::interface,
+                        {file, line, std::string(kind) + " '" + v.name + "' is not part of profile " + profile.name +
+                                         " (nearest known names: " + join(profile.nearest(v.name)) + ")"});
+    }
+    const bool type_ok = attribute ? (v.type == GL_FLOAT_VEC4 || v.type == GL_FLOAT_VEC3) : v.type == e->gl_type;
+    if (!type_ok || (!attribute && v.size != 1)) {
+      throw ShaderError(ShaderError::Kind::interface,
+                        {file, line, std::string(kind) + " '" + v.name + "' is declared " + gl_type_name(v.type) +
+                                         (v.size > 1 ? "[" + std::to_string(v.size) + "]" : "") + "; profile " +
+                                         profile.name + " gives it as " + gl_type_name(e->gl_type) + " (" +
+                                         e->meaning + ")"});
+    }
+    if (!attribute) {
+      const Supplied s = supply_uniform(e->quantity, scene);
+      if (!s.why_not.empty())
+        throw InputError(case_file, 0,
+                         "the case cannot supply uniform '" + v.name + "' (" + e->meaning + ") declared at " + file +
+                             ":" + std::to_string(line) + ": " + s.why_not);
+    }
+  };
+  for (const ActiveVar& v : prog.attributes) check(v, true);
+  for (const ActiveVar& v : prog.uniforms) check(v, false);
+}
+
+const Renderer::Target_& Renderer::framebuffer(int w, int h, Target t) {
+  const auto key = std::make_tuple(w, h, static_cast<int>(t));
+  if (auto it = targets_.find(key); it != targets_.end()) return it->second;
+  Target_ fb;
+  gl_.GenFramebuffers(1, &fb.fbo);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
+  gl_.GenRenderbuffers(1, &fb.color);
+  gl_.BindRenderbuffer(GL_RENDERBUFFER, fb.color);
+  gl_.RenderbufferStorage(GL_RENDERBUFFER, t == Target::rgba32f ? GL_RGBA32F : GL_RGBA8, w, h);
+  gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, fb.color);
+  gl_.GenRenderbuffers(1, &fb.depth);
+  gl_.BindRenderbuffer(GL_RENDERBUFFER, fb.depth);
+  gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+  gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, fb.depth);
+  const GLenum status = gl_.CheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "0x%04X", status);
+    throw EnvironmentError(std::string("the driver cannot render to a ") + target_name(t) + " " +
+                           std::to_string(w) + "x" + std::to_string(h) + " framebuffer (status " + buf + ")");
+  }
+  return targets_[key] = fb;
+}
+
+void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, const std::vector<ActiveVar>& unis,
+                         const Profile& profile, const ref::Scene& scene) {
+  gl_.UseProgram(program);
+  for (const ActiveVar& u : unis) {
+    const ProfileEntry* e = profile.find(u.name);
+    if (!e) continue;
+    const Supplied s = supply_uniform(e->quantity, scene);
+    const float* d = s.data.data();
+    switch (u.type) {
+      case GL_FLOAT: gl_.Uniform1fv(u.location, 1, d); break;
+      case GL_FLOAT_VEC3: gl_.Uniform3fv(u.location, 1, d); break;
+      case GL_FLOAT_VEC4: gl_.Uniform4fv(u.location, 1, d); break;
+      case GL_FLOAT_MAT3: gl_.UniformMatrix3fv(u.location, 1, GL_FALSE, d); break;
+      case GL_FLOAT_MAT4: gl_.UniformMatrix4fv(u.location, 1, GL_FALSE, d); break;
+      default: break;
+    }
+  }
+  std::vector<GLuint> buffers;
+  std::vector<GLint> enabled;
+  for (const ActiveVar& a : attrs) {
+    const ProfileEntry* e = profile.find(a.name);
+    if (!e || a.location < 0) continue;
+    ProfileEntry entry = *e;
+    if (entry.quantity == Quantity::color) {
+      // Three floats (alpha = 1), unless the case gives an alpha of its own
+      bool alpha = false;
+      for (const auto& c : scene.mesh.colors) alpha = alpha || c.a != 1.0;
+      if (scene.mesh.colors.empty()) alpha = scene.material.alpha != 1.0;
+      if (alpha) entry.components = 4;
+    }
+    const std::vector<float> data = supply_attribute(entry, scene);
+    GLuint buf = 0;
+    gl_.GenBuffers(1, &buf);
+    gl_.BindBuffer(GL_ARRAY_BUFFER, buf);
+    gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+    gl_.VertexAttribPointer(static_cast<GLuint>(a.location), entry.components, GL_FLOAT, GL_FALSE, 0, nullptr);
+    gl_.EnableVertexAttribArray(static_cast<GLuint>(a.location));
+    buffers.push_back(buf);
+    enabled.push_back(a.location);
+  }
+  GLuint ibo = 0;
+  gl_.GenBuffers(1, &ibo);
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
+  gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(scene.mesh.indices.size() * sizeof(std::uint32_t)),
+                 scene.mesh.indices.data(), GL_STATIC_DRAW);
+  gl_.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(scene.mesh.indices.size()), GL_UNSIGNED_INT, nullptr);
+  for (GLint loc : enabled) gl_.DisableVertexAttribArray(static_cast<GLuint>(loc));
+  gl_.BindBuffer(GL_ARRAY_BUFFER, 0);
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  gl_.DeleteBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
+  gl_.DeleteBuffers(1, &ibo);
+}
+
+Frame Renderer::draw(const Program& prog, const Profile& profile, const ref::Scene& scene, Target target) {
+  const auto t0 = Clock::now();
+  const int w = scene.width, h = scene.height;
+  const Target_& fb = framebuffer(w, h, target);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
+  gl_.Viewport(0, 0, w, h);
+  gl_.Disable(GL_DITHER);
+  gl_.Disable(GL_BLEND);
+  gl_.Enable(GL_DEPTH_TEST);
+  gl_.DepthFunc(GL_LESS);
+  gl_.FrontFace(GL_CCW);
+  if (scene.cull == ref::CullMode::none) {
+    gl_.Disable(GL_CULL_FACE);
+  } else {
+    gl_.Enable(GL_CULL_FACE);
+    gl_.CullFace(scene.cull == ref::CullMode::back ? GL_BACK : GL_FRONT);
+  }
+  const auto clear = [&](float r, float g, float b, float a) {
+    gl_.ClearColor(r, g, b, a);
+    gl_.ClearDepthf(1.0f);
+    gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  };
+  const auto read = [&](Image& img) {
+    img = Image(w, h);
+    gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    std::vector<float> rows(img.rgba.size());
+    if (target == Target::rgba32f) {
+      gl_.ReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rows.data());
+    } else {
+      std::vector<unsigned char> bytes(rows.size());
+      gl_.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+      for (std::size_t i = 0; i < bytes.size(); ++i) rows[i] = static_cast<float>(bytes[i]) / 255.0f;
+    }
+    // GL's row 0 is the bottom one; images are top row first.
+    const std::size_t stride = 4 * static_cast<std::size_t>(w);
+    for (int y = 0; y < h; ++y)
+      std::copy_n(&rows[static_cast<std::size_t>(h - 1 - y) * stride], stride, img.at(0, y));
+  };
+  const auto& c = scene.clear_color;
+  clear(static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b), static_cast<float>(c.a));
+  draw_pass(prog.id, prog.attributes, prog.uniforms, profile, scene);
+  Frame frame;
+  read(frame.color);
+  // Coverage pass: the same vertex shader, a constant fragment shader
+  clear(0.0f, 0.0f, 0.0f, 0.0f);
+  draw_pass(prog.coverage_id, prog.coverage_attributes, prog.coverage_uniforms, profile, scene);
+  Image cov;
+  read(cov);
+  frame.covered.resize(cov.pixels());
+  for (std::size_t i = 0; i < cov.pixels(); ++i) frame.covered[i] = cov.rgba[4 * i] > 0.5f ? 1 : 0;
+  const GLenum err = gl_.GetError();
+  if (err != GL_NO_ERROR) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "0x%04X", err);
+    throw EnvironmentError(std::string("GL error ") + buf + " while drawing");
+  }
+  frame.draw_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return frame;
+}
+
+}  // namespace shadecheck

@@ -1,0 +1,234 @@
+#include "shadecheck/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
+
+namespace shadecheck {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string upper(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  return s;
+}
+
+std::string error_text(const CaseResult& r) {
+  if (!r.has_compare) return {};
+  if (r.cmp.compared == 0) return "no compared pixels";
+  static const char* ch = "RGBA";
+  const PixelError& w = r.cmp.worst;
+  return fmt::format("max {:.3g} {} @ ({}, {}, {})", r.cmp.max_error, r.cmp.unit, w.x, w.y, ch[w.channel]);
+}
+
+}  // namespace
+
+std::string terminal_line(const CaseResult& r) {
+  std::string status = upper(verdict_name(r.verdict));
+  if (!r.mutant.empty()) {
+    if (r.verdict == Verdict::fail) status = "CAUGHT";
+    else if (r.verdict == Verdict::pass || r.verdict == Verdict::warn) status = "MISSED";
+  }
+  std::string line = fmt::format("{:<15} {:<58} {:<32} {:>8.1f} ms", status, r.id, error_text(r), r.time.total() * 1e3);
+  if (r.verdict != Verdict::pass) line += "\n" + std::string(16, ' ') + r.reason;
+  if (r.verdict == Verdict::fail && r.has_compare && r.cmp.compared > 0 && r.cmp.reason.find("@ (") == std::string::npos) {
+    static const char* ch = "RGBA";
+    const PixelError& w = r.cmp.worst;
+    line += fmt::format("\n{}worst pixel @ ({}, {}, {}): expected {:.6g}, actual {:.6g}", std::string(16, ' '), w.x, w.y,
+                        ch[w.channel], w.expected, w.actual);
+  }
+  if (!r.log.empty()) {
+    std::string log = r.log;
+    while (!log.empty() && log.back() == '\n') log.pop_back();
+    std::string indented;
+    std::size_t start = 0;
+    while (start <= log.size()) {
+      const std::size_t end = log.find('\n', start);
+      indented += "\n" + std::string(16, ' ') + "| " + log.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+    line += indented;
+  }
+  return line;
+}
+
+std::string summary_line(const RunReport& rep) {
+  int pass = 0, warn = 0, fail = 0, other = 0, na = 0;
+  for (const CaseResult& r : rep.results) {
+    if (!r.mutant.empty()) continue;
+    switch (r.verdict) {
+      case Verdict::pass: ++pass; break;
+      case Verdict::warn: ++warn; break;
+      case Verdict::fail: ++fail; break;
+      case Verdict::not_applicable: ++na; break;
+      default: ++other; break;
+    }
+  }
+  int run = 0, caught = 0;
+  for (const MutantSummary& m : rep.mutants) {
+    if (m.runs == 0) continue;
+    ++run;
+    if (m.caught()) ++caught;
+  }
+  std::string s = fmt::format("Summary: {} pass, {} warn, {} fail", pass, warn, fail);
+  if (na) s += fmt::format(", {} not applicable", na);
+  if (other) s += fmt::format(", {} errors", other);
+  if (run) s += fmt::format("; mutants: {} of {} caught", caught, run);
+  if (!rep.input_errors.empty()) s += fmt::format("; {} bad input file(s)", rep.input_errors.size());
+  s += fmt::format("; wall time {:.2f} s", rep.wall_seconds);
+  return s;
+}
+
+namespace {
+nlohmann::json tolerance_json(const Tolerance& t, const std::string& unit) {
+  nlohmann::json j{{"unit", unit}, {"fail", t.fail}, {"fail_percent", t.fail_percent}};
+  if (std::isfinite(t.warn)) j["warn"] = t.warn;
+  if (std::isfinite(t.hard_fail)) j["hard_fail"] = t.hard_fail;
+  return j;
+}
+nlohmann::json pixel_json(const PixelError& p) {
+  static const char* ch[] = {"R", "G", "B", "A"};
+  return {{"x", p.x}, {"y", p.y}, {"channel", ch[p.channel]}, {"expected", p.expected}, {"actual", p.actual},
+          {"error", std::isfinite(p.error) ? nlohmann::json(p.error) : nlohmann::json("inf")}};
+}
+double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
+}  // namespace
+
+nlohmann::json results_json(const RunReport& rep) {
+  nlohmann::json j;
+  j["schema"] = "shadecheck.results";
+  j["schema_version"] = kResultsSchemaVersion;
+  j["shadecheck_version"] = SHADECHECK_VERSION;
+  j["producer"] = {{"backend", rep.driver.backend},     {"context", rep.driver.context},
+                   {"gl_vendor", rep.driver.vendor},    {"gl_renderer", rep.driver.renderer},
+                   {"gl_version", rep.driver.version},  {"glsl_version", rep.driver.glsl_version},
+                   {"mesa_version", rep.driver.mesa_version}, {"cpu", rep.cpu},
+                   {"lp_num_threads", rep.lp_num_threads}};
+  j["wall_seconds"] = rep.wall_seconds;
+  j["exit_code"] = rep.exit_code();
+  j["input_errors"] = rep.input_errors;
+  nlohmann::json cases = nlohmann::json::array();
+  for (const CaseResult& r : rep.results) {
+    nlohmann::json c{{"id", r.id},
+                     {"case", r.case_name},
+                     {"case_file", r.case_file},
+                     {"case_hash", r.case_hash},
+                     {"vertex_shader", r.vertex_path},
+                     {"fragment_shader", r.fragment_path},
+                     {"target", target_name(r.target)},
+                     {"effects", r.effects},
+                     {"verdict", verdict_name(r.verdict)},
+                     {"reason", r.reason},
+                     {"seconds", {{"reference", r.time.reference}, {"draw", r.time.draw},
+                                  {"compare", r.time.compare}, {"write", r.time.write}}},
+                     {"images", r.images}};
+    if (!r.mutant.empty()) c["mutant"] = {{"name", r.mutant}, {"mistake", r.mistake}};
+    if (!r.log.empty()) c["driver_log"] = r.log;
+    if (r.has_compare) {
+      const CompareResult& m = r.cmp;
+      nlohmann::json worst = nlohmann::json::array();
+      for (const PixelError& p : m.worst_pixels) worst.push_back(pixel_json(p));
+      c["tolerance"] = tolerance_json(r.tolerance, m.unit);
+      c["metrics"] = {{"unit", m.unit},
+                      {"pixels", {{"full", m.full}, {"partial", m.partial}, {"none", m.none},
+                                  {"compared", m.compared}, {"undefined", m.undefined}}},
+                      {"max_error", finite_or(m.max_error, -1.0)},
+                      {"mean_error", m.mean_error},
+                      {"rms_error", m.rms_error},
+                      {"psnr_db", std::isfinite(m.psnr_db) ? nlohmann::json(m.psnr_db) : nlohmann::json("inf")},
+                      {"over_fail", m.over_fail},
+                      {"over_fail_percent", m.over_fail_percent},
+                      {"over_warn", m.over_warn},
+                      {"nonfinite", m.nonfinite},
+                      {"coverage_missing", m.missing},
+                      {"coverage_extra", m.extra},
+                      {"worst_pixels", worst}};
+    }
+    cases.push_back(std::move(c));
+  }
+  j["results"] = std::move(cases);
+  nlohmann::json mutants = nlohmann::json::array();
+  for (const MutantSummary& m : rep.mutants)
+    mutants.push_back({{"name", m.name}, {"mistake", m.mistake}, {"file", m.file}, {"runs", m.runs},
+                       {"failed_runs", m.failed}, {"caught", m.caught()}});
+  j["mutants"] = std::move(mutants);
+  return j;
+}
+
+void write_results_json(const RunReport& rep, const std::string& path) {
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream out(path);
+  out << results_json(rep).dump(2) << "\n";
+  if (!out) throw EnvironmentError("cannot write " + path);
+}
+
+void write_image(const std::string& path, int width, int height, int channels, const float* data) {
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw EnvironmentError("OpenImageIO cannot write " + path + ": " + OIIO::geterror());
+  const bool exr = fs::path(path).extension() == ".exr";
+  OIIO::ImageSpec spec(width, height, channels, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, data) || !out->close())
+    throw EnvironmentError("OpenImageIO cannot write " + path + ": " + out->geterror());
+}
+
+std::vector<std::string> write_case_images(const std::string& dir, const ref::Expected& ex, const Image& actual,
+                                           const CompareResult& cmp, Target target, const Tolerance& tol) {
+  fs::create_directories(dir);
+  const int w = ex.width, h = ex.height;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  std::vector<std::string> written;
+  const auto put = [&](const std::string& name, int channels, const std::vector<float>& data) {
+    write_image(dir + "/" + name, w, h, channels, data.data());
+    written.push_back(name);
+  };
+  std::vector<float> expected(4 * n);
+  for (std::size_t i = 0; i < 4 * n; ++i) expected[i] = static_cast<float>(ex.value[i]);
+  put("expected.png", 4, expected);
+  put("actual.png", 4, actual.rgba);
+  if (target == Target::rgba32f) {
+    put("expected.exr", 4, expected);
+    put("actual.exr", 4, actual.rgba);
+  }
+  // Heat map: black = no error; blue -> green up to the fail threshold; yellow -> red above it,
+  // saturating at 10x. Partial pixels grey, background dark grey.
+  std::vector<float> heat(3 * n), mask(3 * n);
+  const double limit = tol.fail > 0.0 ? tol.fail : (target == Target::rgba8 ? 1.0 : 1e-5);
+  for (std::size_t i = 0; i < n; ++i) {
+    float* hp = &heat[3 * i];
+    float* mp = &mask[3 * i];
+    switch (ex.coverage[i]) {
+      case ref::Coverage::none: hp[0] = hp[1] = hp[2] = 0.08f; mp[0] = mp[1] = mp[2] = 0.0f; break;
+      case ref::Coverage::partial: hp[0] = hp[1] = hp[2] = 0.35f; mp[0] = mp[1] = mp[2] = 0.5f; break;
+      case ref::Coverage::full: {
+        mp[0] = mp[1] = mp[2] = 1.0f;
+        if (!ex.undefined.empty() && ex.undefined[i]) {
+          hp[0] = 1.0f; hp[1] = 0.0f; hp[2] = 1.0f;  // magenta: undefined by the specification
+          mp[1] = 0.0f;
+          break;
+        }
+        const double e = cmp.error_map.empty() ? 0.0 : static_cast<double>(cmp.error_map[i]);
+        if (e <= limit) {
+          const auto t = static_cast<float>(e / limit);
+          hp[0] = 0.0f; hp[1] = t; hp[2] = 1.0f - t;
+          if (e == 0.0) hp[2] = 0.0f;
+        } else {
+          const auto t = static_cast<float>(std::min(1.0, (e / limit - 1.0) / 9.0));
+          hp[0] = 1.0f; hp[1] = 1.0f - t; hp[2] = 0.0f;
+        }
+        break;
+      }
+    }
+  }
+  put("error.png", 3, heat);
+  put("coverage.png", 3, mask);
+  return written;
+}
+
+}  // namespace shadecheck

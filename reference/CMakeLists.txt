@@ -1,0 +1,12 @@
+# The reference: the lighting model and a software rasterizer. Pure C++ over GLM; it links
+# nothing of GL and nothing of image files, and the link edges below are the only ones it has.
+add_library(shadecheck_reference
+  src/effects.cpp
+  src/mesh.cpp
+  src/raster.cpp)
+add_library(shadecheck::reference ALIAS shadecheck_reference)
+target_include_directories(shadecheck_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(shadecheck_reference
+  PUBLIC glm::glm
+  PRIVATE shadecheck_warnings shadecheck_strict_float)
+target_compile_options(shadecheck_reference PUBLIC -ffp-contract=off)

@@ -1,0 +1,62 @@
+// The software rasterizer: what every pixel of a scene must be under GL's rules.
+//
+// It follows the GL pipeline step by step (GL 4.6 sections 13.6 "Coordinate transformations",
+// 14.6 "Polygons"):
+//   1. vertex stage: clip = P V M p; lighting per vertex where the scene asks for it;
+//   2. clipping against the near and far planes (and a guard band for x and y);
+//   3. perspective division and the viewport transform;
+//   4. snapping to 8 sub-pixel bits, as llvmpipe does;
+//   5. coverage at pixel centres with exact integer edge functions;
+//   6. depth test (LESS) on window z interpolated linearly in screen space;
+//   7. perspective-correct interpolation of every attribute.
+// Each pixel gets a coverage class. A pixel whose centre lies within `edge_margin_px` of an edge
+// may be decided either way by a conforming rasterizer, so it is *partial* unless the triangles
+// that may cover it all give the same value (the two sides of a shared edge of a smooth mesh).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "shadecheck/reference/effects.h"
+#include "shadecheck/reference/scene.h"
+
+namespace shadecheck::ref {
+
+enum class Coverage : std::uint8_t { none = 0, partial = 1, full = 2 };
+
+struct RasterOptions {
+  // A pixel centre closer than this to an edge may fall either side in GL: 1/64 pixel, four
+  // times llvmpipe's sub-pixel step of 1/256, to absorb single-precision vertex transforms.
+  double edge_margin_px = 1.0 / 64.0;
+  // Two surfaces closer than this in window depth ([0, 1]) may be resolved either way.
+  double depth_margin = 1e-5;
+  // Candidate values of a pixel near a shared edge that differ by more than this (absolute,
+  // output units) make the pixel partial rather than full.
+  double agree = 1.0 / 4096.0;
+};
+
+// The expected image. Images are stored top row first (as written to files); x right, y down.
+struct Expected {
+  int width = 0;
+  int height = 0;
+  std::vector<double> value;   // RGBA per pixel, unclamped I (what an RGBA32F target holds)
+  std::vector<double> lo, hi;  // RGBA band over the candidate values of the pixel
+  std::vector<Coverage> coverage;
+  std::vector<std::uint8_t> undefined;  // 1 where GLSL leaves the result open
+  // Per-term images (RGB), for attribution of a student's image to terms.
+  std::vector<double> ambient, diffuse, specular;
+  Effects effects;
+
+  [[nodiscard]] std::size_t index(int x, int y) const {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+  }
+  [[nodiscard]] std::size_t count(Coverage c) const;
+};
+
+// Renders the scene with the model evaluated in double precision.
+Expected render(const Scene& scene, const RasterOptions& options = {});
+
+// The coverage classes alone (no shading), for tests of the rasterizer against GL.
+std::vector<Coverage> coverage_only(const Scene& scene, const RasterOptions& options = {});
+
+}  // namespace shadecheck::ref

@@ -1,0 +1,91 @@
+// The scene: the single truth that both the reference and the GL side read.
+// Plain data in double precision; world space throughout (MODEL.md "Quantities").
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace shadecheck::ref {
+
+using glm::dmat3;
+using glm::dmat4;
+using glm::dvec3;
+using glm::dvec4;
+
+// A triangle list. `normals` and `colors` are per vertex; `colors` may be empty when the base
+// colour comes from the material.
+struct Mesh {
+  std::string name;
+  std::vector<dvec3> positions;
+  std::vector<dvec3> normals;
+  std::vector<dvec4> colors;
+  std::vector<std::uint32_t> indices;
+};
+
+enum class LightKind { directional, point };
+
+// One light: the rows of the slide's illumination matrix L_i.
+struct Light {
+  LightKind kind = LightKind::directional;
+  dvec3 direction{0.0, 0.0, 1.0};  // unit, from the surface toward the light (directional)
+  dvec3 position{0.0};             // world space (point)
+  dvec3 ambient{0.0};              // L_ia
+  dvec3 diffuse{0.0};              // L_id
+  dvec3 specular{0.0};             // L_is
+};
+
+enum class SpecularModel { phong, blinn };
+enum class Frequency { per_vertex, per_fragment };
+enum class CullMode { none, back, front };
+
+// The reflection matrix R_i and the shininess. Where `base_from_vertex` is set, the mesh's
+// colour attribute serves as both k_a and k_d (the Lighted Cube's a_Color) and `ka`, `kd` are
+// unused.
+struct Material {
+  bool base_from_vertex = false;
+  dvec3 ka{0.0};
+  dvec3 kd{0.0};
+  dvec3 ks{0.0};
+  double shininess = 1.0;  // alpha >= 0
+  double alpha = 1.0;      // output alpha where the base colour is not a vertex attribute
+};
+
+// Distance term 1/(a + b d + c d^2); `enabled` false means f = 1 for every light.
+struct Attenuation {
+  bool enabled = false;
+  double a = 1.0;
+  double b = 0.0;
+  double c = 0.0;
+};
+
+struct Camera {
+  dmat4 view{1.0};
+  dmat4 projection{1.0};
+  dvec3 eye{0.0};  // world-space centre of projection (for v)
+  bool orthographic = false;
+};
+
+struct Scene {
+  Mesh mesh;
+  dmat4 model{1.0};
+  Camera camera;
+  std::vector<Light> lights;
+  Material material;
+  dvec3 global_ambient{0.0};  // I_ga
+  Attenuation attenuation;
+  SpecularModel specular_model = SpecularModel::phong;
+  Frequency frequency = Frequency::per_vertex;
+  bool two_sided = false;
+  CullMode cull = CullMode::none;
+  int width = 256;
+  int height = 256;
+  dvec4 clear_color{0.0, 0.0, 0.0, 1.0};
+};
+
+// transpose(inverse(upper-left 3x3 of m)): how normals are carried by m.
+dmat3 normal_matrix(const dmat4& m);
+
+}  // namespace shadecheck::ref

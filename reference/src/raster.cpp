@@ -1,0 +1,455 @@
+#include "shadecheck/reference/raster.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <tuple>
+
+#include "shadecheck/reference/model.h"
+
+namespace shadecheck::ref {
+
+std::size_t Expected::count(Coverage c) const {
+  return static_cast<std::size_t>(std::count(coverage.begin(), coverage.end(), c));
+}
+
+namespace {
+
+using V3 = Vec3<double>;
+V3 to_v3(const dvec3& v) { return {v.x, v.y, v.z}; }
+dvec3 to_glm(const V3& v) { return {v.x, v.y, v.z}; }
+
+constexpr std::int64_t kSubpixel = 256;  // 8 sub-pixel bits (llvmpipe's FIXED_ORDER)
+constexpr double kGuard = 8.0;           // guard band, in NDC units, for x and y clipping
+
+// A vertex of the clipped polygon: its clip position and its barycentric coordinates with
+// respect to the original triangle, through which every attribute is interpolated.
+struct ClipVertex {
+  dvec4 clip;
+  dvec3 bary;
+};
+
+using Polygon = std::vector<ClipVertex>;
+
+// Sutherland-Hodgman against the half space dot(plane, clip) >= 0 (GL 4.6 section 13.7).
+Polygon clip_against(const Polygon& in, const dvec4& plane) {
+  Polygon out;
+  const std::size_t n = in.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const ClipVertex& a = in[i];
+    const ClipVertex& b = in[(i + 1) % n];
+    const double da = glm::dot(plane, a.clip);
+    const double db = glm::dot(plane, b.clip);
+    if (da >= 0.0) out.push_back(a);
+    if ((da >= 0.0) != (db >= 0.0)) {
+      const double t = da / (da - db);
+      out.push_back({a.clip + (b.clip - a.clip) * t, a.bary + (b.bary - a.bary) * t});
+    }
+  }
+  return out;
+}
+
+// A vertex in window space, snapped to the sub-pixel grid.
+struct WinVertex {
+  std::int64_t X = 0, Y = 0;  // fixed point, 1/256 pixel
+  double z = 0.0;             // window depth in [0, 1]
+  double inv_w = 0.0;
+  dvec3 bary{0.0};
+};
+
+// Per-vertex results of the vertex stage.
+struct VertexOut {
+  dvec4 clip;
+  dvec3 world_pos;
+  dvec3 world_normal;  // not normalised: the lighting renormalises
+  dvec4 color;
+  Shade<double> front, back;  // lit colour (per-vertex frequency only)
+};
+
+// One triangle that may cover one pixel.
+struct Entry {
+  std::uint32_t tri = 0;    // draw order (ties in depth go to the earlier one: LESS)
+  std::uint32_t prim = 0;   // the original triangle
+  double z = 0.0;
+  dvec3 bary{0.0};          // perspective-correct, with respect to the original triangle
+  bool sure = false;        // centre inside by more than the margin on every edge
+  bool exact = false;       // centre inside under the exact (top-left) rule
+  bool front = true;
+  int near_count = 0;       // edges within the margin
+  std::array<std::int64_t, 4> near_edge{};  // the canonical endpoints of the one near edge
+  int near_side = 0;        // which side of that edge the triangle lies on
+  std::int32_t next = -1;
+};
+
+struct Lighting {
+  ModelSwitches sw;
+  std::vector<LightT<double>> lights;
+  V3 global_ambient;
+  V3 eye;
+  double a = 1, b = 0, c = 0;
+};
+
+Lighting make_lighting(const Scene& s, const Effects& fx) {
+  Lighting L;
+  L.sw.blinn = fx.has(kBlinn);
+  L.sw.attenuation = fx.has(kAttenuation);
+  L.sw.ambient = fx.has(kAmbient);
+  L.sw.diffuse = fx.has(kDiffuse);
+  L.sw.specular = fx.has(kSpecular);
+  for (const Light& l : s.lights) {
+    LightT<double> t;
+    t.point = l.kind == LightKind::point;
+    t.direction = to_v3(l.direction);
+    t.position = to_v3(l.position);
+    t.ambient = to_v3(l.ambient);
+    t.diffuse = to_v3(l.diffuse);
+    t.specular = to_v3(l.specular);
+    L.lights.push_back(t);
+  }
+  L.global_ambient = to_v3(s.global_ambient);
+  L.eye = to_v3(s.camera.eye);
+  L.a = s.attenuation.a;
+  L.b = s.attenuation.b;
+  L.c = s.attenuation.c;
+  return L;
+}
+
+MaterialT<double> material_at(const Scene& s, const dvec4& color) {
+  MaterialT<double> m;
+  if (s.material.base_from_vertex) {
+    m.ka = m.kd = V3(color.r, color.g, color.b);
+  } else {
+    m.ka = to_v3(s.material.ka);
+    m.kd = to_v3(s.material.kd);
+  }
+  m.ks = to_v3(s.material.ks);
+  m.shininess = s.material.shininess;
+  return m;
+}
+
+Shade<double> shade_at(const Scene& s, const Lighting& L, const dvec4& color, const dvec3& p,
+                       const dvec3& n) {
+  return illuminate(L.sw, material_at(s, color), L.global_ambient, L.lights, L.a, L.b, L.c,
+                    to_v3(p), to_v3(n), L.eye);
+}
+
+double base_alpha(const Scene& s, const dvec4& color) {
+  return s.material.base_from_vertex ? color.a : s.material.alpha;
+}
+
+class Rasterizer {
+ public:
+  Rasterizer(const Scene& scene, const RasterOptions& opt, bool shade)
+      : s_(scene), opt_(opt), shade_(shade), fx_(derive_effects(scene)),
+        L_(make_lighting(scene, fx_)) {
+    heads_.assign(static_cast<std::size_t>(s_.width) * static_cast<std::size_t>(s_.height), -1);
+  }
+
+  Expected run() {
+    vertex_stage();
+    const auto& idx = s_.mesh.indices;
+    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) primitive(static_cast<std::uint32_t>(t / 3));
+    return resolve();
+  }
+
+ private:
+  // 1. Vertex stage
+  void vertex_stage() {
+    const Mesh& m = s_.mesh;
+    const dmat4 mvp = s_.camera.projection * s_.camera.view * s_.model;
+    const dmat3 nm = normal_matrix(s_.model);
+    const bool per_vertex = shade_ && !fx_.has(kPerFragment);
+    verts_.resize(m.positions.size());
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+      VertexOut& v = verts_[i];
+      const dvec4 p(m.positions[i], 1.0);
+      v.clip = mvp * p;
+      v.world_pos = dvec3(s_.model * p);
+      v.world_normal = i < m.normals.size() ? nm * m.normals[i] : dvec3(0.0);
+      v.color = i < m.colors.size() ? m.colors[i] : dvec4(1.0);
+      if (per_vertex) {
+        v.front = shade_at(s_, L_, v.color, v.world_pos, v.world_normal);
+        if (fx_.has(kTwoSided)) v.back = shade_at(s_, L_, v.color, v.world_pos, -v.world_normal);
+      }
+    }
+  }
+
+  // 2.-5. Clip, project, snap, and find the pixels each piece may cover
+  void primitive(std::uint32_t prim) {
+    const auto& idx = s_.mesh.indices;
+    Polygon poly = {{verts_[idx[3 * prim]].clip, {1, 0, 0}},
+                    {verts_[idx[3 * prim + 1]].clip, {0, 1, 0}},
+                    {verts_[idx[3 * prim + 2]].clip, {0, 0, 1}}};
+    static const std::array<dvec4, 6> planes = {
+        dvec4(0, 0, 1, 1),  dvec4(0, 0, -1, 1),  dvec4(1, 0, 0, kGuard),
+        dvec4(-1, 0, 0, kGuard), dvec4(0, 1, 0, kGuard), dvec4(0, -1, 0, kGuard)};
+    bool inside_all = true;
+    for (const dvec4& pl : planes)
+      for (const ClipVertex& v : poly) inside_all = inside_all && glm::dot(pl, v.clip) >= 0.0;
+    if (!inside_all) {
+      for (const dvec4& pl : planes) {
+        poly = clip_against(poly, pl);
+        if (poly.size() < 3) return;
+      }
+    }
+    std::vector<WinVertex> win;
+    win.reserve(poly.size());
+    for (const ClipVertex& cv : poly) {
+      if (!(cv.clip.w > 0.0)) return;
+      const double iw = 1.0 / cv.clip.w;
+      const double xw = (cv.clip.x * iw + 1.0) * 0.5 * s_.width;
+      const double yw = (cv.clip.y * iw + 1.0) * 0.5 * s_.height;
+      WinVertex w;
+      w.X = std::llround(xw * kSubpixel);
+      w.Y = std::llround(yw * kSubpixel);
+      w.z = cv.clip.z * iw * 0.5 + 0.5;
+      w.inv_w = iw;
+      w.bary = cv.bary;
+      win.push_back(w);
+    }
+    for (std::size_t k = 1; k + 1 < win.size(); ++k) triangle(prim, win[0], win[k], win[k + 1]);
+  }
+
+  void triangle(std::uint32_t prim, WinVertex a, WinVertex b, WinVertex c) {
+    const std::uint32_t tri = next_tri_++;
+    std::int64_t area = (b.X - a.X) * (c.Y - a.Y) - (b.Y - a.Y) * (c.X - a.X);
+    if (area == 0) return;  // zero area: no fragments
+    // Counter-clockwise in window space (y up) is front facing (glFrontFace(GL_CCW))
+    const bool front = area > 0;
+    if ((s_.cull == CullMode::back && !front) || (s_.cull == CullMode::front && front)) return;
+    if (!front) {
+      std::swap(b, c);
+      area = -area;
+    }
+    const std::array<const WinVertex*, 3> v = {&a, &b, &c};
+    // Edge i runs from v[i+1] to v[i+2], opposite v[i]; E_i >= 0 inside.
+    struct Edge {
+      std::int64_t x0, y0, dx, dy;
+      double len;
+      bool top_left;
+      std::array<std::int64_t, 4> key;
+      int side;
+    };
+    std::array<Edge, 3> e{};
+    for (int i = 0; i < 3; ++i) {
+      const WinVertex& p0 = *v[(i + 1) % 3];
+      const WinVertex& p1 = *v[(i + 2) % 3];
+      Edge& E = e[i];
+      E.x0 = p0.X;
+      E.y0 = p0.Y;
+      E.dx = p1.X - p0.X;
+      E.dy = p1.Y - p0.Y;
+      E.len = std::sqrt(static_cast<double>(E.dx * E.dx + E.dy * E.dy));
+      E.top_left = E.dy < 0 || (E.dy == 0 && E.dx < 0);
+      // Canonical direction (smaller endpoint first), and the side the triangle lies on.
+      const bool fwd = std::tie(p0.X, p0.Y) < std::tie(p1.X, p1.Y);
+      E.key = fwd ? std::array<std::int64_t, 4>{p0.X, p0.Y, p1.X, p1.Y}
+                  : std::array<std::int64_t, 4>{p1.X, p1.Y, p0.X, p0.Y};
+      E.side = fwd ? 1 : -1;
+    }
+    const double margin = opt_.edge_margin_px * static_cast<double>(kSubpixel);
+    std::int64_t minX = std::min({a.X, b.X, c.X}), maxX = std::max({a.X, b.X, c.X});
+    std::int64_t minY = std::min({a.Y, b.Y, c.Y}), maxY = std::max({a.Y, b.Y, c.Y});
+    const auto px_lo = [&](std::int64_t lo) {
+      return static_cast<int>(std::floor((static_cast<double>(lo) - margin) / kSubpixel - 0.5));
+    };
+    const auto px_hi = [&](std::int64_t hi) {
+      return static_cast<int>(std::ceil((static_cast<double>(hi) + margin) / kSubpixel - 0.5));
+    };
+    const int x0 = std::max(0, px_lo(minX)), x1 = std::min(s_.width - 1, px_hi(maxX));
+    const int y0 = std::max(0, px_lo(minY)), y1 = std::min(s_.height - 1, px_hi(maxY));
+    const double inv_area = 1.0 / static_cast<double>(area);
+    for (int py = y0; py <= y1; ++py) {
+      const std::int64_t Py = py * kSubpixel + kSubpixel / 2;
+      for (int px = x0; px <= x1; ++px) {
+        const std::int64_t Px = px * kSubpixel + kSubpixel / 2;
+        std::array<std::int64_t, 3> E{};
+        bool out = false, sure = true, exact = true;
+        int near_count = 0, near_i = -1;
+        for (int i = 0; i < 3; ++i) {
+          E[i] = e[i].dx * (Py - e[i].y0) - e[i].dy * (Px - e[i].x0);
+          const double dist = static_cast<double>(E[i]) / e[i].len;  // fixed-point units
+          if (dist < -margin) { out = true; break; }
+          if (dist <= margin) { sure = false; ++near_count; near_i = i; }
+          if (E[i] < 0 || (E[i] == 0 && !e[i].top_left)) exact = false;
+        }
+        if (out) continue;
+        // Screen-space barycentrics for depth, perspective-correct ones for attributes
+        const double l0 = static_cast<double>(E[0]) * inv_area;
+        const double l1 = static_cast<double>(E[1]) * inv_area;
+        const double l2 = 1.0 - l0 - l1;
+        Entry en;
+        en.tri = tri;
+        en.prim = prim;
+        en.z = l0 * a.z + l1 * b.z + l2 * c.z;
+        const double w0 = l0 * a.inv_w, w1 = l1 * b.inv_w, w2 = l2 * c.inv_w;
+        const double ws = w0 + w1 + w2;
+        en.bary = (a.bary * w0 + b.bary * w1 + c.bary * w2) / ws;
+        en.sure = sure;
+        en.exact = exact;
+        en.front = front;
+        en.near_count = near_count;
+        if (near_count == 1) {
+          en.near_edge = e[near_i].key;
+          en.near_side = e[near_i].side;
+        }
+        const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
+                                static_cast<std::size_t>(px);
+        en.next = heads_[pix];
+        heads_[pix] = static_cast<std::int32_t>(entries_.size());
+        entries_.push_back(en);
+      }
+    }
+  }
+
+  struct Value {
+    dvec4 rgba{0.0};
+    dvec3 ambient{0.0}, diffuse{0.0}, specular{0.0};
+    bool undefined = false;
+  };
+
+  Value evaluate(const Entry& en) const {
+    const auto& idx = s_.mesh.indices;
+    const VertexOut* v[3] = {&verts_[idx[3 * en.prim]], &verts_[idx[3 * en.prim + 1]],
+                             &verts_[idx[3 * en.prim + 2]]};
+    const dvec3 b = en.bary;
+    const dvec4 color = v[0]->color * b[0] + v[1]->color * b[1] + v[2]->color * b[2];
+    Value out;
+    const bool back = fx_.has(kTwoSided) && !en.front;
+    if (!fx_.has(kPerFragment)) {
+      // Gouraud: interpolate the lit colours of the vertices
+      for (int i = 0; i < 3; ++i) {
+        const Shade<double>& sh = back ? v[i]->back : v[i]->front;
+        out.ambient += to_glm(sh.ambient) * b[i];
+        out.diffuse += to_glm(sh.diffuse) * b[i];
+        out.specular += to_glm(sh.specular) * b[i];
+        out.undefined = out.undefined || sh.undefined;
+      }
+    } else {
+      // Phong shading: interpolate position and normal, light here
+      const dvec3 p = v[0]->world_pos * b[0] + v[1]->world_pos * b[1] + v[2]->world_pos * b[2];
+      dvec3 n = v[0]->world_normal * b[0] + v[1]->world_normal * b[1] + v[2]->world_normal * b[2];
+      if (back) n = -n;
+      const Shade<double> sh = shade_at(s_, L_, color, p, n);
+      out.ambient = to_glm(sh.ambient);
+      out.diffuse = to_glm(sh.diffuse);
+      out.specular = to_glm(sh.specular);
+      out.undefined = sh.undefined;
+    }
+    out.rgba = dvec4(out.ambient + out.diffuse + out.specular, base_alpha(s_, color));
+    return out;
+  }
+
+  // 6.-7. Depth and the coverage class of every pixel
+  Expected resolve() {
+    Expected ex;
+    ex.width = s_.width;
+    ex.height = s_.height;
+    ex.effects = fx_;
+    const std::size_t n = heads_.size();
+    ex.coverage.assign(n, Coverage::none);
+    if (shade_) {
+      ex.value.assign(4 * n, 0.0);
+      for (std::size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 4; ++c) ex.value[4 * i + static_cast<std::size_t>(c)] = s_.clear_color[c];
+      ex.lo = ex.value;
+      ex.hi = ex.value;
+      ex.undefined.assign(n, 0);
+      ex.ambient.assign(3 * n, 0.0);
+      ex.diffuse.assign(3 * n, 0.0);
+      ex.specular.assign(3 * n, 0.0);
+    }
+    std::vector<const Entry*> cand;
+    for (int py = 0; py < s_.height; ++py) {
+      for (int px = 0; px < s_.width; ++px) {
+        const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
+                                static_cast<std::size_t>(px);
+        if (heads_[pix] < 0) continue;
+        // The nearest surface sure to cover the centre hides whatever lies behind it.
+        double z_sure = std::numeric_limits<double>::infinity();
+        for (std::int32_t k = heads_[pix]; k >= 0; k = entries_[static_cast<std::size_t>(k)].next) {
+          const Entry& en = entries_[static_cast<std::size_t>(k)];
+          if (en.sure) z_sure = std::min(z_sure, en.z);
+        }
+        cand.clear();
+        for (std::int32_t k = heads_[pix]; k >= 0; k = entries_[static_cast<std::size_t>(k)].next) {
+          const Entry& en = entries_[static_cast<std::size_t>(k)];
+          if (en.z <= z_sure + opt_.depth_margin) cand.push_back(&en);
+        }
+        bool covered = z_sure < std::numeric_limits<double>::infinity();
+        // Both sides of a shared edge: GL's rules leave no gap, so one of them covers it.
+        for (std::size_t i = 0; !covered && i < cand.size(); ++i)
+          for (std::size_t j = i + 1; !covered && j < cand.size(); ++j)
+            covered = cand[i]->near_count == 1 && cand[j]->near_count == 1 &&
+                      cand[i]->near_edge == cand[j]->near_edge &&
+                      cand[i]->near_side != cand[j]->near_side;
+        // The nominal winner: the nearest exactly-covering candidate, earlier on ties
+        const Entry* win = nullptr;
+        for (const Entry* en : cand)
+          if (en->exact && (!win || en->z < win->z || (en->z == win->z && en->tri < win->tri)))
+            win = en;
+        const std::size_t out_pix = static_cast<std::size_t>(s_.height - 1 - py) *
+                                        static_cast<std::size_t>(s_.width) +
+                                    static_cast<std::size_t>(px);
+        if (!covered || !win) {
+          ex.coverage[out_pix] = Coverage::partial;
+          if (!shade_ || !win) continue;
+        }
+        if (!shade_) {
+          ex.coverage[out_pix] = Coverage::full;
+          if (cand.size() > 1) ex.coverage[out_pix] = Coverage::partial;  // no values to compare
+          continue;
+        }
+        const Value wv = evaluate(*win);
+        dvec4 lo = wv.rgba, hi = wv.rgba;
+        bool undefined = wv.undefined;
+        for (const Entry* en : cand) {
+          if (en == win) continue;
+          const Value cv = evaluate(*en);
+          lo = glm::min(lo, cv.rgba);
+          hi = glm::max(hi, cv.rgba);
+          undefined = undefined || cv.undefined;
+        }
+        const dvec4 spread = hi - lo;
+        const bool agree = std::max({spread.r, spread.g, spread.b, spread.a}) <= opt_.agree;
+        if (ex.coverage[out_pix] != Coverage::partial)
+          ex.coverage[out_pix] = agree ? Coverage::full : Coverage::partial;
+        for (int c = 0; c < 4; ++c) {
+          ex.value[4 * out_pix + static_cast<std::size_t>(c)] = wv.rgba[c];
+          ex.lo[4 * out_pix + static_cast<std::size_t>(c)] = lo[c];
+          ex.hi[4 * out_pix + static_cast<std::size_t>(c)] = hi[c];
+        }
+        for (int c = 0; c < 3; ++c) {
+          ex.ambient[3 * out_pix + static_cast<std::size_t>(c)] = wv.ambient[c];
+          ex.diffuse[3 * out_pix + static_cast<std::size_t>(c)] = wv.diffuse[c];
+          ex.specular[3 * out_pix + static_cast<std::size_t>(c)] = wv.specular[c];
+        }
+        ex.undefined[out_pix] = undefined ? 1 : 0;
+      }
+    }
+    return ex;
+  }
+
+  const Scene& s_;
+  RasterOptions opt_;
+  bool shade_;
+  Effects fx_;
+  Lighting L_;
+  std::vector<VertexOut> verts_;
+  std::vector<Entry> entries_;
+  std::vector<std::int32_t> heads_;
+  std::uint32_t next_tri_ = 0;
+};
+
+}  // namespace
+
+Expected render(const Scene& scene, const RasterOptions& options) {
+  return Rasterizer(scene, options, true).run();
+}
+
+std::vector<Coverage> coverage_only(const Scene& scene, const RasterOptions& options) {
+  return Rasterizer(scene, options, false).run().coverage;
+}
+
+}  // namespace shadecheck::ref
