@@ -17,6 +17,10 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
   using namespace shadecheck;
   if (target == "rgba8") opt.targets = {Target::rgba8};
   else if (target == "rgba32f") opt.targets = {Target::rgba32f};
+  // Where the GL library lives, for machines that keep it elsewhere (and for the tests of a
+  // missing library).
+  const char* lib = std::getenv(opt.backend == "egl" ? "SHADECHECK_EGL_LIBRARY" : "SHADECHECK_OSMESA_LIBRARY");
+  if (lib && *lib) opt.backend_options.library = lib;
   opt.backend_options.api = api == "gles2" ? ContextApi::gles2 : api == "gles3" ? ContextApi::gles3 : ContextApi::gl_compat;
   // Fixed thread count for llvmpipe, unless the environment sets one: runs are reproducible.
   if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", std::to_string(gl_threads).c_str(), 1);

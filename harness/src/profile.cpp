@@ -41,10 +41,13 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-std::vector<std::string> Profile::nearest(std::string_view declared) const {
+std::vector<std::string> Profile::nearest(std::string_view declared, bool attribute) const {
   std::vector<std::pair<std::size_t, std::string>> scored;
-  for (const ProfileEntry& e : entries) scored.emplace_back(edit_distance(declared, e.name), e.name);
-  for (const auto& [alias, canonical] : aliases) scored.emplace_back(edit_distance(declared, alias), alias);
+  for (const ProfileEntry& e : entries)
+    if (e.attribute == attribute) scored.emplace_back(edit_distance(declared, e.name), e.name);
+  for (const auto& [alias, canonical] : aliases)
+    if (const ProfileEntry* e = find(canonical); e && e->attribute == attribute)
+      scored.emplace_back(edit_distance(declared, alias), alias);
   std::stable_sort(scored.begin(), scored.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   std::vector<std::string> out;

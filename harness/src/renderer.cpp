@@ -230,7 +230,7 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
     if (!e || e->attribute != attribute) {
       throw ShaderError(ShaderError::Kind::interface,
                         {file, line, std::string(kind) + " '" + v.name + "' is not part of profile " + profile.name +
-                                         " (nearest known names: " + join(profile.nearest(v.name)) + ")"});
+                                         " (nearest known names: " + join(profile.nearest(v.name, attribute)) + ")"});
     }
     const bool type_ok = attribute ? (v.type == GL_FLOAT_VEC4 || v.type == GL_FLOAT_VEC3) : v.type == e->gl_type;
     if (!type_ok || (!attribute && v.size != 1)) {

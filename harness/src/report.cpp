@@ -33,7 +33,7 @@ std::string terminal_line(const CaseResult& r) {
   std::string status = upper(verdict_name(r.verdict));
   if (!r.mutant.empty()) {
     if (r.verdict == Verdict::fail) status = "CAUGHT";
-    else if (r.verdict == Verdict::pass || r.verdict == Verdict::warn) status = "MISSED";
+    else if (r.verdict == Verdict::pass || r.verdict == Verdict::warn) status = "SURVIVED";
   }
   std::string line = fmt::format("{:<15} {:<58} {:<32} {:>8.1f} ms", status, r.id, error_text(r), r.time.total() * 1e3);
   if (r.verdict != Verdict::pass) line += "\n" + std::string(16, ' ') + r.reason;

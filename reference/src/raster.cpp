@@ -52,7 +52,9 @@ Polygon clip_against(const Polygon& in, const dvec4& plane) {
 
 // A vertex in window space, snapped to the sub-pixel grid.
 struct WinVertex {
-  std::int64_t X = 0, Y = 0;  // fixed point, 1/256 pixel
+  std::int64_t X = 0, Y = 0;  // fixed point, 1/256 pixel: for coverage only
+  double x = 0.0, y = 0.0;    // unsnapped: attributes and depth are interpolated from these,
+                              // as llvmpipe's setup does from the float positions
   double z = 0.0;             // window depth in [0, 1]
   double inv_w = 0.0;
   dvec3 bary{0.0};
@@ -203,6 +205,8 @@ class Rasterizer {
       WinVertex w;
       w.X = std::llround(xw * kSubpixel);
       w.Y = std::llround(yw * kSubpixel);
+      w.x = xw;
+      w.y = yw;
       w.z = cv.clip.z * iw * 0.5 + 0.5;
       w.inv_w = iw;
       w.bary = cv.bary;
@@ -259,7 +263,9 @@ class Rasterizer {
     };
     const int x0 = std::max(0, px_lo(minX)), x1 = std::min(s_.width - 1, px_hi(maxX));
     const int y0 = std::max(0, px_lo(minY)), y1 = std::min(s_.height - 1, px_hi(maxY));
-    const double inv_area = 1.0 / static_cast<double>(area);
+    // Barycentrics from the unsnapped positions
+    const double area_f = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    const double inv_area = 1.0 / area_f;
     for (int py = y0; py <= y1; ++py) {
       const std::int64_t Py = py * kSubpixel + kSubpixel / 2;
       for (int px = x0; px <= x1; ++px) {
@@ -276,8 +282,9 @@ class Rasterizer {
         }
         if (out) continue;
         // Screen-space barycentrics for depth, perspective-correct ones for attributes
-        const double l0 = static_cast<double>(E[0]) * inv_area;
-        const double l1 = static_cast<double>(E[1]) * inv_area;
+        const double cx = px + 0.5, cy = py + 0.5;
+        const double l0 = ((c.x - b.x) * (cy - b.y) - (c.y - b.y) * (cx - b.x)) * inv_area;
+        const double l1 = ((a.x - c.x) * (cy - c.y) - (a.y - c.y) * (cx - c.x)) * inv_area;
         const double l2 = 1.0 - l0 - l1;
         Entry en;
         en.tri = tri;

@@ -40,8 +40,9 @@ struct Profile {
 
   // The entry a declared name denotes (directly or through an alias); nullptr if unknown.
   [[nodiscard]] const ProfileEntry* find(std::string_view declared) const;
-  // Up to three known names closest to `declared` (edit distance), for interface errors.
-  [[nodiscard]] std::vector<std::string> nearest(std::string_view declared) const;
+  // Up to three known names of the same kind (attribute or uniform) closest to `declared`
+  // (edit distance), for interface errors.
+  [[nodiscard]] std::vector<std::string> nearest(std::string_view declared, bool attribute) const;
 };
 
 // "webgl-guide" | "icg"; nullptr for an unknown name.

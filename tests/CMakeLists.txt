@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(SHADECHECK_TEST_DEFS
+  SHADECHECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>")
+
+# Pure reference tests: no GL.
+add_executable(reference_tests model_test.cpp raster_test.cpp)
+target_link_libraries(reference_tests PRIVATE shadecheck::reference GTest::gtest_main shadecheck_warnings)
+gtest_discover_tests(reference_tests)
+
+# Harness tests: comparator, case files, profiles, and real OSMesa contexts.
+add_executable(harness_tests compare_test.cpp case_file_test.cpp renderer_test.cpp gl_coverage_test.cpp)
+target_link_libraries(harness_tests PRIVATE shadecheck::harness GTest::gtest_main shadecheck_warnings)
+target_compile_definitions(harness_tests PRIVATE ${SHADECHECK_TEST_DEFS})
+gtest_discover_tests(harness_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
+
+# End to end: the shadecheck binary in a child process, as a user runs it.
+add_executable(cli_tests cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE GTest::gtest_main shadecheck_warnings)
+target_compile_definitions(cli_tests PRIVATE ${SHADECHECK_TEST_DEFS})
+add_dependencies(cli_tests shadecheck)
+gtest_discover_tests(cli_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
+
+# CLI smoke tests
+add_test(NAME cli.help COMMAND shadecheck --help)
+add_test(NAME cli.version COMMAND shadecheck --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "shadecheck ${PROJECT_VERSION}")

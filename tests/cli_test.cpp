@@ -1,0 +1,140 @@
+// End to end: the shadecheck binary in a child process, as a user runs it.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using shadecheck::testing::TempDir;
+
+struct Outcome {
+  int rc = -1;
+  std::string out;
+};
+
+Outcome shadecheck(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " '" SHADECHECK_BINARY "' " + args + " 2>&1";
+  Outcome r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+const std::string kCases = SHADECHECK_SOURCE_DIR "/cases";
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Cli, SeedCasesPassAndLeaveResultsAndImages) {
+  TempDir out;
+  const Outcome r = shadecheck("run '" + kCases + "/seed' --out '" + out.str() + "'");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  for (const char* id : {"seed.lighted_cube[rgba32f]", "seed.lighted_cube[rgba8]", "seed.lighted_cube_ambient[rgba32f]",
+                         "seed.lighted_cube_ambient[rgba8]"})
+    EXPECT_NE(r.out.find(std::string("PASS            ") + id), std::string::npos) << id << "\n" << r.out;
+  EXPECT_NE(r.out.find("Summary: 4 pass, 0 warn, 0 fail"), std::string::npos) << r.out;
+  const std::string json = read(out.str() + "/results.json");
+  EXPECT_NE(json.find("\"schema\": \"shadecheck.results\""), std::string::npos);
+  EXPECT_NE(json.find("\"schema_version\": 1"), std::string::npos);
+  EXPECT_NE(json.find("\"mesa_version\""), std::string::npos);
+  for (const char* f : {"expected.png", "actual.png", "error.png", "coverage.png", "expected.exr"})
+    EXPECT_TRUE(fs::exists(out.str() + "/seed.lighted_cube/rgba32f/" + f)) << f;
+  EXPECT_TRUE(fs::exists(out.str() + "/seed.lighted_cube_ambient/rgba8/error.png"));
+}
+
+TEST(Cli, WholeSuiteCatchesEveryMutant) {
+  const Outcome r = shadecheck("run '" + kCases + "' --no-images");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(r.out.find("MUTANT MISSED"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("MUTANT CAUGHT   mutants.unclamped_ndotl"), std::string::npos) << r.out;
+}
+
+TEST(Cli, MutantAsACasesOwnShaderFailsWithItsWorstPixelNamed) {
+  TempDir dir;
+  std::string text = read(kCases + "/seed/lighted_cube.toml");
+  text.replace(text.find("shaders/lighted_cube.vert"), 25, kCases + "/mutants/shaders/negated_light.vert");
+  text.replace(text.find("shaders/lighted_cube.frag"), 25, kCases + "/seed/shaders/lighted_cube.frag");
+  const Outcome r = shadecheck("run '" + dir.write("negated.toml", text) + "' --target rgba8");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("FAIL            seed.lighted_cube[rgba8]"), std::string::npos) << r.out;
+  // Every pixel of the front face is equally wrong; the worst is named with both values
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(worst 203 LSB @ \(\d+, \d+, R\): expected 0\.79603, actual 0\n)")))
+      << r.out;
+}
+
+TEST(Cli, MissingCaseFileExits2) {
+  const Outcome r = shadecheck("run /nonexistent/case.toml");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("ERROR  /nonexistent/case.toml: no such case file or folder"), std::string::npos) << r.out;
+}
+
+TEST(Cli, SyntaxErrorExits2NamingFileAndLine) {
+  TempDir dir;
+  const std::string path = dir.write("bad.toml", "[case]\nname = \"x\"\n[mesh\n");
+  const Outcome r = shadecheck("run '" + path + "'");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find(path + ":3: syntax error"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ShaderThatDoesNotCompileExits2WithTheDriverLog) {
+  TempDir dir;
+  std::string vert = shadecheck::testing::kCubeVert;
+  vert.replace(vert.find("max(dot"), 7, "max(dto");
+  dir.write("cube.vert", vert);
+  dir.write("cube.frag", shadecheck::testing::kCubeFrag);
+  const std::string path = dir.write("case.toml", shadecheck::testing::case_text());
+  const Outcome r = shadecheck("run '" + path + "' --target rgba8");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("COMPILE-ERROR   t.cube[rgba8]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(dir.str() + "/cube.vert:11:"), std::string::npos) << r.out;  // the driver's log, our file
+  EXPECT_NE(r.out.find("dto"), std::string::npos) << r.out;
+}
+
+TEST(Cli, UniformTheCaseCannotSupplyExits2) {
+  TempDir dir;
+  std::string vert = shadecheck::testing::kCubeVert;
+  vert.replace(vert.find("uniform vec3 u_LightDirection;"), 30,
+               "uniform vec3 u_LightDirection;\nuniform vec3 u_EyePosition;");
+  vert.replace(vert.find("v_Color = vec4("), 15, "v_Color = vec4(u_EyePosition * 0.0 + ");
+  dir.write("cube.vert", vert);
+  dir.write("cube.frag", shadecheck::testing::kCubeFrag);
+  // A two-light case: u_LightColor cannot describe it
+  const std::string path = dir.write(
+      "case.toml", shadecheck::testing::case_text() +
+                       "\n[[light]]\ntype = \"directional\"\ndirection = [0, 1, 0]\ndiffuse = [0.5, 0.5, 0.5]\n");
+  const Outcome r = shadecheck("run '" + path + "' --target rgba8");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("the case cannot supply uniform 'u_LightColor'"), std::string::npos) << r.out;
+}
+
+TEST(Cli, NoUsableOsMesaExits2) {
+  const Outcome r = shadecheck("run '" + kCases + "/seed'", "SHADECHECK_OSMESA_LIBRARY=/nonexistent/libOSMesa.so.8");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("shadecheck: osmesa: cannot load /nonexistent/libOSMesa.so.8"), std::string::npos) << r.out;
+}
+
+TEST(Cli, UnknownOptionExits2) {
+  const Outcome r = shadecheck("run --frobnicate");
+  EXPECT_EQ(r.rc, 2) << r.out;
+}
+
+}  // namespace

@@ -1,0 +1,153 @@
+// The rasterizer on scenes whose coverage and values are known exactly.
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "shadecheck/reference/mesh.h"
+#include "shadecheck/reference/raster.h"
+
+namespace shadecheck::ref {
+namespace {
+
+// One triangle in NDC, drawn with identity matrices into a w x h image.
+Scene triangle_scene(dvec3 a, dvec3 b, dvec3 c, int w = 16, int h = 16) {
+  Scene s;
+  s.width = w;
+  s.height = h;
+  s.mesh.positions = {a, b, c};
+  s.mesh.normals = {dvec3(0, 0, 1), dvec3(0, 0, 1), dvec3(0, 0, 1)};
+  s.mesh.indices = {0, 1, 2};
+  s.material.kd = dvec3(1.0);
+  Light l;
+  l.direction = dvec3(0, 0, 1);
+  l.diffuse = dvec3(0.5, 0.25, 1.0);
+  s.lights = {l};
+  return s;
+}
+
+TEST(Raster, HalfScreenTriangleCoversTheLowerRightHalf) {
+  // Corners (-1,-1), (1,-1), (1,1): the pixels below the diagonal are covered (y up in NDC).
+  const Scene s = triangle_scene({-1, -1, 0}, {1, -1, 0}, {1, 1, 0});
+  const Expected ex = render(s);
+  for (int y = 0; y < 16; ++y) {
+    for (int x = 0; x < 16; ++x) {
+      const int wy = 15 - y;  // window y (bottom up)
+      const Coverage c = ex.coverage[ex.index(x, y)];
+      // Pixel centres (x+.5, wy+.5) lie exactly on the diagonal when x == wy: partial
+      if (x == wy) EXPECT_EQ(c, Coverage::partial) << x << "," << y;
+      else if (x > wy) EXPECT_EQ(c, Coverage::full) << x << "," << y;
+      else EXPECT_EQ(c, Coverage::none) << x << "," << y;
+    }
+  }
+  // A flat-lit triangle: every full pixel holds k_d * L_d * (n.l)
+  const std::size_t i = ex.index(12, 12);
+  EXPECT_DOUBLE_EQ(ex.value[4 * i + 0], 0.5);
+  EXPECT_DOUBLE_EQ(ex.value[4 * i + 1], 0.25);
+  EXPECT_DOUBLE_EQ(ex.value[4 * i + 2], 1.0);
+}
+
+TEST(Raster, SharedEdgeOfTwoTrianglesIsFullOnAFlatQuad) {
+  Scene s = triangle_scene({-1, -1, 0}, {1, -1, 0}, {1, 1, 0});
+  s.mesh.positions.push_back({-1, 1, 0});
+  s.mesh.normals.push_back({0, 0, 1});
+  s.mesh.indices = {0, 1, 2, 0, 2, 3};
+  const Expected ex = render(s);
+  EXPECT_EQ(ex.count(Coverage::full), 256u);  // the diagonal is no edge of the surface
+}
+
+TEST(Raster, SilhouetteEdgeWithinTheMarginIsPartial) {
+  // A vertical edge at x = 8.5 pixels runs through the centres of column 8
+  const double x = 8.5 / 8.0 - 1.0;
+  const Scene s = triangle_scene({x, -3, 0}, {3, -3, 0}, {x, 3, 0});
+  const Expected ex = render(s);
+  for (int y = 0; y < 16; ++y) {
+    EXPECT_EQ(ex.coverage[ex.index(8, y)], Coverage::partial);
+    EXPECT_EQ(ex.coverage[ex.index(7, y)], Coverage::none);
+    EXPECT_EQ(ex.coverage[ex.index(9, y)], Coverage::full);
+  }
+}
+
+TEST(Raster, PerspectiveCorrectInterpolation) {
+  // A quad receding in depth with colour 0 at the near edge and 1 at the far edge: at the
+  // screen-space midpoint the perspective-correct value is not 0.5.
+  Scene s;
+  s.width = s.height = 64;
+  s.mesh.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, -10}, {-1, 1, -10}};
+  s.mesh.normals.assign(4, dvec3(0, 0, 1));
+  s.mesh.colors = {dvec4(0, 0, 0, 1), dvec4(0, 0, 0, 1), dvec4(1, 1, 1, 1), dvec4(1, 1, 1, 1)};
+  s.mesh.indices = {0, 1, 2, 0, 2, 3};
+  s.material.base_from_vertex = true;
+  s.global_ambient = dvec3(1.0);  // I = base colour
+  s.camera.projection = glm::perspective(glm::radians(60.0), 1.0, 0.5, 50.0);
+  s.camera.view = glm::lookAt(dvec3(0, 0, 3), dvec3(0, 0, -3), dvec3(0, 1, 0));
+  const Expected ex = render(s);
+  // Check against the analytic value along the centre column: find the pixel row, compute the
+  // world point seen there, and the colour = t where z = -10 t.
+  const dmat4 mvp = s.camera.projection * s.camera.view;
+  int checked = 0;
+  for (int y = 0; y < 64; ++y) {
+    const std::size_t i = ex.index(32, y);
+    if (ex.coverage[i] != Coverage::full) continue;
+    // Window y of the pixel centre -> NDC -> intersect the plane through the quad
+    const double ndc_y = ((63 - y) + 0.5) / 32.0 - 1.0;
+    // Points on the quad: (0, -1 + 2t, -10t); project and solve for t by bisection
+    double lo = 0.0, hi = 1.0;
+    for (int k = 0; k < 80; ++k) {
+      const double t = 0.5 * (lo + hi);
+      const dvec4 c = mvp * dvec4(0.0, -1.0 + 2.0 * t, -10.0 * t, 1.0);
+      (c.y / c.w < ndc_y ? lo : hi) = t;
+    }
+    EXPECT_NEAR(ex.value[4 * i], 0.5 * (lo + hi), 1e-9) << "row " << y;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(Raster, NearerSurfaceWinsTheDepthTest) {
+  Scene s = triangle_scene({-1, -1, 0.5}, {1, -1, 0.5}, {0, 1, 0.5});
+  s.mesh.positions.insert(s.mesh.positions.end(), {{-1, -1, -0.5}, {1, -1, -0.5}, {0, 1, -0.5}});
+  s.mesh.normals.assign(6, dvec3(0, 0, 1));
+  s.mesh.colors = {dvec4(1, 0, 0, 1), dvec4(1, 0, 0, 1), dvec4(1, 0, 0, 1),
+                   dvec4(0, 1, 0, 1), dvec4(0, 1, 0, 1), dvec4(0, 1, 0, 1)};
+  s.material.base_from_vertex = true;
+  s.global_ambient = dvec3(1.0);
+  s.lights.clear();
+  s.mesh.indices = {0, 1, 2, 3, 4, 5};
+  const Expected ex = render(s);
+  const std::size_t i = ex.index(8, 10);
+  ASSERT_EQ(ex.coverage[i], Coverage::full);
+  EXPECT_EQ(ex.value[4 * i + 1], 1.0);  // the green one at z = -0.5 is nearer
+  EXPECT_EQ(ex.value[4 * i + 0], 0.0);
+}
+
+TEST(Raster, ClippedByTheNearPlaneStillInterpolatesTheOriginalTriangle) {
+  Scene s;
+  s.width = s.height = 32;
+  s.mesh = make_plane(1);
+  s.model = glm::rotate(dmat4(1.0), glm::radians(-90.0), dvec3(1, 0, 0));  // the floor y = 0
+  s.model = glm::scale(s.model, dvec3(50.0));
+  s.material.kd = dvec3(1.0);
+  Light l;
+  l.direction = dvec3(0, 1, 0);
+  l.diffuse = dvec3(0.75);
+  s.lights = {l};
+  s.camera.projection = glm::perspective(glm::radians(60.0), 1.0, 0.5, 200.0);
+  s.camera.eye = dvec3(0, 1, 0);
+  s.camera.view = glm::lookAt(s.camera.eye, dvec3(0, 0.5, -5), dvec3(0, 1, 0));
+  const Expected ex = render(s);
+  EXPECT_GT(ex.count(Coverage::full), 100u);
+  for (std::size_t i = 0; i < ex.coverage.size(); ++i)
+    if (ex.coverage[i] == Coverage::full) {
+      ASSERT_NEAR(ex.value[4 * i], 0.75, 1e-12);
+    }
+}
+
+TEST(Raster, BackFacesAreCulledOnlyWhenAsked) {
+  Scene s = triangle_scene({-1, -1, 0}, {1, 1, 0}, {1, -1, 0});  // clockwise: back facing
+  EXPECT_GT(render(s).count(Coverage::full), 0u);
+  s.cull = CullMode::back;
+  EXPECT_EQ(render(s).count(Coverage::full), 0u);
+}
+
+}  // namespace
+}  // namespace shadecheck::ref
