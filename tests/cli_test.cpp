@@ -61,6 +61,15 @@ TEST(Cli, SeedCasesPassAndLeaveResultsAndImages) {
   EXPECT_TRUE(fs::exists(out.str() + "/seed.lighted_cube_ambient/rgba8/error.png"));
 }
 
+TEST(Cli, SeedCasesPassOnEglSurfacelessToo) {
+  for (const char* api : {"gl", "gles2", "gles3"}) {
+    const Outcome r = shadecheck("run '" + kCases + "/seed' --no-images --backend egl --api " + api);
+    EXPECT_EQ(r.rc, 0) << api << "\n" << r.out;
+    EXPECT_NE(r.out.find("Summary: 4 pass, 0 warn, 0 fail"), std::string::npos) << api << "\n" << r.out;
+    EXPECT_NE(r.out.find("| egl ("), std::string::npos) << r.out;
+  }
+}
+
 TEST(Cli, WholeSuiteCatchesEveryMutant) {
   const Outcome r = shadecheck("run '" + kCases + "' --no-images");
   EXPECT_EQ(r.rc, 0) << r.out;
