@@ -77,63 +77,63 @@ Suite load_cube(const TempDir& dir, const std::string& vert) {
   return s;
 }
 
-TEST_F(RendererTest, MisspeltUniformIsAnInterfaceErrorWithTheNearestNames) {
+// Checks the interface of the seed cube case with vertex shader `vert`; returns what was thrown.
+struct Thrown {
+  bool shader_error = false;  // a ShaderError (blames the shader), or another InputError
+  ShaderError::Kind kind = ShaderError::Kind::compile;
+  Diagnostic diag;
+};
+Thrown check_cube_interface(Backend& backend, const std::string& vert) {
   TempDir dir;
-  std::string vert = testing::kCubeVert;
-  for (std::size_t p; (p = vert.find("u_LightColor")) != std::string::npos;) vert.replace(p, 12, "u_LigthColor");
   const Suite s = load_cube(dir, vert);
-  Renderer r(*backend_);
+  Renderer r(backend);
   const Program& prog = r.program(s.cases[0].vertex, s.cases[0].fragment);
+  Thrown t;
   try {
     r.check_interface(prog, *builtin_profile("webgl-guide"), s.cases[0].scene, s.cases[0].file);
-    FAIL() << "accepted";
+    ADD_FAILURE() << "the interface was accepted";
   } catch (const ShaderError& e) {
-    EXPECT_EQ(e.kind(), ShaderError::Kind::interface);
-    EXPECT_EQ(e.diagnostic().line, 5);
-    EXPECT_EQ(e.diagnostic().message,
-              "uniform 'u_LigthColor' is not part of profile webgl-guide (nearest known names: u_LightColor, "
-              "u_LightDirection, u_LightPosition)");
+    t = {true, e.kind(), e.diagnostic()};
+  } catch (const InputError& e) {
+    t = {false, ShaderError::Kind::compile, e.diagnostic()};
   }
+  return t;
+}
+
+TEST_F(RendererTest, MisspeltUniformIsAnInterfaceErrorWithTheNearestNames) {
+  std::string vert = testing::kCubeVert;
+  for (std::size_t p; (p = vert.find("u_LightColor")) != std::string::npos;) vert.replace(p, 12, "u_LigthColor");
+  const Thrown t = check_cube_interface(*backend_, vert);
+  EXPECT_TRUE(t.shader_error);
+  EXPECT_EQ(t.kind, ShaderError::Kind::interface);
+  EXPECT_EQ(t.diag.line, 5);
+  EXPECT_EQ(t.diag.message,
+            "uniform 'u_LigthColor' is not part of profile webgl-guide (nearest known names: u_LightColor, "
+            "u_LightDirection, u_LightPosition)");
 }
 
 TEST_F(RendererTest, WrongTypeIsAnInterfaceError) {
-  TempDir dir;
   std::string vert = testing::kCubeVert;
   vert.replace(vert.find("uniform vec3 u_LightDirection"), 29, "uniform vec4 u_LightDirection");
   vert.replace(vert.find("dot(u_LightDirection, normal)"), 29, "dot(u_LightDirection.xyz, normal)");
-  const Suite s = load_cube(dir, vert);
-  Renderer r(*backend_);
-  const Program& prog = r.program(s.cases[0].vertex, s.cases[0].fragment);
-  try {
-    r.check_interface(prog, *builtin_profile("webgl-guide"), s.cases[0].scene, s.cases[0].file);
-    FAIL() << "accepted";
-  } catch (const ShaderError& e) {
-    EXPECT_EQ(e.diagnostic().message,
-              "uniform 'u_LightDirection' is declared vec4; profile webgl-guide gives it as vec3 (world-space unit "
-              "vector toward a directional light)");
-  }
+  const Thrown t = check_cube_interface(*backend_, vert);
+  EXPECT_TRUE(t.shader_error);
+  EXPECT_EQ(t.kind, ShaderError::Kind::interface);
+  EXPECT_EQ(t.diag.message,
+            "uniform 'u_LightDirection' is declared vec4; profile webgl-guide gives it as vec3 (world-space unit "
+            "vector toward a directional light)");
 }
 
 TEST_F(RendererTest, UniformTheCaseCannotSupplyIsAnErrorOfTheCase) {
-  TempDir dir;
   std::string vert = testing::kCubeVert;
   vert.replace(vert.find("uniform vec3 u_LightDirection;"), 30,
                "uniform vec3 u_LightDirection;\nuniform vec3 u_LightPosition;");
   vert.replace(vert.find("v_Color = vec4("), 15, "if (u_LightPosition.x > 1e30) nDotL = 0.0;\n  v_Color = vec4(");
-  const Suite s = load_cube(dir, vert);
-  Renderer r(*backend_);
-  const Program& prog = r.program(s.cases[0].vertex, s.cases[0].fragment);
-  try {
-    r.check_interface(prog, *builtin_profile("webgl-guide"), s.cases[0].scene, s.cases[0].file);
-    FAIL() << "accepted";
-  } catch (const ShaderError&) {
-    FAIL() << "blamed the shader";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.diagnostic().file, s.cases[0].file);
-    EXPECT_NE(e.diagnostic().message.find("the case cannot supply uniform 'u_LightPosition'"), std::string::npos)
-        << e.diagnostic().message;
-    EXPECT_NE(e.diagnostic().message.find("the case's light is directional; it has no position"), std::string::npos);
-  }
+  const Thrown t = check_cube_interface(*backend_, vert);
+  EXPECT_FALSE(t.shader_error) << "blamed the shader: " << t.diag.str();
+  EXPECT_EQ(t.diag.file.substr(t.diag.file.size() - 9), "case.toml");
+  EXPECT_NE(t.diag.message.find("the case cannot supply uniform 'u_LightPosition'"), std::string::npos) << t.diag.message;
+  EXPECT_NE(t.diag.message.find("the case's light is directional; it has no position"), std::string::npos);
 }
 
 TEST_F(RendererTest, GoldenCubeMatchesTheReference) {
