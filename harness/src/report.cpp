@@ -35,7 +35,7 @@ std::string terminal_line(const CaseResult& r) {
     if (r.verdict == Verdict::fail) status = "CAUGHT";
     else if (r.verdict == Verdict::pass || r.verdict == Verdict::warn) status = "SURVIVED";
   }
-  std::string line = fmt::format("{:<15} {:<58} {:<32} {:>8.1f} ms", status, r.id, error_text(r), r.time.total() * 1e3);
+  std::string line = fmt::format("{:<15} {:<66} {:<32} {:>8.1f} ms", status, r.id, error_text(r), r.time.total() * 1e3);
   if (r.verdict != Verdict::pass) line += "\n" + std::string(16, ' ') + r.reason;
   if (r.verdict == Verdict::fail && r.has_compare && r.cmp.compared > 0 && r.cmp.reason.find("@ (") == std::string::npos) {
     static const char* ch = "RGBA";

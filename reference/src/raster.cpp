@@ -64,7 +64,9 @@ struct WinVertex {
 struct VertexOut {
   dvec4 clip;
   dvec3 world_pos;
-  dvec3 world_normal;  // not normalised: the lighting renormalises
+  dvec3 world_normal;  // the model matrix's normal matrix times the normal, normalised (as the
+                       // textbook shaders do before interpolating); zero where it was zero
+  bool normal_undefined = false;  // normalize() of a zero normal at this vertex
   dvec4 color;
   Shade<double> front, back;  // lit colour (per-vertex frequency only)
 };
@@ -168,7 +170,10 @@ class Rasterizer {
       const dvec4 p(m.positions[i], 1.0);
       v.clip = mvp * p;
       v.world_pos = dvec3(s_.model * p);
-      v.world_normal = i < m.normals.size() ? nm * m.normals[i] : dvec3(0.0);
+      const dvec3 raw = i < m.normals.size() ? nm * m.normals[i] : dvec3(0.0);
+      V3 unit;
+      v.normal_undefined = !normalize_checked(to_v3(raw), unit);
+      v.world_normal = to_glm(unit);
       v.color = i < m.colors.size() ? m.colors[i] : dvec4(1.0);
       if (per_vertex) {
         v.front = shade_at(s_, L_, v.color, v.world_pos, v.world_normal);
@@ -342,7 +347,7 @@ class Rasterizer {
       out.ambient = to_glm(sh.ambient);
       out.diffuse = to_glm(sh.diffuse);
       out.specular = to_glm(sh.specular);
-      out.undefined = sh.undefined;
+      out.undefined = sh.undefined || v[0]->normal_undefined || v[1]->normal_undefined || v[2]->normal_undefined;
     }
     out.rgba = dvec4(out.ambient + out.diffuse + out.specular, base_alpha(s_, color));
     return out;
