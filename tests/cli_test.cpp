@@ -141,6 +141,19 @@ TEST(Cli, NoUsableOsMesaExits2) {
   EXPECT_NE(r.out.find("shadecheck: osmesa: cannot load /nonexistent/libOSMesa.so.8"), std::string::npos) << r.out;
 }
 
+TEST(Cli, AFilterThatMatchesNothingExits2) {
+  const Outcome r = shadecheck("run '" + kCases + "' --filter 'seed.lighted_cueb'");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("matches --filter 'seed.lighted_cueb'"), std::string::npos) << r.out;
+}
+
+TEST(Cli, FilterRunsOnlyMatchingCases) {
+  const Outcome r = shadecheck("run '" + kCases + "' --filter 'seed.*' --no-images --target rgba8");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("Summary: 2 pass, 0 warn, 0 fail"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("sphere."), std::string::npos) << r.out;
+}
+
 TEST(Cli, UnknownOptionExits2) {
   const Outcome r = shadecheck("run --frobnicate");
   EXPECT_EQ(r.rc, 2) << r.out;

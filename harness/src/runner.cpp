@@ -206,6 +206,14 @@ RunReport run_suite(const RunOptions& opt) {
       }
     }
   }
+  // A run that checks nothing must not look like a green one
+  if (report.results.empty() && report.input_errors.empty()) {
+    std::string where;
+    for (const auto& p : opt.paths) where += (where.empty() ? "" : ", ") + p;
+    report.input_errors.push_back(suite.cases.empty() ? "no case files under " + where
+                                                      : "no case under " + where + " matches --filter '" + opt.filter +
+                                                            "' on the chosen targets");
+  }
   report.wall_seconds = since(t0);
   return report;
 }
