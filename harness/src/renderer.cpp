@@ -276,8 +276,19 @@ const Renderer::Target_& Renderer::framebuffer(int w, int h, Target t) {
   return targets_[key] = fb;
 }
 
+unsigned Renderer::attribute_buffer(Geometry& geo, const ProfileEntry& entry, const ref::Scene& scene) {
+  const auto key = std::make_pair(static_cast<int>(entry.quantity), entry.components);
+  if (auto it = geo.attributes.find(key); it != geo.attributes.end()) return it->second;
+  const std::vector<float> data = supply_attribute(entry, scene);
+  GLuint buf = 0;
+  gl_.GenBuffers(1, &buf);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, buf);
+  gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  return geo.attributes[key] = buf;
+}
+
 void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, const std::vector<ActiveVar>& unis,
-                         const Profile& profile, const ref::Scene& scene) {
+                         const Profile& profile, const ref::Scene& scene, Geometry& geo) {
   gl_.UseProgram(program);
   for (const ActiveVar& u : unis) {
     const ProfileEntry* e = profile.find(u.name);
@@ -293,7 +304,6 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
       default: break;
     }
   }
-  std::vector<GLuint> buffers;
   std::vector<GLint> enabled;
   for (const ActiveVar& a : attrs) {
     const ProfileEntry* e = profile.find(a.name);
@@ -306,27 +316,21 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
       if (scene.mesh.colors.empty()) alpha = scene.material.alpha != 1.0;
       if (alpha) entry.components = 4;
     }
-    const std::vector<float> data = supply_attribute(entry, scene);
-    GLuint buf = 0;
-    gl_.GenBuffers(1, &buf);
-    gl_.BindBuffer(GL_ARRAY_BUFFER, buf);
-    gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+    gl_.BindBuffer(GL_ARRAY_BUFFER, attribute_buffer(geo, entry, scene));
     gl_.VertexAttribPointer(static_cast<GLuint>(a.location), entry.components, GL_FLOAT, GL_FALSE, 0, nullptr);
     gl_.EnableVertexAttribArray(static_cast<GLuint>(a.location));
-    buffers.push_back(buf);
     enabled.push_back(a.location);
   }
-  GLuint ibo = 0;
-  gl_.GenBuffers(1, &ibo);
-  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
-  gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(scene.mesh.indices.size() * sizeof(std::uint32_t)),
-                 scene.mesh.indices.data(), GL_STATIC_DRAW);
+  if (!geo.indices) {
+    gl_.GenBuffers(1, &geo.indices);
+    gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, geo.indices);
+    gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(scene.mesh.indices.size() * sizeof(std::uint32_t)),
+                   scene.mesh.indices.data(), GL_STATIC_DRAW);
+  }
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, geo.indices);
   gl_.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(scene.mesh.indices.size()), GL_UNSIGNED_INT, nullptr);
   for (GLint loc : enabled) gl_.DisableVertexAttribArray(static_cast<GLuint>(loc));
   gl_.BindBuffer(GL_ARRAY_BUFFER, 0);
-  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
-  gl_.DeleteBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
-  gl_.DeleteBuffers(1, &ibo);
 }
 
 Frame Renderer::draw(const Program& prog, const Profile& profile, const ref::Scene& scene, Target target) {
@@ -369,14 +373,18 @@ Frame Renderer::draw(const Program& prog, const Profile& profile, const ref::Sce
   };
   const auto& c = scene.clear_color;
   clear(static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b), static_cast<float>(c.a));
-  draw_pass(prog.id, prog.attributes, prog.uniforms, profile, scene);
+  Geometry geo;
+  draw_pass(prog.id, prog.attributes, prog.uniforms, profile, scene, geo);
   Frame frame;
   read(frame.color);
   // Coverage pass: the same vertex shader, a constant fragment shader
   clear(0.0f, 0.0f, 0.0f, 0.0f);
-  draw_pass(prog.coverage_id, prog.coverage_attributes, prog.coverage_uniforms, profile, scene);
+  draw_pass(prog.coverage_id, prog.coverage_attributes, prog.coverage_uniforms, profile, scene, geo);
   Image cov;
   read(cov);
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  for (const auto& [key, buf] : geo.attributes) gl_.DeleteBuffers(1, &buf);
+  gl_.DeleteBuffers(1, &geo.indices);
   frame.covered.resize(cov.pixels());
   for (std::size_t i = 0; i < cov.pixels(); ++i) frame.covered[i] = cov.rgba[4 * i] > 0.5f ? 1 : 0;
   const GLenum err = gl_.GetError();

@@ -96,8 +96,14 @@ class Renderer {
   unsigned compile(unsigned stage, const ShaderFile& file);
   unsigned link(unsigned vs, unsigned fs, const std::string& vs_path, const std::string& fs_path);
   const Target_& framebuffer(int w, int h, Target t);
+  // The scene's vertex data in buffer objects, uploaded once per draw and shared by its passes.
+  struct Geometry {
+    std::map<std::pair<int, int>, unsigned> attributes;  // (quantity, components) -> buffer
+    unsigned indices = 0;
+  };
+  unsigned attribute_buffer(Geometry& geo, const ProfileEntry& entry, const ref::Scene& scene);
   void draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, const std::vector<ActiveVar>& unis,
-                 const Profile& profile, const ref::Scene& scene);
+                 const Profile& profile, const ref::Scene& scene, Geometry& geo);
 
   Backend& backend_;
   const gl::Api& gl_;
