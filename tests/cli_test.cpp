@@ -85,8 +85,9 @@ TEST(Cli, MutantAsACasesOwnShaderFailsWithItsWorstPixelNamed) {
   const Outcome r = shadecheck("run '" + dir.write("negated.toml", text) + "' --target rgba8");
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find("FAIL            seed.lighted_cube[rgba8]"), std::string::npos) << r.out;
-  // Every pixel of the front face is equally wrong; the worst is named with both values
-  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(worst 203 LSB @ \(\d+, \d+, R\): expected 0\.79603, actual 0\n)")))
+  // Every pixel of the front face is equally wrong; the worst is named with its value and band
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex(R"(farthest @ \(\d+, \d+, R\): actual 0, band \[0\.796078, 0\.796078\], 202 LSB beyond the loose band\n)")))
       << r.out;
 }
 

@@ -19,6 +19,13 @@ struct Pair {
   std::vector<std::uint8_t> covered;
 };
 
+Tolerance threshold(double fail) {
+  Tolerance t;
+  t.mode = ToleranceMode::threshold;
+  t.fail = fail;
+  return t;
+}
+
 Pair square(int w = 32, int h = 32, int x0 = 8, int x1 = 24) {
   Pair p;
   p.ex.width = w;
@@ -49,7 +56,7 @@ Pair square(int w = 32, int h = 32, int x0 = 8, int x1 = 24) {
 
 TEST(Compare, IdenticalImagesPass) {
   const Pair p = square();
-  const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba32f, {1e-5});
+  const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba32f, threshold(1e-5));
   EXPECT_EQ(r.verdict, Verdict::pass);
   EXPECT_EQ(r.full, 14u * 14u);
   EXPECT_EQ(r.partial, 16u * 16u - 14u * 14u);
@@ -75,14 +82,14 @@ TEST(Compare, EdgeShiftedOnePixelFailsOnCoverage) {
   const Pair p = square();
   // One pixel right: the partial rim absorbs the left edge, the right edge covers background
   const Pair one = shifted(p, 1);
-  const CompareResult r = compare(p.ex, one.act, one.covered, Target::rgba32f, {1e-5});
+  const CompareResult r = compare(p.ex, one.act, one.covered, Target::rgba32f, threshold(1e-5));
   EXPECT_EQ(r.verdict, Verdict::fail);
   EXPECT_EQ(r.missing, 0u);
   EXPECT_EQ(r.extra, 16u);  // column 24, rows 8..23
   EXPECT_NE(r.reason.find("coverage differs"), std::string::npos) << r.reason;
   // Two pixels: full column 9 is no longer covered
   const Pair two = shifted(p, 2);
-  const CompareResult r2 = compare(p.ex, two.act, two.covered, Target::rgba32f, {1e-5});
+  const CompareResult r2 = compare(p.ex, two.act, two.covered, Target::rgba32f, threshold(1e-5));
   EXPECT_EQ(r2.verdict, Verdict::fail);
   EXPECT_EQ(r2.missing, 14u);
   EXPECT_EQ(r2.extra, 32u);
@@ -95,9 +102,9 @@ TEST(Compare, OneLsbOffPassesAtOneLsbAndFailsAtHalf) {
   for (std::size_t i = 0; i < p.act.rgba.size(); ++i)
     p.act.rgba[i] = std::round(p.act.rgba[i] * 255.0f) / 255.0f;
   p.act.at(12, 13)[1] += 1.0f / 255.0f;
-  const CompareResult ok = compare(p.ex, p.act, p.covered, Target::rgba8, {1.5});
+  const CompareResult ok = compare(p.ex, p.act, p.covered, Target::rgba8, threshold(1.5));
   EXPECT_EQ(ok.verdict, Verdict::pass) << ok.reason;
-  const CompareResult bad = compare(p.ex, p.act, p.covered, Target::rgba8, {1.0});
+  const CompareResult bad = compare(p.ex, p.act, p.covered, Target::rgba8, threshold(1.0));
   EXPECT_EQ(bad.verdict, Verdict::fail);
   EXPECT_EQ(bad.over_fail, 1u);
   EXPECT_EQ(bad.worst.x, 12);
@@ -111,7 +118,7 @@ TEST(Compare, OneLsbOffPassesAtOneLsbAndFailsAtHalf) {
 TEST(Compare, FailPercentAllowsAFewOutliers) {
   Pair p = square();
   p.act.at(10, 10)[0] = 0.9f;
-  Tolerance tol{1e-5};
+  Tolerance tol = threshold(1e-5);
   EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba32f, tol).verdict, Verdict::fail);
   tol.fail_percent = 1.0;  // 1 of 196 pixels is 0.51%
   EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba32f, tol).verdict, Verdict::pass);
@@ -122,7 +129,7 @@ TEST(Compare, FailPercentAllowsAFewOutliers) {
 TEST(Compare, WarnBetweenTheWarnAndFailLevels) {
   Pair p = square();
   p.act.at(10, 10)[0] += 5e-6f;
-  Tolerance tol{1e-5};
+  Tolerance tol = threshold(1e-5);
   tol.warn = 1e-6;
   const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba32f, tol);
   EXPECT_EQ(r.verdict, Verdict::warn) << r.reason;
@@ -131,7 +138,7 @@ TEST(Compare, WarnBetweenTheWarnAndFailLevels) {
 TEST(Compare, NanOnACoveredPixelFails) {
   Pair p = square();
   p.act.at(15, 16)[2] = std::numeric_limits<float>::quiet_NaN();
-  const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba32f, {1e-5});
+  const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba32f, threshold(1e-5));
   EXPECT_EQ(r.verdict, Verdict::fail);
   EXPECT_EQ(r.nonfinite, 1u);
   EXPECT_EQ(r.worst.x, 15);
@@ -143,7 +150,7 @@ TEST(Compare, InfOnAnUndefinedPixelIsNotCompared) {
   Pair p = square();
   p.ex.undefined[p.ex.index(15, 16)] = 1;
   p.act.at(15, 16)[2] = std::numeric_limits<float>::infinity();
-  const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba32f, {1e-5});
+  const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba32f, threshold(1e-5));
   EXPECT_EQ(r.verdict, Verdict::pass) << r.reason;
   EXPECT_EQ(r.undefined, 1u);
 }
@@ -151,13 +158,13 @@ TEST(Compare, InfOnAnUndefinedPixelIsNotCompared) {
 TEST(Compare, NanOnAPartialPixelIsIgnored) {
   Pair p = square();
   p.act.at(8, 8)[0] = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba32f, {1e-5}).verdict, Verdict::pass);
+  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba32f, threshold(1e-5)).verdict, Verdict::pass);
 }
 
 TEST(Compare, AllUndefinedIsUndefinedOnly) {
   Pair p = square();
   p.ex.undefined.assign(p.ex.undefined.size(), 1);
-  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba32f, {1e-5}).verdict, Verdict::undefined_only);
+  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba32f, threshold(1e-5)).verdict, Verdict::undefined_only);
 }
 
 TEST(Compare, Rgba8ComparesAgainstTheClampedValue) {
@@ -166,13 +173,83 @@ TEST(Compare, Rgba8ComparesAgainstTheClampedValue) {
   p.ex.value[4 * i] = 1.7;  // HDR: a UNORM target stores 1
   p.act.at(12, 12)[0] = 1.0f;
   for (std::size_t k = 0; k < p.act.rgba.size(); ++k) p.act.rgba[k] = std::round(p.act.rgba[k] * 255.0f) / 255.0f;
-  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba8, {1.0}).verdict, Verdict::pass);
-  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba32f, {1e-5}).verdict, Verdict::fail);
+  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba8, threshold(1.0)).verdict, Verdict::pass);
+  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba32f, threshold(1e-5)).verdict, Verdict::fail);
+}
+
+// The square with a band of +-w (tight) and +-lw (loose) around every value.
+Pair banded(double w, double lw) {
+  Pair p = square();
+  p.ex.lo = p.ex.hi = p.ex.loose_lo = p.ex.loose_hi = p.ex.value;
+  for (std::size_t k = 0; k < p.ex.value.size(); ++k) {
+    p.ex.lo[k] -= w;
+    p.ex.hi[k] += w;
+    p.ex.loose_lo[k] -= lw;
+    p.ex.loose_hi[k] += lw;
+  }
+  return p;
+}
+
+TEST(CompareBand, InsideTheTightBandPasses) {
+  Pair p = banded(1e-6, 8e-6);
+  p.act.at(10, 11)[0] += 0.9e-6f;
+  const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba32f, Tolerance{});
+  EXPECT_EQ(r.verdict, Verdict::pass) << r.reason;
+  EXPECT_NEAR(r.max_band_width, 2e-6, 1e-12);
+  EXPECT_EQ(r.over_warn, 0u);
+}
+
+TEST(CompareBand, BetweenTheBandsWarnsAndBeyondTheLooseOneFails) {
+  Pair p = banded(1e-6, 8e-6);
+  p.act.at(10, 11)[0] += 4e-6f;
+  const CompareResult w = compare(p.ex, p.act, p.covered, Target::rgba32f, Tolerance{});
+  EXPECT_EQ(w.verdict, Verdict::warn) << w.reason;
+  EXPECT_EQ(w.over_warn, 1u);
+  EXPECT_EQ(w.over_fail, 0u);
+  EXPECT_EQ(w.worst.x, 10);
+  EXPECT_EQ(w.worst.y, 11);
+  p.act.at(20, 12)[2] -= 2e-5f;
+  const CompareResult f = compare(p.ex, p.act, p.covered, Target::rgba32f, Tolerance{});
+  EXPECT_EQ(f.verdict, Verdict::fail) << f.reason;
+  EXPECT_EQ(f.over_fail, 1u);
+  EXPECT_EQ(f.over_warn, 2u);
+  EXPECT_EQ(f.worst.x, 20);
+  EXPECT_EQ(f.worst.channel, 2);
+  EXPECT_NEAR(f.worst.excess, 1.2e-5, 1e-7);
+  EXPECT_NE(f.reason.find("@ (20, 12, B)"), std::string::npos) << f.reason;
+  // A percentage of pixels may be allowed outside
+  Tolerance some;
+  some.fail_percent = 1.0;
+  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba32f, some).verdict, Verdict::warn);
+}
+
+TEST(CompareBand, Rgba8QuantisesTheBand) {
+  // A band of [0.5 - 1e-6, 0.5 + 1e-6] holds 127.5 LSB: rounding gives 127 or 128, either way
+  // also in the tight band; 126 and 129 are outside even the loose band.
+  EXPECT_DOUBLE_EQ(quantise_band(0.5 - 1e-6, 0.5 + 1e-6, false).lo * 255.0, 127.0);
+  EXPECT_DOUBLE_EQ(quantise_band(0.5 - 1e-6, 0.5 + 1e-6, false).hi * 255.0, 128.0);
+  // A band inside one code rounds to that code alone; the loose band allows the next one
+  const auto codes = [](bool loose) {
+    const CodeBand b = quantise_band(100.2 / 255.0, 100.3 / 255.0, loose);
+    return std::pair(b.lo * 255.0, b.hi * 255.0);
+  };
+  EXPECT_EQ(codes(false), std::pair(100.0, 100.0));
+  EXPECT_EQ(codes(true), std::pair(100.0, 101.0));
+  // HDR values clamp to the top code
+  EXPECT_DOUBLE_EQ(quantise_band(1.5, 2.0, false).lo, 1.0);
+
+  Pair p = banded(1e-7, 8e-7);
+  for (std::size_t k = 0; k < p.act.rgba.size(); ++k) p.act.rgba[k] = std::round(p.act.rgba[k] * 255.0f) / 255.0f;
+  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba8, Tolerance{}).verdict, Verdict::pass);
+  p.act.at(12, 12)[0] += 2.0f / 255.0f;  // 0.5 -> 128 + 2 = 130: outside
+  const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba8, Tolerance{});
+  EXPECT_EQ(r.verdict, Verdict::fail) << r.reason;
+  EXPECT_NEAR(r.worst.excess, 2.0, 1e-4);
 }
 
 TEST(Compare, SizeMismatchFails) {
   const Pair p = square();
-  const CompareResult r = compare(p.ex, Image(16, 16), p.covered, Target::rgba32f, {1e-5});
+  const CompareResult r = compare(p.ex, Image(16, 16), p.covered, Target::rgba32f, threshold(1e-5));
   EXPECT_EQ(r.verdict, Verdict::fail);
   EXPECT_NE(r.reason.find("16x16"), std::string::npos);
 }

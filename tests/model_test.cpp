@@ -11,14 +11,24 @@ namespace {
 
 using V = Vec3<double>;
 
+// The kernel for `mask`, as the rasterizer picks it; light kinds are added from `lights`.
 struct Fixture {
-  ModelSwitches sw;
+  std::uint32_t mask = kAmbient | kGlobalAmbient | kDiffuse | kSpecular;
   MaterialT<double> m;
   std::vector<LightT<double>> lights;
   V global{0.0};
   double a = 1, b = 0, c = 0;
   Shade<double> at(V p, V n, V eye = V(0.0, 0.0, 10.0)) const {
-    return illuminate(sw, m, global, lights, a, b, c, p, n, eye);
+    LightingT<double> L;
+    L.lights = lights;
+    L.global_ambient = global;
+    L.eye = eye;
+    L.att_a = a;
+    L.att_b = b;
+    L.att_c = c;
+    std::uint32_t fx = mask;
+    for (const auto& l : lights) fx |= l.point ? kPoint : kDirectional;
+    return kernel_for<double>(fx)(L, m, p, n);
   }
 };
 
@@ -59,7 +69,7 @@ TEST(Model, PhongHighlightAtMirrorDirection) {
   Fixture f;
   f.m.ks = V(1.0);
   f.m.shininess = 20.0;
-  f.sw.diffuse = false;
+  f.mask &= ~std::uint32_t{kDiffuse};
   const double h = 1.0 / std::sqrt(2.0);
   f.lights = {directional(V(0.0, h, h), V(0.0), V(1.0))};
   const Shade<double> s = f.at(V(0.0), V(0.0, 0.0, 1.0), V(0.0, -5.0, 5.0));
@@ -73,8 +83,8 @@ TEST(Model, BlinnUsesTheHalfVector) {
   Fixture f;
   f.m.ks = V(1.0);
   f.m.shininess = 8.0;
-  f.sw.diffuse = false;
-  f.sw.blinn = true;
+  f.mask &= ~std::uint32_t{kDiffuse};
+  f.mask |= kBlinn;
   f.lights = {directional(V(0.0, 0.0, 1.0), V(0.0), V(1.0))};
   // v = (1, 0, 1)/sqrt2, l = +z: h at 22.5 degrees from n
   const Shade<double> s = f.at(V(0.0), V(0.0, 0.0, 1.0), V(5.0, 0.0, 5.0));
@@ -85,7 +95,7 @@ TEST(Model, NoHighlightWhereTheLightIsBehind) {
   Fixture f;
   f.m.ks = V(1.0);
   f.m.shininess = 1.0;
-  f.sw.blinn = true;
+  f.mask |= kBlinn;
   // l slightly below the surface, v above: n.h > 0 but n.l < 0, so s = 0
   f.lights = {directional(V(0.0, 0.9999, -0.0141), V(0.0), V(1.0))};
   const Shade<double> s = f.at(V(0.0), V(0.0, 0.0, 1.0), V(0.0, 0.0, 5.0));
@@ -95,7 +105,7 @@ TEST(Model, NoHighlightWhereTheLightIsBehind) {
 TEST(Model, DistanceTermScalesDiffuseAndSpecularNotAmbient) {
   Fixture f;
   f.m.ka = f.m.kd = V(1.0);
-  f.sw.attenuation = true;
+  f.mask |= kAttenuation;
   f.a = 1.0;
   f.b = 0.5;
   f.c = 0.25;
@@ -123,7 +133,7 @@ TEST(Model, PowOfZeroToTheZeroIsUndefined) {
   Fixture f;
   f.m.ks = V(1.0);
   f.m.shininess = 0.0;
-  f.sw.diffuse = false;
+  f.mask &= ~std::uint32_t{kDiffuse};
   const double h = 1.0 / std::sqrt(2.0);
   f.lights = {directional(V(0.0, h, h), V(0.0), V(1.0))};
   // r = (0, -h, h); v = (0, h, -h)... choose v exactly opposite r: r.v = -1 -> max(.,0) = 0
@@ -132,14 +142,14 @@ TEST(Model, PowOfZeroToTheZeroIsUndefined) {
 }
 
 TEST(Model, GenericOverFloat) {
-  ModelSwitches sw;
   MaterialT<float> m;
   m.kd = Vec3<float>(1.0f);
-  std::vector<LightT<float>> lights(1);
-  lights[0].direction = Vec3<float>(0.0f, 0.6f, 0.8f);
-  lights[0].diffuse = Vec3<float>(1.0f);
-  const Shade<float> s = illuminate(sw, m, Vec3<float>(0.0f), lights, 1.0f, 0.0f, 0.0f, Vec3<float>(0.0f),
-                                    Vec3<float>(0.0f, 0.0f, 2.0f), Vec3<float>(0.0f, 0.0f, 5.0f));
+  LightingT<float> L;
+  L.lights.resize(1);
+  L.lights[0].direction = Vec3<float>(0.0f, 0.6f, 0.8f);
+  L.lights[0].diffuse = Vec3<float>(1.0f);
+  L.eye = Vec3<float>(0.0f, 0.0f, 5.0f);
+  const Shade<float> s = illuminate<kDiffuse | kDirectional>(L, m, Vec3<float>(0.0f), Vec3<float>(0.0f, 0.0f, 2.0f));
   EXPECT_FLOAT_EQ(s.diffuse.x, 0.8f);
 }
 

@@ -306,7 +306,13 @@ Tolerance read_tolerance(const Reader& r, const toml::table* t, Target target) {
   const toml::table* s = r.table(*t, name, false, "[tolerance]");
   if (!s) return tol;
   const std::string where = fmt::format("[tolerance.{}]", name);
-  r.only(*s, where, {"fail", "warn", "fail_percent", "hard_fail"});
+  r.only(*s, where, {"mode", "fail", "warn", "fail_percent", "hard_fail"});
+  // Thresholds on |actual - value| make a threshold tolerance unless the mode says otherwise
+  const bool thresholds = s->contains("fail") || s->contains("warn") || s->contains("hard_fail");
+  const std::string mode = r.choice(*s, "mode", {"band", "threshold"}, thresholds ? "threshold" : "band");
+  tol.mode = mode == "band" ? ToleranceMode::band : ToleranceMode::threshold;
+  if (tol.mode == ToleranceMode::band && thresholds)
+    r.fail(s->get("mode"), "'fail', 'warn' and 'hard_fail' are thresholds; a band tolerance takes 'fail_percent' alone");
   tol.fail = r.number(*s, "fail", tol.fail);
   tol.warn = r.number(*s, "warn", tol.warn);
   tol.fail_percent = r.number(*s, "fail_percent", tol.fail_percent);

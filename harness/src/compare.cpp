@@ -23,6 +23,15 @@ const char* verdict_name(Verdict v) {
   return "?";
 }
 
+const char* tolerance_mode_name(ToleranceMode m) { return m == ToleranceMode::band ? "band" : "threshold"; }
+
+CodeBand quantise_band(double lo, double hi, bool loose) {
+  const double l = std::clamp(lo, 0.0, 1.0) * 255.0, h = std::clamp(hi, 0.0, 1.0) * 255.0;
+  if (loose) return {std::floor(l) / 255.0, std::ceil(h) / 255.0};
+  // Ties may round either way
+  return {std::ceil(l - 0.5) / 255.0, std::floor(h + 0.5) / 255.0};
+}
+
 CompareResult compare(const ref::Expected& ex, const Image& act, const std::vector<std::uint8_t>& covered,
                       Target target, const Tolerance& tol) {
   CompareResult r;
@@ -36,8 +45,11 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
   }
   const std::size_t n = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
   r.error_map.assign(n, 0.0f);
-  double sum = 0.0, sum_sq = 0.0, sum_sq01 = 0.0;
+  double sum = 0.0, sum_sq = 0.0, sum_sq01 = 0.0, band_sum = 0.0;
   std::size_t samples = 0;
+  const bool band_mode = tol.mode == ToleranceMode::band;
+  const bool have_band = ex.lo.size() == ex.value.size() && ex.loose_lo.size() == ex.value.size();
+  PixelError worst_fail, worst_warn;  // band mode: farthest outside the loose, the tight band
   std::vector<PixelError> per_pixel_worst;
   for (std::size_t i = 0; i < n; ++i) {
     const ref::Coverage cov = ex.coverage[i];
@@ -54,6 +66,7 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
     ++r.compared;
     PixelError pw;
     pw.error = -1.0;
+    PixelError pf, pt;  // the channel farthest outside the loose band, the tight band
     const int x = static_cast<int>(i % static_cast<std::size_t>(ex.width));
     const int y = static_cast<int>(i / static_cast<std::size_t>(ex.width));
     for (int c = 0; c < 4; ++c) {
@@ -70,11 +83,34 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
         sum_sq01 += (a - e) * (a - e);
         ++samples;
       }
-      if (err > pw.error) pw = PixelError{x, y, c, e, a, err};
+      CodeBand tb{e, e}, lb{e, e};
+      if (have_band) {
+        const std::size_t k = 4 * i + static_cast<std::size_t>(c);
+        tb = unorm ? quantise_band(ex.lo[k], ex.hi[k], false) : CodeBand{ex.lo[k], ex.hi[k]};
+        lb = unorm ? quantise_band(ex.loose_lo[k], ex.loose_hi[k], true) : CodeBand{ex.loose_lo[k], ex.loose_hi[k]};
+      }
+      const double w = (tb.hi - tb.lo) * scale;
+      r.max_band_width = std::max(r.max_band_width, w);
+      band_sum += w;
+      // RGBA8: the stored code, exactly (the image holds code / 255 in binary32)
+      const double q = unorm ? std::round(a * 255.0) / 255.0 : a;
+      const double te = std::isfinite(a) ? std::max({tb.lo - q, q - tb.hi, 0.0}) * scale : HUGE_VAL;
+      const double le = std::isfinite(a) ? std::max({lb.lo - q, q - lb.hi, 0.0}) * scale : HUGE_VAL;
+      if (err > pw.error) pw = PixelError{x, y, c, e, a, err, tb.lo, tb.hi, 0.0};
+      if (le > pf.excess) pf = PixelError{x, y, c, e, a, err, tb.lo, tb.hi, le};
+      if (te > pt.excess) pt = PixelError{x, y, c, e, a, err, tb.lo, tb.hi, te};
+    }
+    if (band_mode) {
+      pw.excess = pf.excess > 0.0 ? pf.excess : pt.excess;
+      if (pf.excess > 0.0) ++r.over_fail;
+      if (pt.excess > 0.0) ++r.over_warn;
+      r.max_excess = std::max(r.max_excess, pt.excess);
+      if (pf.excess > worst_fail.excess) worst_fail = pf;
+      if (pt.excess > worst_warn.excess) worst_warn = pt;
     }
     if (!std::isfinite(pw.error)) ++r.nonfinite;
-    if (pw.error > tol.fail) ++r.over_fail;
-    if (pw.error > tol.warn) ++r.over_warn;
+    if (!band_mode && pw.error > tol.fail) ++r.over_fail;
+    if (!band_mode && pw.error > tol.warn) ++r.over_warn;
     r.error_map[i] = static_cast<float>(std::isfinite(pw.error) ? pw.error : 1e30);
     if (pw.error > r.max_error || r.compared == 1) {
       r.max_error = pw.error;
@@ -82,6 +118,7 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
     }
     per_pixel_worst.push_back(pw);
   }
+  if (r.compared > 0) r.mean_band_width = band_sum / (4.0 * static_cast<double>(r.compared));
   if (samples > 0) {
     r.mean_error = sum / static_cast<double>(samples);
     r.rms_error = std::sqrt(sum_sq / static_cast<double>(samples));
@@ -112,6 +149,29 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
   } else if (r.full == 0) {
     r.verdict = Verdict::fail;
     r.reason = "the expected image has no fully covered pixel to compare";
+  } else if (band_mode) {
+    const auto outside = [&](const PixelError& p, const char* which) {
+      static const char* ch = "RGBA";
+      return fmt::format("@ ({}, {}, {}): actual {:.6g}, band [{:.6g}, {:.6g}], {:.3g} {} beyond the {} band", p.x,
+                         p.y, ch[p.channel], p.actual, p.band_lo, p.band_hi, p.excess, r.unit, which);
+    };
+    if (r.over_fail_percent > tol.fail_percent) {
+      r.verdict = Verdict::fail;
+      r.worst = worst_fail;
+      r.reason = fmt::format("{} of {} pixels ({:.3g}%) lie outside the band GLSL's precision allows{}; farthest {}",
+                             r.over_fail, r.compared, r.over_fail_percent,
+                             tol.fail_percent > 0.0 ? fmt::format(" (allowed {:.3g}%)", tol.fail_percent) : "",
+                             outside(worst_fail, "loose"));
+    } else if (r.over_warn > 0) {
+      r.verdict = Verdict::warn;
+      r.worst = worst_warn;
+      r.reason = fmt::format("{} pixel(s) outside the tight band but inside the quality-warning band; farthest {}",
+                             r.over_warn, outside(worst_warn, "tight"));
+    } else {
+      r.verdict = Verdict::pass;
+      r.reason = fmt::format("{} pixels inside their bands (widest {:.3g} {}, max error {:.3g} {})", r.compared,
+                             r.max_band_width, r.unit, r.max_error, r.unit);
+    }
   } else if (r.max_error > tol.hard_fail) {
     r.verdict = Verdict::fail;
     r.reason = fmt::format("max error {:.4g} {} exceeds the hard limit {:.4g} {} {}", r.max_error, r.unit, tol.hard_fail,

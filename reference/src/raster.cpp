@@ -6,6 +6,7 @@
 #include <limits>
 #include <tuple>
 
+#include "shadecheck/reference/band.h"
 #include "shadecheck/reference/model.h"
 
 namespace shadecheck::ref {
@@ -71,6 +72,16 @@ struct VertexOut {
   Shade<double> front, back;  // lit colour (per-vertex frequency only)
 };
 
+// The vertex stage again, in the band type of rules R: what a binary32 vertex shader may have
+// produced from the binary32 inputs it was given.
+template <typename R>
+struct VertexBand {
+  using B = Band<R>;
+  Vec3<B> world_pos, world_normal, color;
+  B alpha;
+  Vec3<B> front, back;  // lit colour, total of the terms (per-vertex frequency only)
+};
+
 // One triangle that may cover one pixel.
 struct Entry {
   std::uint32_t tri = 0;    // draw order (ties in depth go to the earlier one: LESS)
@@ -83,59 +94,93 @@ struct Entry {
   int near_count = 0;       // edges within the margin
   std::array<std::int64_t, 4> near_edge{};  // the canonical endpoints of the one near edge
   int near_side = 0;        // which side of that edge the triangle lies on
+  double db = 0.0;          // uncertainty of each barycentric coordinate in a binary32 pipeline
   std::int32_t next = -1;
 };
 
-struct Lighting {
-  ModelSwitches sw;
-  std::vector<LightT<double>> lights;
-  V3 global_ambient;
-  V3 eye;
-  double a = 1, b = 0, c = 0;
-};
-
-Lighting make_lighting(const Scene& s, const Effects& fx) {
-  Lighting L;
-  L.sw.blinn = fx.has(kBlinn);
-  L.sw.attenuation = fx.has(kAttenuation);
-  L.sw.ambient = fx.has(kAmbient);
-  L.sw.diffuse = fx.has(kDiffuse);
-  L.sw.specular = fx.has(kSpecular);
+// The scene's lights in the kernel's scalar. `in` maps a double of the scene to that scalar: the
+// identity for the reference's double value, the binary32 value the GL receives for a band.
+template <typename T, typename In>
+LightingT<T> make_lighting(const Scene& s, In in) {
+  const auto v3 = [&](const dvec3& v) { return Vec3<T>(in(v.x), in(v.y), in(v.z)); };
+  LightingT<T> L;
   for (const Light& l : s.lights) {
-    LightT<double> t;
+    LightT<T> t;
     t.point = l.kind == LightKind::point;
-    t.direction = to_v3(l.direction);
-    t.position = to_v3(l.position);
-    t.ambient = to_v3(l.ambient);
-    t.diffuse = to_v3(l.diffuse);
-    t.specular = to_v3(l.specular);
+    t.direction = v3(l.direction);
+    t.position = v3(l.position);
+    t.ambient = v3(l.ambient);
+    t.diffuse = v3(l.diffuse);
+    t.specular = v3(l.specular);
     L.lights.push_back(t);
   }
-  L.global_ambient = to_v3(s.global_ambient);
-  L.eye = to_v3(s.camera.eye);
-  L.a = s.attenuation.a;
-  L.b = s.attenuation.b;
-  L.c = s.attenuation.c;
+  L.global_ambient = v3(s.global_ambient);
+  L.eye = v3(s.camera.eye);
+  L.att_a = in(s.attenuation.a);
+  L.att_b = in(s.attenuation.b);
+  L.att_c = in(s.attenuation.c);
   return L;
 }
 
-MaterialT<double> material_at(const Scene& s, const dvec4& color) {
-  MaterialT<double> m;
+template <typename T, typename In>
+MaterialT<T> material_at(const Scene& s, const Vec3<T>& color, In in) {
+  const auto v3 = [&](const dvec3& v) { return Vec3<T>(in(v.x), in(v.y), in(v.z)); };
+  MaterialT<T> m;
   if (s.material.base_from_vertex) {
-    m.ka = m.kd = V3(color.r, color.g, color.b);
+    m.ka = m.kd = color;
   } else {
-    m.ka = to_v3(s.material.ka);
-    m.kd = to_v3(s.material.kd);
+    m.ka = v3(s.material.ka);
+    m.kd = v3(s.material.kd);
   }
-  m.ks = to_v3(s.material.ks);
-  m.shininess = s.material.shininess;
+  m.ks = v3(s.material.ks);
+  m.shininess = in(s.material.shininess);
   return m;
 }
 
-Shade<double> shade_at(const Scene& s, const Lighting& L, const dvec4& color, const dvec3& p,
-                       const dvec3& n) {
-  return illuminate(L.sw, material_at(s, color), L.global_ambient, L.lights, L.a, L.b, L.c,
-                    to_v3(p), to_v3(n), L.eye);
+double exact(double v) { return v; }
+
+// A unit direction the shader may renormalise itself: the binary32 input, give or take the
+// rounding of a normalize.
+template <typename R> Band<R> unit_input(double v) { return Band<R>::input(v).widened(4.0, 1.0); }
+
+// y = M x (+ the translation column where `w` is 1), in the scalar T, with M's entries converted
+// by `in`.
+template <typename T, typename M, typename In>
+Vec3<T> transform(const M& m, const Vec3<T>& x, double w, In in) {
+  T r[3];
+  for (int row = 0; row < 3; ++row) {
+    T acc = in(m[0][row]) * x.x + in(m[1][row]) * x.y + in(m[2][row]) * x.z;
+    if (w != 0.0) acc = acc + in(m[3][row]);
+    r[row] = acc;
+  }
+  return {r[0], r[1], r[2]};
+}
+
+// A band interpolated with barycentrics `b`, each uncertain by `db`: since they sum to one, the
+// uncertainty moves the result by at most 2 db times the spread of the vertex values. The
+// interpolation's own binary32 arithmetic (a/w and 1/w each interpolated, then divided: two
+// three-term sums of products and a division) adds 16 ULPs of the largest value.
+template <typename R>
+Band<R> interpolate(const Band<R>& v0, const Band<R>& v1, const Band<R>& v2, const dvec3& b, double db) {
+  const Band<R>* v[3] = {&v0, &v1, &v2};
+  double lo = 0.0, hi = 0.0, vmin = v0.lo, vmax = v0.hi, mag = 0.0;
+  bool undef = false;
+  for (int i = 0; i < 3; ++i) {
+    lo += std::min(b[i] * v[i]->lo, b[i] * v[i]->hi);
+    hi += std::max(b[i] * v[i]->lo, b[i] * v[i]->hi);
+    vmin = std::min(vmin, v[i]->lo);
+    vmax = std::max(vmax, v[i]->hi);
+    mag = std::max(mag, v[i]->mag());
+    undef = undef || v[i]->undef;
+  }
+  const double d = 2.0 * db * (vmax - vmin) + 16.0 * R::scale * ulp32(mag);
+  return {lo - d, hi + d, undef};
+}
+template <typename R>
+Vec3<Band<R>> interpolate(const Vec3<Band<R>>& v0, const Vec3<Band<R>>& v1, const Vec3<Band<R>>& v2,
+                          const dvec3& b, double db) {
+  return {interpolate(v0.x, v1.x, v2.x, b, db), interpolate(v0.y, v1.y, v2.y, b, db),
+          interpolate(v0.z, v1.z, v2.z, b, db)};
 }
 
 double base_alpha(const Scene& s, const dvec4& color) {
@@ -145,8 +190,18 @@ double base_alpha(const Scene& s, const dvec4& color) {
 class Rasterizer {
  public:
   Rasterizer(const Scene& scene, const RasterOptions& opt, bool shade)
-      : s_(scene), opt_(opt), shade_(shade), fx_(derive_effects(scene)),
-        L_(make_lighting(scene, fx_)) {
+      : s_(scene), opt_(opt), shade_(shade), bands_(shade && opt.bands), fx_(derive_effects(scene)),
+        L_(make_lighting<double>(scene, exact)),
+        Lt_(make_lighting<HighpBand>(scene, HighpBand::input)),
+        Ll_(make_lighting<LooseBand>(scene, LooseBand::input)),
+        kernel_(kernel_for<double>(fx_.mask)),
+        kernel_t_(kernel_for<HighpBand>(fx_.mask)),
+        kernel_l_(kernel_for<LooseBand>(fx_.mask)) {
+    for (std::size_t i = 0; i < s_.lights.size(); ++i) {
+      const dvec3& d = s_.lights[i].direction;
+      Lt_.lights[i].direction = {unit_input<HighpRules>(d.x), unit_input<HighpRules>(d.y), unit_input<HighpRules>(d.z)};
+      Ll_.lights[i].direction = {unit_input<LooseRules>(d.x), unit_input<LooseRules>(d.y), unit_input<LooseRules>(d.z)};
+    }
     heads_.assign(static_cast<std::size_t>(s_.width) * static_cast<std::size_t>(s_.height), -1);
   }
 
@@ -176,8 +231,39 @@ class Rasterizer {
       v.world_normal = to_glm(unit);
       v.color = i < m.colors.size() ? m.colors[i] : dvec4(1.0);
       if (per_vertex) {
-        v.front = shade_at(s_, L_, v.color, v.world_pos, v.world_normal);
-        if (fx_.has(kTwoSided)) v.back = shade_at(s_, L_, v.color, v.world_pos, -v.world_normal);
+        v.front = shade(v.color, to_v3(v.world_pos), to_v3(v.world_normal));
+        if (fx_.has(kTwoSided)) v.back = shade(v.color, to_v3(v.world_pos), -to_v3(v.world_normal));
+      }
+    }
+    if (bands_) {
+      vertex_bands(vt_, Lt_, kernel_t_);
+      vertex_bands(vl_, Ll_, kernel_l_);
+    }
+  }
+
+  Shade<double> shade(const dvec4& color, const V3& p, const V3& n) const {
+    return kernel_(L_, material_at(s_, V3(color.r, color.g, color.b), exact), p, n);
+  }
+
+  template <typename R>
+  void vertex_bands(std::vector<VertexBand<R>>& out, const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel) {
+    using B = Band<R>;
+    const Mesh& m = s_.mesh;
+    const dmat3 nm = normal_matrix(s_.model);
+    const bool per_vertex = !fx_.has(kPerFragment);
+    out.resize(m.positions.size());
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+      VertexBand<R>& v = out[i];
+      const auto in3 = [](const dvec3& x) { return Vec3<B>(B::input(x.x), B::input(x.y), B::input(x.z)); };
+      v.world_pos = transform(s_.model, in3(m.positions[i]), 1.0, B::input);
+      const Vec3<B> raw = transform(nm, in3(i < m.normals.size() ? m.normals[i] : dvec3(0.0)), 0.0, B::input);
+      normalize_checked(raw, v.world_normal);
+      const dvec4 c = verts_[i].color;
+      v.color = in3(dvec3(c));
+      v.alpha = s_.material.base_from_vertex ? B::input(c.a) : B::input(s_.material.alpha);
+      if (per_vertex) {
+        v.front = kernel(L, material_at(s_, v.color, B::input), v.world_pos, v.world_normal).total();
+        if (fx_.has(kTwoSided)) v.back = kernel(L, material_at(s_, v.color, B::input), v.world_pos, -v.world_normal).total();
       }
     }
   }
@@ -271,6 +357,15 @@ class Rasterizer {
     // Barycentrics from the unsnapped positions
     const double area_f = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
     const double inv_area = 1.0 / area_f;
+    // How far a binary32 pipeline's barycentrics may be from these: window positions off by 8
+    // ULPs of the viewport's extent (a 4-term dot product, the division by w, the viewport
+    // transform) move each by that much times (sum of edge lengths) / (2 area); perspective
+    // correction scales it by the spread of 1/w; the arithmetic adds a few ULPs of 1.
+    const double win_err = 8.0 * 0x1p-24 * std::max(s_.width, s_.height);
+    const double perimeter = std::hypot(b.x - a.x, b.y - a.y) + std::hypot(c.x - b.x, c.y - b.y) +
+                             std::hypot(a.x - c.x, a.y - c.y);
+    const double w_lo = std::min({a.inv_w, b.inv_w, c.inv_w}), w_hi = std::max({a.inv_w, b.inv_w, c.inv_w});
+    const double db = win_err * 2.0 * perimeter / std::abs(area_f) * (w_hi / w_lo) + 16.0 * 0x1p-24;
     for (int py = y0; py <= y1; ++py) {
       const std::int64_t Py = py * kSubpixel + kSubpixel / 2;
       for (int px = x0; px <= x1; ++px) {
@@ -302,6 +397,7 @@ class Rasterizer {
         en.exact = exact;
         en.front = front;
         en.near_count = near_count;
+        en.db = db;
         if (near_count == 1) {
           en.near_edge = e[near_i].key;
           en.near_side = e[near_i].side;
@@ -343,7 +439,7 @@ class Rasterizer {
       const dvec3 p = v[0]->world_pos * b[0] + v[1]->world_pos * b[1] + v[2]->world_pos * b[2];
       dvec3 n = v[0]->world_normal * b[0] + v[1]->world_normal * b[1] + v[2]->world_normal * b[2];
       if (back) n = -n;
-      const Shade<double> sh = shade_at(s_, L_, color, p, n);
+      const Shade<double> sh = shade(color, to_v3(p), to_v3(n));
       out.ambient = to_glm(sh.ambient);
       out.diffuse = to_glm(sh.diffuse);
       out.specular = to_glm(sh.specular);
@@ -351,6 +447,48 @@ class Rasterizer {
     }
     out.rgba = dvec4(out.ambient + out.diffuse + out.specular, base_alpha(s_, color));
     return out;
+  }
+
+  // The band of one surface at one pixel, in rules R: RGBA.
+  template <typename R>
+  std::array<Band<R>, 4> evaluate_band(const Entry& en, const std::vector<VertexBand<R>>& vb,
+                                       const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, bool& undefined) const {
+    using B = Band<R>;
+    const auto& idx = s_.mesh.indices;
+    const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
+    const bool back = fx_.has(kTwoSided) && !en.front;
+    Vec3<B> rgb;
+    if (!fx_.has(kPerFragment)) {
+      rgb = back ? interpolate(v[0]->back, v[1]->back, v[2]->back, en.bary, en.db)
+                 : interpolate(v[0]->front, v[1]->front, v[2]->front, en.bary, en.db);
+    } else {
+      const Vec3<B> p = interpolate(v[0]->world_pos, v[1]->world_pos, v[2]->world_pos, en.bary, en.db);
+      Vec3<B> n = interpolate(v[0]->world_normal, v[1]->world_normal, v[2]->world_normal, en.bary, en.db);
+      if (back) n = -n;
+      const Vec3<B> color = interpolate(v[0]->color, v[1]->color, v[2]->color, en.bary, en.db);
+      const Shade<B> sh = kernel(L, material_at(s_, color, B::input), p, n);
+      undefined = undefined || sh.undefined;
+      rgb = sh.total();
+    }
+    const B alpha = interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, en.bary, en.db);
+    if (rgb.x.undef || rgb.y.undef || rgb.z.undef) undefined = true;
+    return {rgb.x, rgb.y, rgb.z, alpha};
+  }
+
+  // The band over every candidate surface of a pixel, written into `lo` and `hi`.
+  template <typename R>
+  void pixel_band(const std::vector<const Entry*>& cand, const std::vector<VertexBand<R>>& vb,
+                  const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, std::size_t pix, std::vector<double>& lo,
+                  std::vector<double>& hi, bool& undefined) const {
+    for (std::size_t k = 0; k < cand.size(); ++k) {
+      const std::array<Band<R>, 4> b = evaluate_band(*cand[k], vb, L, kernel, undefined);
+      for (std::size_t c = 0; c < 4; ++c) {
+        double& l = lo[4 * pix + c];
+        double& h = hi[4 * pix + c];
+        l = k == 0 ? b[c].lo : std::min(l, b[c].lo);
+        h = k == 0 ? b[c].hi : std::max(h, b[c].hi);
+      }
+    }
   }
 
   // 6.-7. Depth and the coverage class of every pixel
@@ -367,6 +505,8 @@ class Rasterizer {
         for (int c = 0; c < 4; ++c) ex.value[4 * i + static_cast<std::size_t>(c)] = s_.clear_color[c];
       ex.lo = ex.value;
       ex.hi = ex.value;
+      ex.loose_lo = ex.value;
+      ex.loose_hi = ex.value;
       ex.undefined.assign(n, 0);
       ex.ambient.assign(3 * n, 0.0);
       ex.diffuse.assign(3 * n, 0.0);
@@ -428,9 +568,14 @@ class Rasterizer {
         if (ex.coverage[out_pix] != Coverage::partial)
           ex.coverage[out_pix] = agree ? Coverage::full : Coverage::partial;
         for (int c = 0; c < 4; ++c) {
-          ex.value[4 * out_pix + static_cast<std::size_t>(c)] = wv.rgba[c];
-          ex.lo[4 * out_pix + static_cast<std::size_t>(c)] = lo[c];
-          ex.hi[4 * out_pix + static_cast<std::size_t>(c)] = hi[c];
+          const auto k = 4 * out_pix + static_cast<std::size_t>(c);
+          ex.value[k] = wv.rgba[c];
+          ex.lo[k] = ex.loose_lo[k] = lo[c];
+          ex.hi[k] = ex.loose_hi[k] = hi[c];
+        }
+        if (bands_ && ex.coverage[out_pix] == Coverage::full) {
+          pixel_band(cand, vt_, Lt_, kernel_t_, out_pix, ex.lo, ex.hi, undefined);
+          pixel_band(cand, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, undefined);
         }
         for (int c = 0; c < 3; ++c) {
           ex.ambient[3 * out_pix + static_cast<std::size_t>(c)] = wv.ambient[c];
@@ -445,10 +590,17 @@ class Rasterizer {
 
   const Scene& s_;
   RasterOptions opt_;
-  bool shade_;
+  bool shade_, bands_;
   Effects fx_;
-  Lighting L_;
+  LightingT<double> L_;
+  LightingT<HighpBand> Lt_;
+  LightingT<LooseBand> Ll_;
+  KernelFn<double> kernel_;
+  KernelFn<HighpBand> kernel_t_;
+  KernelFn<LooseBand> kernel_l_;
   std::vector<VertexOut> verts_;
+  std::vector<VertexBand<HighpRules>> vt_;
+  std::vector<VertexBand<LooseRules>> vl_;
   std::vector<Entry> entries_;
   std::vector<std::int32_t> heads_;
   std::uint32_t next_tri_ = 0;

@@ -7,8 +7,14 @@
 // high-precision types.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <utility>
+#include <vector>
+
+#include "shadecheck/reference/effects.h"
 
 namespace shadecheck::ref {
 
@@ -35,6 +41,15 @@ template <typename T> constexpr Vec3<T> reflect(const Vec3<T>& i, const Vec3<T>&
   return i - n * (T(2) * dot(n, i));
 }
 template <typename T> constexpr T max0(const T& a) { return a > T(0) ? a : T(0); }
+// `value()` where x > 0, else zero: the branch of the specular gate. (An interval type overloads
+// it to allow both sides where x may fall on either.)
+template <typename T, typename F> auto where_positive(const T& x, F&& value) -> decltype(value()) {
+  if (x > T(0)) return value();
+  return decltype(value())(T(0));
+}
+// Whether a value carries the mark of an operation GLSL leaves undefined (never, for plain
+// scalars: the kernel's checks mark those points itself).
+template <typename T> constexpr bool is_undefined(const Vec3<T>&) { return false; }
 
 // The smallest normal binary32 value: below it a conforming implementation may flush to zero,
 // so inversesqrt of a dot product that small is undefined (MODEL.md).
@@ -55,14 +70,6 @@ struct MaterialT {
   T shininess{1};
 };
 
-struct ModelSwitches {
-  bool blinn = false;
-  bool attenuation = false;
-  bool ambient = true;   // a term the scene does not call for is not evaluated at all
-  bool diffuse = true;
-  bool specular = true;
-};
-
 // The three terms, kept apart for attribution, and whether the GLSL specification leaves the
 // result open at this point. The values are always finite.
 template <typename T>
@@ -74,15 +81,17 @@ struct Shade {
 
 // Safe normalize: returns false (and a zero vector) where GLSL's normalize is undefined, i.e.
 // where dot(v, v) is zero or below binary32's normal range (inversesqrt(x <= 0)).
-template <typename T> bool normalize_checked(const Vec3<T>& v, Vec3<T>& out) {
+template <typename T> T inversesqrt(const T& x) {
   using std::sqrt;
+  return T(1) / sqrt(x);
+}
+template <typename T> bool normalize_checked(const Vec3<T>& v, Vec3<T>& out) {
   const T len2 = dot(v, v);
   if (!(len2 >= T(kMinNormalF32))) {
     out = Vec3<T>(T(0));
     return false;
   }
-  const T inv = T(1) / sqrt(len2);
-  out = v * inv;
+  out = v * inversesqrt(len2);  // GLSL 8.5: normalize(x) = x * inversesqrt(dot(x, x))
   return true;
 }
 
@@ -100,52 +109,118 @@ template <typename T> T pow_checked(const T& x, const T& y, bool& undefined) {
   return pow(x, y);
 }
 
+// The effect bits that shape the kernel (effects.h): the terms, the specular model, the light
+// kinds and the distance term. Sidedness, frequency and the base colour's source shape the
+// rasterizer around the kernel instead.
+inline constexpr std::uint32_t kKernelBits =
+    kAmbient | kGlobalAmbient | kDiffuse | kSpecular | kBlinn | kDirectional | kPoint | kAttenuation;
+// Every term and both light kinds: what a kernel that is not specialised has to do.
+inline constexpr std::uint32_t kAllEffects = kAmbient | kGlobalAmbient | kDiffuse | kSpecular | kDirectional |
+                                             kPoint | kAttenuation;
+
+// Masks that differ only in bits without meaning (Blinn without a specular term, a distance
+// term without a point light) share one kernel.
+constexpr std::uint32_t canonical_kernel_mask(std::uint32_t m) {
+  m &= kKernelBits;
+  if (!(m & kSpecular)) m &= ~std::uint32_t{kBlinn};
+  if (!(m & kPoint)) m &= ~std::uint32_t{kAttenuation};
+  return m;
+}
+
+// The scene-wide inputs of the kernel, in the kernel's scalar.
+template <typename T>
+struct LightingT {
+  std::vector<LightT<T>> lights;
+  Vec3<T> global_ambient;
+  Vec3<T> eye;
+  T att_a{1}, att_b{0}, att_c{0};
+};
+
 // I = R_a (.) I_ga + sum_i [ R_a (.) L_ia + f_i (R_d (.) L_id max(l.n, 0) + R_s (.) L_is s_i) ]
-//   p: world-space point; n_raw: the normal as it reaches the lighting (renormalised here);
-//   eye: the centre of projection.
-template <typename T, typename LightRange>
-Shade<T> illuminate(const ModelSwitches& sw, const MaterialT<T>& m, const Vec3<T>& global_ambient,
-                    const LightRange& lights, T att_a, T att_b, T att_c, const Vec3<T>& p,
-                    const Vec3<T>& n_raw, const Vec3<T>& eye) {
+//   p: world-space point; n_raw: the normal as it reaches the lighting (renormalised here).
+// Specialised at compile time for the effect mask M: a term, a light kind or a distance term the
+// scene does not call for is not in the code at all. Only a scene with both light kinds pays a
+// per-light test of the kind.
+template <std::uint32_t M, typename T>
+Shade<T> illuminate(const LightingT<T>& L, const MaterialT<T>& m, const Vec3<T>& p, const Vec3<T>& n_raw) {
   using std::sqrt;
+  constexpr bool kAmb = (M & kAmbient) != 0, kGlob = (M & kGlobalAmbient) != 0, kDiff = (M & kDiffuse) != 0,
+                 kSpec = (M & kSpecular) != 0, kBl = (M & kBlinn) != 0, kDir = (M & kDirectional) != 0,
+                 kPt = (M & kPoint) != 0, kAtt = (M & kAttenuation) != 0;
   Shade<T> out;
+  out.ambient = out.diffuse = out.specular = Vec3<T>(T(0));
   // Renormalise the normal _n_ and compute the view vector _v_
   Vec3<T> n, v;
   if (!normalize_checked(n_raw, n)) out.undefined = true;
-  if (sw.specular && !normalize_checked(eye - p, v)) out.undefined = true;
-
-  out.ambient = m.ka * global_ambient;
-  for (const LightT<T>& light : lights) {
-    if (sw.ambient) out.ambient += m.ka * light.ambient;
-    // Light vector _l_ and distance term _f_
-    Vec3<T> l = light.direction;
-    T f(1);
-    if (light.point) {
-      const Vec3<T> to_light = light.position - p;
-      if (!normalize_checked(to_light, l)) out.undefined = true;
-      if (sw.attenuation) {
-        const T d = sqrt(dot(to_light, to_light));
-        f = T(1) / (att_a + att_b * d + att_c * d * d);
+  if constexpr (kSpec) {
+    if (!normalize_checked(L.eye - p, v)) out.undefined = true;
+  }
+  if constexpr (kGlob) out.ambient = m.ka * L.global_ambient;
+  for (const LightT<T>& light : L.lights) {
+    if constexpr (kAmb) out.ambient += m.ka * light.ambient;
+    if constexpr (kDiff || kSpec) {
+      // Light vector _l_ and distance term _f_
+      bool point = kPt;
+      if constexpr (kPt && kDir) point = light.point;
+      Vec3<T> l = light.direction;
+      T f(1);
+      if (point) {
+        const Vec3<T> to_light = light.position - p;
+        if (!normalize_checked(to_light, l)) out.undefined = true;
+        if constexpr (kAtt) {
+          const T d = sqrt(dot(to_light, to_light));
+          f = T(1) / (L.att_a + L.att_b * d + L.att_c * d * d);
+        }
       }
-    }
-    const T ndotl = dot(l, n);
-    if (sw.diffuse) out.diffuse += m.kd * light.diffuse * (max0(ndotl) * f);
-    // Specular term _s_, zero wherever l.n <= 0
-    if (sw.specular && ndotl > T(0)) {
-      T base;
-      if (sw.blinn) {
-        Vec3<T> h;
-        if (!normalize_checked(l + v, h)) out.undefined = true;
-        base = max0(dot(n, h));
-      } else {
-        const Vec3<T> r = reflect(-l, n);  // 2 (l.n) n - l
-        base = max0(dot(r, v));
+      const T ndotl = dot(l, n);
+      if constexpr (kDiff) {
+        if constexpr (kAtt) {
+          out.diffuse += m.kd * light.diffuse * (max0(ndotl) * f);
+        } else {
+          out.diffuse += m.kd * light.diffuse * max0(ndotl);
+        }
       }
-      const T s = pow_checked(base, m.shininess, out.undefined);
-      out.specular += m.ks * light.specular * (s * f);
+      if constexpr (kSpec) {
+        // Specular term _s_, zero wherever l.n <= 0
+        out.specular += where_positive(ndotl, [&] {
+          T base;
+          if constexpr (kBl) {
+            Vec3<T> h;
+            if (!normalize_checked(l + v, h)) out.undefined = true;
+            base = max0(dot(n, h));
+          } else {
+            const Vec3<T> r = reflect(-l, n);  // 2 (l.n) n - l
+            base = max0(dot(r, v));
+          }
+          const T s = pow_checked(base, m.shininess, out.undefined);
+          if constexpr (kAtt) {
+            return m.ks * light.specular * (s * f);
+          } else {
+            return m.ks * light.specular * s;
+          }
+        });
+      }
     }
   }
+  if (is_undefined(out.ambient) || is_undefined(out.diffuse) || is_undefined(out.specular)) out.undefined = true;
   return out;
+}
+
+// The kernel for a mask chosen at run time: one table lookup per scene, none per pixel.
+template <typename T>
+using KernelFn = Shade<T> (*)(const LightingT<T>&, const MaterialT<T>&, const Vec3<T>&, const Vec3<T>&);
+
+namespace detail {
+template <typename T, std::size_t... I>
+constexpr auto kernel_table(std::index_sequence<I...>) {
+  return std::array<KernelFn<T>, sizeof...(I)>{&illuminate<canonical_kernel_mask(static_cast<std::uint32_t>(I)), T>...};
+}
+}  // namespace detail
+
+template <typename T>
+KernelFn<T> kernel_for(std::uint32_t mask) {
+  static constexpr auto table = detail::kernel_table<T>(std::make_index_sequence<kKernelBits + 1>{});
+  return table[canonical_kernel_mask(mask)];
 }
 
 }  // namespace shadecheck::ref

@@ -33,6 +33,9 @@ struct RasterOptions {
   // Candidate values of a pixel near a shared edge that differ by more than this (absolute,
   // output units) make the pixel partial rather than full.
   double agree = 1.0 / 4096.0;
+  // Compute the per-pixel bands (band.h) as well as the value. Off: the value alone, for
+  // benchmarks of the value kernel and coverage tests.
+  bool bands = true;
 };
 
 // The expected image. Images are stored top row first (as written to files); x right, y down.
@@ -40,7 +43,12 @@ struct Expected {
   int width = 0;
   int height = 0;
   std::vector<double> value;   // RGBA per pixel, unclamped I (what an RGBA32F target holds)
-  std::vector<double> lo, hi;  // RGBA band over the candidate values of the pixel
+  // RGBA per pixel: the band a conforming binary32 implementation may produce (GLSL's highp
+  // rules, band.h), over every surface that may cover the pixel, and the looser
+  // quality-warning band around it. Unclamped; the comparator quantises for RGBA8. Equal to
+  // `value` where no band was computed (background, partial pixels, bands off).
+  std::vector<double> lo, hi;
+  std::vector<double> loose_lo, loose_hi;
   std::vector<Coverage> coverage;
   std::vector<std::uint8_t> undefined;  // 1 where GLSL leaves the result open
   // Per-term images (RGB), for attribution of a student's image to terms.
