@@ -34,3 +34,13 @@ target_link_libraries(shadecheck_harness
 
 add_executable(shadecheck src/main.cpp)
 target_link_libraries(shadecheck PRIVATE shadecheck::harness CLI11::CLI11 shadecheck_warnings)
+
+# The golden GLSL, compiled into the binary so that it is found wherever shadecheck runs.
+set(_glsl_dir ${CMAKE_CURRENT_SOURCE_DIR}/glsl)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${_glsl_dir}/golden.vert ${_glsl_dir}/golden.frag ${_glsl_dir}/lighting.glsl)
+file(READ ${_glsl_dir}/golden.vert SHADECHECK_GOLDEN_VERT)
+file(READ ${_glsl_dir}/golden.frag SHADECHECK_GOLDEN_FRAG)
+file(READ ${_glsl_dir}/lighting.glsl SHADECHECK_GOLDEN_LIGHTING)
+configure_file(src/golden_sources.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/golden_sources.cpp @ONLY)
+target_sources(shadecheck_harness PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden_sources.cpp src/golden.cpp)

@@ -89,7 +89,7 @@ TEST(CaseFile, RejectsAnUnknownProfile) {
   TempDir dir;
   std::string text = case_text();
   text.replace(text.find("webgl-guide"), 11, "webgl");
-  EXPECT_EQ(load_error(dir, text), "case.toml:5: unknown profile 'webgl' (known: webgl-guide, icg)");
+  EXPECT_EQ(load_error(dir, text), "case.toml:5: unknown profile 'webgl' (known: webgl-guide, icg, native)");
 }
 
 TEST(CaseFile, RejectsAColourOutOfRange) {

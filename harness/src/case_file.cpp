@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <toml++/toml.h>
 
+#include "shadecheck/golden.h"
 #include "shadecheck/profile.h"
 #include "shadecheck/reference/mesh.h"
 
@@ -185,8 +186,10 @@ class Reader {
   }
 
   // A shader path relative to the case file.
-  ShaderFile shader(const toml::table& t, const char* key, const std::string& where) const {
+  // "golden" names the project's golden shader of that stage.
+  ShaderFile shader(const toml::table& t, const char* key, const std::string& where, const ShaderFile& golden) const {
     const std::string rel = req_string(t, key, where);
+    if (rel == "golden") return golden;
     const fs::path p = fs::path(file_).parent_path() / rel;
     std::error_code ec;
     if (!fs::is_regular_file(p, ec)) fail(t.get(key), fmt::format("cannot read shader '{}' ({}): no such file", rel, p.string()));
@@ -347,16 +350,21 @@ void load_case(const Reader& r, const toml::table& doc, const std::string& text,
     }
   }
 
-  const toml::table& sh = *r.table(doc, "shader", true, "");
-  r.only(sh, "[shader]", {"profile", "vertex", "fragment"});
-  c.profile = r.req_string(sh, "profile", "[shader]");
-  if (!builtin_profile(c.profile)) {
-    std::string known;
-    for (const auto& n : builtin_profile_names()) known += (known.empty() ? "" : ", ") + n;
-    r.fail(sh.get("profile"), fmt::format("unknown profile '{}' (known: {})", c.profile, known));
+  // No [shader]: the golden GLSL (profile native), specialised for the case's effects
+  c.profile = "native";
+  c.vertex = golden_vertex();
+  c.fragment = golden_fragment();
+  if (const toml::table* sh = r.table(doc, "shader", false, "")) {
+    r.only(*sh, "[shader]", {"profile", "vertex", "fragment"});
+    c.profile = r.req_string(*sh, "profile", "[shader]");
+    if (!builtin_profile(c.profile)) {
+      std::string known;
+      for (const auto& n : builtin_profile_names()) known += (known.empty() ? "" : ", ") + n;
+      r.fail(sh->get("profile"), fmt::format("unknown profile '{}' (known: {})", c.profile, known));
+    }
+    c.vertex = r.shader(*sh, "vertex", "[shader]", golden_vertex());
+    c.fragment = r.shader(*sh, "fragment", "[shader]", golden_fragment());
   }
-  c.vertex = r.shader(sh, "vertex", "[shader]");
-  c.fragment = r.shader(sh, "fragment", "[shader]");
 
   ref::Scene& s = c.scene;
   if (const toml::table* img = r.table(doc, "image", false, "")) {
@@ -430,8 +438,8 @@ void load_mutant(const Reader& r, const toml::table& doc, const std::string& tex
   m.file_hash = fnv1a64_hex(text);
   m.name = r.req_string(t, "name", "[mutant]");
   m.mistake = r.req_string(t, "mistake", "[mutant]");
-  m.vertex = r.shader(t, "vertex", "[mutant]");
-  m.fragment = r.shader(t, "fragment", "[mutant]");
+  m.vertex = r.shader(t, "vertex", "[mutant]", golden_vertex());
+  m.fragment = r.shader(t, "fragment", "[mutant]", golden_fragment());
   const toml::node* n = t.get("cases");
   if (!n || !n->is_array() || n->as_array()->empty())
     r.fail_line(n ? static_cast<int>(n->source().begin.line) : Reader::line_of(t),

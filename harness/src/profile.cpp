@@ -113,6 +113,37 @@ Profile make_icg() {
   return p;
 }
 
+Profile make_native() {
+  Profile p;
+  p.name = "native";
+  p.description = "shadecheck's own: the whole model in world space, any number of lights (the golden GLSL's)";
+  p.entries = {
+      {"a_Position", Quantity::position, true, GL_FLOAT_VEC3, 3, 1.0f, "object-space position"},
+      {"a_Normal", Quantity::normal, true, GL_FLOAT_VEC3, 3, 0.0f, "object-space normal"},
+      {"a_Color", Quantity::color, true, GL_FLOAT_VEC4, 4, 1.0f, "base colour (k_a = k_d) where the case takes it per vertex"},
+      {"u_MvpMatrix", Quantity::mvp_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "projection x view x model"},
+      {"u_ModelMatrix", Quantity::model_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "model -> world"},
+      {"u_NormalMatrix", Quantity::normal_matrix3, false, GL_FLOAT_MAT3, 0, 1.0f,
+       "transpose(inverse(upper 3x3 of model))"},
+      {"u_EyePosition", Quantity::eye_position, false, GL_FLOAT_VEC3, 0, 1.0f, "world-space eye position"},
+      {"u_Ka", Quantity::material_ka, false, GL_FLOAT_VEC3, 0, 1.0f, "ambient reflection k_a"},
+      {"u_Kd", Quantity::material_kd, false, GL_FLOAT_VEC3, 0, 1.0f, "diffuse reflection k_d"},
+      {"u_Ks", Quantity::material_ks, false, GL_FLOAT_VEC3, 0, 1.0f, "specular reflection k_s"},
+      {"u_Shininess", Quantity::shininess, false, GL_FLOAT, 0, 1.0f, "shininess alpha"},
+      {"u_Alpha", Quantity::material_alpha, false, GL_FLOAT, 0, 1.0f, "output alpha of the material"},
+      {"u_GlobalAmbient", Quantity::global_ambient, false, GL_FLOAT_VEC3, 0, 1.0f, "global ambient I_ga"},
+      {"u_Attenuation", Quantity::attenuation, false, GL_FLOAT_VEC3, 0, 1.0f,
+       "(a, b, c) of 1/(a + b d + c d^2); (1, 0, 0) where the case has none"},
+      {"u_LightCount", Quantity::light_count, false, GL_INT, 0, 1.0f, "how many lights the case has"},
+      {"u_LightPosition", Quantity::lights_position, false, GL_FLOAT_VEC4, 0, 1.0f,
+       "per light: w = 1 a point light at xyz; w = 0 the unit direction toward it", true},
+      {"u_LightAmbient", Quantity::lights_ambient, false, GL_FLOAT_VEC3, 0, 1.0f, "per light: ambient L_a", true},
+      {"u_LightDiffuse", Quantity::lights_diffuse, false, GL_FLOAT_VEC3, 0, 1.0f, "per light: diffuse L_d", true},
+      {"u_LightSpecular", Quantity::lights_specular, false, GL_FLOAT_VEC3, 0, 1.0f, "per light: specular L_s", true},
+  };
+  return p;
+}
+
 std::vector<float> floats(const dvec3& v) {
   return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
 }
@@ -150,12 +181,14 @@ dvec3 ambient_sum(const ref::Scene& s) {
 const Profile* builtin_profile(std::string_view name) {
   static const Profile webgl = make_webgl_guide();
   static const Profile icg = make_icg();
+  static const Profile native = make_native();
   if (name == webgl.name) return &webgl;
   if (name == icg.name) return &icg;
+  if (name == native.name) return &native;
   return nullptr;
 }
 
-std::vector<std::string> builtin_profile_names() { return {"webgl-guide", "icg"}; }
+std::vector<std::string> builtin_profile_names() { return {"webgl-guide", "icg", "native"}; }
 
 const char* gl_type_name(unsigned t) {
   switch (t) {
@@ -234,6 +267,28 @@ Supplied supply_uniform(Quantity q, const ref::Scene& s) {
     case Quantity::specular_product: {
       const ref::Light* l = single_light(s, why);
       return l ? ok(floats(dvec4(s.material.ks * l->specular, 1.0))) : no(why);
+    }
+    case Quantity::normal_matrix3: return ok(floats_mat(ref::normal_matrix(M)));
+    case Quantity::material_ka: return ok(floats(s.material.ka));
+    case Quantity::material_kd: return ok(floats(s.material.kd));
+    case Quantity::material_ks: return ok(floats(s.material.ks));
+    case Quantity::material_alpha: return ok({static_cast<float>(s.material.alpha)});
+    case Quantity::global_ambient: return ok(floats(s.global_ambient));
+    case Quantity::light_count: return ok({static_cast<float>(s.lights.size())});
+    case Quantity::lights_position:
+    case Quantity::lights_ambient:
+    case Quantity::lights_diffuse:
+    case Quantity::lights_specular: {
+      std::vector<float> out;
+      for (const ref::Light& l : s.lights) {
+        std::vector<float> v;
+        if (q == Quantity::lights_position)
+          v = l.kind == ref::LightKind::point ? floats(dvec4(l.position, 1.0)) : floats(dvec4(l.direction, 0.0));
+        else
+          v = floats(q == Quantity::lights_ambient ? l.ambient : q == Quantity::lights_diffuse ? l.diffuse : l.specular);
+        out.insert(out.end(), v.begin(), v.end());
+      }
+      return ok(out);
     }
     case Quantity::position:
     case Quantity::normal:

@@ -1,5 +1,7 @@
 #include "shadecheck/renderer.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -37,7 +39,7 @@ std::string strip_array_suffix(std::string name) {
 
 }  // namespace
 
-std::string rewrite_info_log(const std::string& log, const std::string& path, int line_offset) {
+std::string rewrite_info_log(const std::string& log, const std::string& path, const LineMap& lines) {
   // Mesa: "0:12(5): error: ..."; other drivers: "ERROR: 0:12: ..."
   static const std::regex mesa(R"((\d+):(\d+)\((\d+)\):)");
   static const std::regex other(R"(ERROR: (\d+):(\d+):)");
@@ -47,10 +49,10 @@ std::string rewrite_info_log(const std::string& log, const std::string& path, in
   while (std::getline(in, line)) {
     std::smatch m;
     if (std::regex_search(line, m, mesa)) {
-      const int l = std::stoi(m[2]) - line_offset;
+      const int l = lines.to_file(std::stoi(m[2]));
       line = m.prefix().str() + path + ":" + std::to_string(l) + ":" + m[3].str() + ":" + m.suffix().str();
     } else if (std::regex_search(line, m, other)) {
-      const int l = std::stoi(m[2]) - line_offset;
+      const int l = lines.to_file(std::stoi(m[2]));
       line = m.prefix().str() + path + ":" + std::to_string(l) + ": error:" + m.suffix().str();
     }
     out += line + "\n";
@@ -104,7 +106,7 @@ unsigned Renderer::compile(unsigned stage, const ShaderFile& file) {
   log.resize(std::strlen(log.c_str()));
   if (!ok) {
     gl_.DeleteShader(sh);
-    const std::string rewritten = rewrite_info_log(log, file.path);
+    const std::string rewritten = rewrite_info_log(log, file.path, file.lines);
     // The first error line, as the headline
     std::smatch m;
     int line = 0;
@@ -217,9 +219,9 @@ const Program& Renderer::program(const ShaderFile& vertex, const ShaderFile& fra
 void Renderer::check_interface(const Program& prog, const Profile& profile, const ref::Scene& scene,
                                const std::string& case_file) const {
   const auto where = [&](const std::string& name, int& line) -> const std::string& {
-    line = declaration_line(prog.vertex.text, name);
+    line = prog.vertex.lines.to_file(declaration_line(prog.vertex.text, name));
     if (line > 0) return prog.vertex.path;
-    line = declaration_line(prog.fragment.text, name);
+    line = prog.fragment.lines.to_file(declaration_line(prog.fragment.text, name));
     return line > 0 ? prog.fragment.path : prog.vertex.path;
   };
   const auto check = [&](const ActiveVar& v, bool attribute) {
@@ -233,13 +235,17 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
                                          " (nearest known names: " + join(profile.nearest(v.name, attribute)) + ")"});
     }
     const bool type_ok = attribute ? (v.type == GL_FLOAT_VEC4 || v.type == GL_FLOAT_VEC3) : v.type == e->gl_type;
-    if (!type_ok || (!attribute && v.size != 1)) {
+    if (!type_ok || (!attribute && v.size != 1 && !e->per_light)) {
       throw ShaderError(ShaderError::Kind::interface,
                         {file, line, std::string(kind) + " '" + v.name + "' is declared " + gl_type_name(v.type) +
                                          (v.size > 1 ? "[" + std::to_string(v.size) + "]" : "") + "; profile " +
                                          profile.name + " gives it as " + gl_type_name(e->gl_type) + " (" +
                                          e->meaning + ")"});
     }
+    if (e->per_light && static_cast<std::size_t>(v.size) < scene.lights.size())
+      throw InputError(case_file, 0,
+                       fmt::format("the case has {} lights; uniform '{}' declared at {}:{} holds {}", scene.lights.size(),
+                                   v.name, file, line, v.size));
     if (!attribute) {
       const Supplied s = supply_uniform(e->quantity, scene);
       if (!s.why_not.empty())
@@ -293,12 +299,31 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
   for (const ActiveVar& u : unis) {
     const ProfileEntry* e = profile.find(u.name);
     if (!e) continue;
-    const Supplied s = supply_uniform(e->quantity, scene);
+    Supplied s = supply_uniform(e->quantity, scene);
+    // Arrays (one element per light): the case's lights, then zeros to the declared size
+    const std::size_t size = static_cast<std::size_t>(std::max(u.size, 1));
+    const auto count = [&](std::size_t components) {
+      s.data.resize(std::max(s.data.size(), size * components), 0.0f);
+      return static_cast<GLsizei>(size);
+    };
     const float* d = s.data.data();
     switch (u.type) {
+      case GL_INT: {
+        const GLint i = static_cast<GLint>(s.data.empty() ? 0.0f : s.data[0]);
+        gl_.Uniform1iv(u.location, 1, &i);
+        break;
+      }
       case GL_FLOAT: gl_.Uniform1fv(u.location, 1, d); break;
-      case GL_FLOAT_VEC3: gl_.Uniform3fv(u.location, 1, d); break;
-      case GL_FLOAT_VEC4: gl_.Uniform4fv(u.location, 1, d); break;
+      case GL_FLOAT_VEC3: {
+        const GLsizei n = count(3);
+        gl_.Uniform3fv(u.location, n, s.data.data());
+        break;
+      }
+      case GL_FLOAT_VEC4: {
+        const GLsizei n = count(4);
+        gl_.Uniform4fv(u.location, n, s.data.data());
+        break;
+      }
       case GL_FLOAT_MAT3: gl_.UniformMatrix3fv(u.location, 1, GL_FALSE, d); break;
       case GL_FLOAT_MAT4: gl_.UniformMatrix4fv(u.location, 1, GL_FALSE, d); break;
       default: break;

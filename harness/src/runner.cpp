@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "shadecheck/golden.h"
 #include "shadecheck/profile.h"
 #include "shadecheck/reference/raster.h"
 #include "shadecheck/report.h"
@@ -27,6 +28,7 @@ bool has_quantity(const Program& p, const Profile& profile, Quantity q) {
 // the case is not applicable to the shader, for this reason (PROFILES.md).
 std::string not_applicable_reason(const Program& p, const Profile& profile, const ref::Scene& s) {
   const ref::Effects fx = ref::derive_effects(s);
+  if (profile.name == "native") return {};  // every quantity of the model reaches it
   const bool icg = profile.name == "icg";
   const auto has = [&](Quantity q) { return has_quantity(p, profile, q); };
   if (s.lights.size() > 1)
@@ -100,8 +102,15 @@ std::string cpu_model() {
 
 CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& ex, const MutantSpec* mutant,
                     Target t, const std::string& out_dir, bool write_images) {
-  const ShaderFile& vs = mutant ? mutant->vertex : c.vertex;
-  const ShaderFile& fs = mutant ? mutant->fragment : c.fragment;
+  ShaderFile vs = mutant ? mutant->vertex : c.vertex;
+  ShaderFile fs = mutant ? mutant->fragment : c.fragment;
+  // Shaders of the native profile (the golden ones and those derived from them) take the case's
+  // effect set as #defines
+  if (c.profile == "native") {
+    const std::string defines = effect_defines(ex.effects);
+    vs = with_defines(vs, defines);
+    fs = with_defines(fs, defines);
+  }
   CaseResult r;
   if (mutant) {
     r.mutant = mutant->name;

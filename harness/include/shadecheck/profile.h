@@ -20,6 +20,9 @@ enum class Quantity {
   // icg (eye space)
   model_view_matrix, projection_matrix, normal_matrix3_eye, light_position_eye, ambient_product,
   diffuse_product, specular_product,
+  // native (world space, any number of lights)
+  normal_matrix3, material_ka, material_kd, material_ks, material_alpha, global_ambient, light_count,
+  lights_position, lights_ambient, lights_diffuse, lights_specular,
 };
 
 struct ProfileEntry {
@@ -30,6 +33,7 @@ struct ProfileEntry {
   int components = 0;     // attributes: how many floats are supplied per vertex
   float w = 1.0f;         // attributes supplied with 4 components: the fourth
   std::string meaning;
+  bool per_light = false;  // an array with one element per light (at least as many as the case has)
 };
 
 struct Profile {
@@ -45,7 +49,7 @@ struct Profile {
   [[nodiscard]] std::vector<std::string> nearest(std::string_view declared, bool attribute) const;
 };
 
-// "webgl-guide" | "icg"; nullptr for an unknown name.
+// "webgl-guide" | "icg" | "native"; nullptr for an unknown name.
 const Profile* builtin_profile(std::string_view name);
 std::vector<std::string> builtin_profile_names();
 

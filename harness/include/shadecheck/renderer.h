@@ -16,9 +16,24 @@
 
 namespace shadecheck {
 
+// Lines the harness inserted into a shader (#defines after the #version line), so that the
+// driver's line numbers can be mapped back to the file's.
+struct LineMap {
+  int inserted_after = 0;  // the file's line after which they stand (0: at the top)
+  int inserted = 0;        // how many
+  [[nodiscard]] int to_file(int line) const {
+    if (line <= inserted_after) return line;
+    if (line <= inserted_after + inserted) return inserted_after;  // in the inserted lines
+    return line - inserted;
+  }
+};
+
 struct ShaderFile {
   std::string path;  // as the user named it; used in every message
   std::string text;
+  LineMap lines;
+  ShaderFile() = default;
+  ShaderFile(std::string p, std::string t, LineMap l = {}) : path(std::move(p)), text(std::move(t)), lines(l) {}
 };
 
 // A shader that does not compile or link, or whose interface the profile cannot bind. Bad input
@@ -53,7 +68,7 @@ struct Program {
 };
 
 // Rewrites a driver's info log so that "0:12(5): error: ..." reads "shader.vert:12:5: error: ...".
-std::string rewrite_info_log(const std::string& log, const std::string& path, int line_offset = 0);
+std::string rewrite_info_log(const std::string& log, const std::string& path, const LineMap& lines = {});
 
 // "#version 300 es" -> {300, true}; no directive -> {110, false} (desktop GLSL's default)
 struct GlslVersion {
