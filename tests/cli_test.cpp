@@ -1,6 +1,9 @@
 // End to end: the shadecheck binary in a child process, as a user runs it.
 #include <gtest/gtest.h>
 
+#include <set>
+#include <nlohmann/json.hpp>
+
 #include <sys/wait.h>
 
 #include <array>
@@ -70,11 +73,35 @@ TEST(Cli, SeedCasesPassOnEglSurfacelessToo) {
   }
 }
 
+// The library's promise: every golden run lies inside its tight band on every full pixel, and
+// no band is so wide that a mutant slips through it.
 TEST(Cli, WholeSuiteCatchesEveryMutant) {
-  const Outcome r = shadecheck("run '" + kCases + "' --no-images");
+  TempDir dir;
+  const Outcome r = shadecheck("run '" + kCases + "' --no-images --out '" + dir.str() + "'");
   EXPECT_EQ(r.rc, 0) << r.out;
   EXPECT_EQ(r.out.find("MUTANT MISSED"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("MUTANT CAUGHT   mutants.unclamped_ndotl"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(mutation score 100%)"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(read(dir.str() + "/results.json"));
+  std::set<std::string> cases;
+  std::size_t golden_runs = 0;
+  for (const auto& c : j["results"]) {
+    if (c.contains("mutant")) continue;
+    cases.insert(c["case"].get<std::string>());
+    EXPECT_EQ(c["verdict"], "pass") << c["id"] << ": " << c["reason"];
+    if (c["tolerance"]["mode"] != "band") continue;
+    ++golden_runs;
+    EXPECT_EQ(c["metrics"]["over_warn"], 0) << c["id"] << ": pixels outside the tight band";
+    // RGBA32F bands stay well under the mistakes the mutants make (1e-2 and up); they are
+    // widest where a branch may go either way (the terminator) or a high power amplifies
+    if (c["target"] == "rgba32f") {
+      EXPECT_LT(c["metrics"]["mean_band_width"].get<double>(), 1e-3) << c["id"];
+    }
+  }
+  EXPECT_GE(cases.size(), 40u);
+  EXPECT_GE(golden_runs, 80u);
+  EXPECT_GE(j["mutants"].size(), 15u);
+  for (const auto& m : j["mutants"]) EXPECT_TRUE(m["caught"].get<bool>()) << m["name"];
 }
 
 TEST(Cli, MutantAsACasesOwnShaderFailsWithItsWorstPixelNamed) {

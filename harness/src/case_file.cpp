@@ -4,11 +4,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
+#include <tiny_obj_loader.h>
 #include <toml++/toml.h>
 
 #include "shadecheck/golden.h"
@@ -203,13 +205,70 @@ class Reader {
   std::string file_;
 };
 
-ref::Mesh read_mesh(const Reader& r, const toml::table& t) {
-  r.only(t, "[mesh]", {"kind", "color", "stacks", "slices", "divisions"});
-  const std::string kind = r.choice(t, "kind", {"cube", "sphere", "plane"}, "cube");
+// A Wavefront OBJ file through tinyobjloader: triangulated, one vertex per distinct
+// (position, normal) pair. Without normals in the file, smooth normals are computed (the
+// area-weighted sum of the faces around each position).
+ref::Mesh load_obj(const std::string& path, const Reader& r, const toml::node* where) {
+  tinyobj::ObjReaderConfig cfg;
+  cfg.triangulate = true;
+  cfg.vertex_color = false;
+  tinyobj::ObjReader obj;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) r.fail(where, fmt::format("cannot read mesh '{}': no such file", path));
+  if (!obj.ParseFromFile(path, cfg)) {
+    std::string msg = obj.Error();
+    while (!msg.empty() && msg.back() == '\n') msg.pop_back();
+    r.fail(where, fmt::format("mesh '{}' is not a valid OBJ file: {}", path, msg));
+  }
+  const tinyobj::attrib_t& a = obj.GetAttrib();
   ref::Mesh m;
-  if (kind == "cube") m = ref::make_cube();
-  else if (kind == "sphere") m = ref::make_sphere(r.integer(t, "stacks", 16, 2, 4096), r.integer(t, "slices", 32, 3, 4096));
-  else m = ref::make_plane(r.integer(t, "divisions", 1, 1, 4096));
+  m.name = fs::path(path).filename().string();
+  std::map<std::pair<int, int>, std::uint32_t> seen;
+  const bool have_normals = !a.normals.empty();
+  for (const tinyobj::shape_t& shape : obj.GetShapes()) {
+    for (const tinyobj::index_t& i : shape.mesh.indices) {
+      const int vn = have_normals ? i.normal_index : -1;
+      if (have_normals && vn < 0)
+        r.fail(where, fmt::format("mesh '{}': shape '{}' has faces without normals while others have them", path, shape.name));
+      auto [it, fresh] = seen.try_emplace({i.vertex_index, vn}, static_cast<std::uint32_t>(m.positions.size()));
+      if (fresh) {
+        const auto vi = static_cast<std::size_t>(i.vertex_index);
+        m.positions.emplace_back(a.vertices[3 * vi], a.vertices[3 * vi + 1], a.vertices[3 * vi + 2]);
+        const auto ni = static_cast<std::size_t>(std::max(vn, 0));
+        m.normals.push_back(have_normals ? dvec3(a.normals[3 * ni], a.normals[3 * ni + 1], a.normals[3 * ni + 2]) : dvec3(0.0));
+      }
+      m.indices.push_back(it->second);
+    }
+  }
+  if (m.indices.empty()) r.fail(where, fmt::format("mesh '{}' has no faces", path));
+  if (!have_normals) {
+    for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+      const dvec3& p0 = m.positions[m.indices[t]];
+      const dvec3 n = glm::cross(m.positions[m.indices[t + 1]] - p0, m.positions[m.indices[t + 2]] - p0);
+      for (int k = 0; k < 3; ++k) m.normals[m.indices[t + static_cast<std::size_t>(k)]] += n;
+    }
+  }
+  return m;
+}
+
+ref::Mesh read_mesh(const Reader& r, const toml::table& t) {
+  r.only(t, "[mesh]", {"kind", "color", "stacks", "slices", "divisions", "major", "minor", "rings", "sides", "file"});
+  const std::string kind = r.choice(t, "kind", {"cube", "sphere", "plane", "torus", "obj"}, "cube");
+  ref::Mesh m;
+  if (kind == "cube") {
+    m = ref::make_cube();
+  } else if (kind == "sphere") {
+    m = ref::make_sphere(r.integer(t, "stacks", 16, 2, 4096), r.integer(t, "slices", 32, 3, 4096));
+  } else if (kind == "plane") {
+    m = ref::make_plane(r.integer(t, "divisions", 1, 1, 4096));
+  } else if (kind == "torus") {
+    const double major = r.number(t, "major", 1.0), minor = r.number(t, "minor", 0.4);
+    if (!(minor > 0.0 && major > minor)) r.fail_line(Reader::line_of(t), "a torus needs major > minor > 0");
+    m = ref::make_torus(major, minor, r.integer(t, "rings", 32, 3, 4096), r.integer(t, "sides", 16, 3, 4096));
+  } else {
+    const std::string rel = r.req_string(t, "file", "[mesh] of kind \"obj\"");
+    m = load_obj((fs::path(r.file()).parent_path() / rel).lexically_normal().string(), r, t.get("file"));
+  }
   if (const toml::node* n = t.get("color")) {
     auto v = r.numbers(*n, "'color'", 3, 4);
     for (double c : v)
@@ -432,14 +491,40 @@ void load_case(const Reader& r, const toml::table& doc, const std::string& text,
 void load_mutant(const Reader& r, const toml::table& doc, const std::string& text, Suite& suite) {
   r.only(doc, "the mutant file", {"mutant"});
   const toml::table& t = *r.table(doc, "mutant", true, "");
-  r.only(t, "[mutant]", {"name", "mistake", "vertex", "fragment", "cases"});
+  r.only(t, "[mutant]", {"name", "mistake", "profile", "vertex", "fragment", "cases", "edit"});
   MutantSpec m;
   m.file = r.file();
   m.file_hash = fnv1a64_hex(text);
   m.name = r.req_string(t, "name", "[mutant]");
   m.mistake = r.req_string(t, "mistake", "[mutant]");
-  m.vertex = r.shader(t, "vertex", "[mutant]", golden_vertex());
-  m.fragment = r.shader(t, "fragment", "[mutant]", golden_fragment());
+  m.profile = r.opt_string(t, "profile").value_or("native");
+  if (!builtin_profile(m.profile)) r.fail(t.get("profile"), fmt::format("unknown profile '{}'", m.profile));
+  // Shaders default to the golden ones; [[mutant.edit]] tables then change their text
+  m.vertex = t.get("vertex") ? r.shader(t, "vertex", "[mutant]", golden_vertex()) : golden_vertex();
+  m.fragment = t.get("fragment") ? r.shader(t, "fragment", "[mutant]", golden_fragment()) : golden_fragment();
+  if (const toml::node* e = t.get("edit")) {
+    const toml::array* a = e->as_array();
+    if (!a || !a->is_array_of_tables()) r.fail(e, "edits are given as [[mutant.edit]] tables with 'find' and 'replace'");
+    for (const toml::node& en : *a) {
+      const toml::table& et = *en.as_table();
+      r.only(et, "[[mutant.edit]]", {"find", "replace"});
+      const std::string find = r.req_string(et, "find", "[[mutant.edit]]");
+      const std::string repl = r.req_string(et, "replace", "[[mutant.edit]]");
+      if (find.empty()) r.fail(et.get("find"), "'find' must not be empty");
+      std::size_t hits = 0;
+      for (ShaderFile* f : {&m.vertex, &m.fragment}) {
+        for (std::size_t at = f->text.find(find); at != std::string::npos; at = f->text.find(find, at + repl.size())) {
+          f->text.replace(at, find.size(), repl);
+          ++hits;
+        }
+      }
+      if (hits == 0)
+        r.fail(et.get("find"), fmt::format("'find' text \"{}\" appears in neither {} nor {}", find, m.vertex.path,
+                                           m.fragment.path));
+    }
+    m.vertex.path = m.file + " (" + m.vertex.path + ", edited)";
+    m.fragment.path = m.file + " (" + m.fragment.path + ", edited)";
+  }
   const toml::node* n = t.get("cases");
   if (!n || !n->is_array() || n->as_array()->empty())
     r.fail_line(n ? static_cast<int>(n->source().begin.line) : Reader::line_of(t),

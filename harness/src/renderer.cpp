@@ -1,6 +1,5 @@
 #include "shadecheck/renderer.h"
 
-#include <fmt/format.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -242,10 +241,6 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
                                          profile.name + " gives it as " + gl_type_name(e->gl_type) + " (" +
                                          e->meaning + ")"});
     }
-    if (e->per_light && static_cast<std::size_t>(v.size) < scene.lights.size())
-      throw InputError(case_file, 0,
-                       fmt::format("the case has {} lights; uniform '{}' declared at {}:{} holds {}", scene.lights.size(),
-                                   v.name, file, line, v.size));
     if (!attribute) {
       const Supplied s = supply_uniform(e->quantity, scene);
       if (!s.why_not.empty())
@@ -300,10 +295,12 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
     const ProfileEntry* e = profile.find(u.name);
     if (!e) continue;
     Supplied s = supply_uniform(e->quantity, scene);
-    // Arrays (one element per light): the case's lights, then zeros to the declared size
+    // Arrays (one element per light): the case's lights, then zeros to the active size. A
+    // shader whose active array is shorter than the case's lights reads fewer lights than it
+    // must: the image shows it.
     const std::size_t size = static_cast<std::size_t>(std::max(u.size, 1));
     const auto count = [&](std::size_t components) {
-      s.data.resize(std::max(s.data.size(), size * components), 0.0f);
+      s.data.resize(size * components, 0.0f);
       return static_cast<GLsizei>(size);
     };
     const float* d = s.data.data();

@@ -80,7 +80,7 @@ std::string summary_line(const RunReport& rep) {
   std::string s = fmt::format("Summary: {} pass, {} warn, {} fail", pass, warn, fail);
   if (na) s += fmt::format(", {} not applicable", na);
   if (other) s += fmt::format(", {} errors", other);
-  if (run) s += fmt::format("; mutants: {} of {} caught", caught, run);
+  if (run) s += fmt::format("; mutants: {} of {} caught (mutation score {:.0f}%)", caught, run, 100.0 * caught / run);
   if (!rep.input_errors.empty()) s += fmt::format("; {} bad input file(s)", rep.input_errors.size());
   s += fmt::format("; wall time {:.2f} s", rep.wall_seconds);
   return s;
@@ -88,7 +88,8 @@ std::string summary_line(const RunReport& rep) {
 
 namespace {
 nlohmann::json tolerance_json(const Tolerance& t, const std::string& unit) {
-  nlohmann::json j{{"unit", unit}, {"fail", t.fail}, {"fail_percent", t.fail_percent}};
+  nlohmann::json j{{"mode", tolerance_mode_name(t.mode)}, {"unit", unit}, {"fail_percent", t.fail_percent}};
+  if (t.mode == ToleranceMode::threshold) j["fail"] = t.fail;
   if (std::isfinite(t.warn)) j["warn"] = t.warn;
   if (std::isfinite(t.hard_fail)) j["hard_fail"] = t.hard_fail;
   return j;
@@ -146,6 +147,9 @@ nlohmann::json results_json(const RunReport& rep) {
                       {"over_fail", m.over_fail},
                       {"over_fail_percent", m.over_fail_percent},
                       {"over_warn", m.over_warn},
+                      {"max_band_width", m.max_band_width},
+                      {"mean_band_width", m.mean_band_width},
+                      {"max_excess", finite_or(m.max_excess, -1.0)},
                       {"nonfinite", m.nonfinite},
                       {"coverage_missing", m.missing},
                       {"coverage_extra", m.extra},

@@ -201,7 +201,8 @@ RunReport run_suite(const RunOptions& opt) {
       report.results.push_back(std::move(r));
       for (std::size_t k = 0; k < suite.mutants.size(); ++k) {
         const MutantSpec& m = suite.mutants[k];
-        const bool applies = std::any_of(m.case_patterns.begin(), m.case_patterns.end(),
+        const bool applies = m.profile == c.profile &&
+                             std::any_of(m.case_patterns.begin(), m.case_patterns.end(),
                                          [&](const std::string& p) { return glob_match(p, c.name); });
         if (!applies) continue;
         CaseResult mr = run_case(renderer, c, ex, &m, t, opt.out_dir, opt.write_images);

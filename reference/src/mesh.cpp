@@ -76,6 +76,31 @@ Mesh make_plane(int divisions) {
   return m;
 }
 
+Mesh make_torus(double major, double minor, int rings, int sides) {
+  Mesh m;
+  m.name = "torus";
+  const double two_pi = 2.0 * 3.14159265358979323846;
+  for (int i = 0; i <= rings; ++i) {
+    const double u = two_pi * i / rings;
+    const dvec3 centre_dir(std::cos(u), std::sin(u), 0.0);
+    for (int j = 0; j <= sides; ++j) {
+      const double v = two_pi * j / sides;
+      const dvec3 n = centre_dir * std::cos(v) + dvec3(0.0, 0.0, std::sin(v));
+      m.positions.push_back(centre_dir * major + n * minor);
+      m.normals.push_back(n);
+    }
+  }
+  const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(i * (sides + 1) + j); };
+  for (int i = 0; i < rings; ++i) {
+    for (int j = 0; j < sides; ++j) {
+      // Counter-clockwise seen from outside
+      m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  }
+  return m;
+}
+
 void set_uniform_color(Mesh& mesh, const dvec4& color) {
   mesh.colors.assign(mesh.positions.size(), color);
 }

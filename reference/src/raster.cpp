@@ -95,6 +95,8 @@ struct Entry {
   std::array<std::int64_t, 4> near_edge{};  // the canonical endpoints of the one near edge
   int near_side = 0;        // which side of that edge the triangle lies on
   double db = 0.0;          // uncertainty of each barycentric coordinate in a binary32 pipeline
+  double kappa = 1.0;       // conditioning of 1/w's plane equation evaluated from the window origin
+  double reach = 0.0;       // distance of the pixel from the window origin, in triangle altitudes
   std::int32_t next = -1;
 };
 
@@ -160,8 +162,16 @@ Vec3<T> transform(const M& m, const Vec3<T>& x, double w, In in) {
 // uncertainty moves the result by at most 2 db times the spread of the vertex values. The
 // interpolation's own binary32 arithmetic (a/w and 1/w each interpolated, then divided: two
 // three-term sums of products and a division) adds 16 ULPs of the largest value.
+struct Interp {
+  dvec3 b;             // barycentrics
+  double db = 0.0;     // their uncertainty
+  double kappa = 1.0;  // see Entry
+  double reach = 0.0;
+};
+
 template <typename R>
-Band<R> interpolate(const Band<R>& v0, const Band<R>& v1, const Band<R>& v2, const dvec3& b, double db) {
+Band<R> interpolate(const Band<R>& v0, const Band<R>& v1, const Band<R>& v2, const Interp& in) {
+  const dvec3& b = in.b;
   const Band<R>* v[3] = {&v0, &v1, &v2};
   double lo = 0.0, hi = 0.0, vmin = v0.lo, vmax = v0.hi, mag = 0.0;
   bool undef = false;
@@ -173,14 +183,13 @@ Band<R> interpolate(const Band<R>& v0, const Band<R>& v1, const Band<R>& v2, con
     mag = std::max(mag, v[i]->mag());
     undef = undef || v[i]->undef;
   }
-  const double d = 2.0 * db * (vmax - vmin) + 16.0 * R::scale * ulp32(mag);
+  const double spread = vmax - vmin;
+  const double d = 2.0 * in.db * spread + 16.0 * R::scale * ulp32(mag * in.kappa + spread * in.reach);
   return {lo - d, hi + d, undef};
 }
 template <typename R>
-Vec3<Band<R>> interpolate(const Vec3<Band<R>>& v0, const Vec3<Band<R>>& v1, const Vec3<Band<R>>& v2,
-                          const dvec3& b, double db) {
-  return {interpolate(v0.x, v1.x, v2.x, b, db), interpolate(v0.y, v1.y, v2.y, b, db),
-          interpolate(v0.z, v1.z, v2.z, b, db)};
+Vec3<Band<R>> interpolate(const Vec3<Band<R>>& v0, const Vec3<Band<R>>& v1, const Vec3<Band<R>>& v2, const Interp& in) {
+  return {interpolate(v0.x, v1.x, v2.x, in), interpolate(v0.y, v1.y, v2.y, in), interpolate(v0.z, v1.z, v2.z, in)};
 }
 
 double base_alpha(const Scene& s, const dvec4& color) {
@@ -357,15 +366,26 @@ class Rasterizer {
     // Barycentrics from the unsnapped positions
     const double area_f = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
     const double inv_area = 1.0 / area_f;
-    // How far a binary32 pipeline's barycentrics may be from these: window positions off by 8
-    // ULPs of the viewport's extent (a 4-term dot product, the division by w, the viewport
-    // transform) move each by that much times (sum of edge lengths) / (2 area); perspective
-    // correction scales it by the spread of 1/w; the arithmetic adds a few ULPs of 1.
-    const double win_err = 8.0 * 0x1p-24 * std::max(s_.width, s_.height);
+    // How far a binary32 pipeline's barycentrics may be from these: normalised device
+    // coordinates carry about 4 ULPs of 1 (the clip transform's dot product, the division by w),
+    // which is 2 ULPs of the viewport's extent in window coordinates; that moves each
+    // barycentric by that much times (sum of edge lengths) / (2 area); perspective correction
+    // scales it by the spread of 1/w; the arithmetic adds a few ULPs of 1.
+    const double win_err = 2.0 * 0x1p-24 * std::max(s_.width, s_.height);
     const double perimeter = std::hypot(b.x - a.x, b.y - a.y) + std::hypot(c.x - b.x, c.y - b.y) +
                              std::hypot(a.x - c.x, a.y - c.y);
     const double w_lo = std::min({a.inv_w, b.inv_w, c.inv_w}), w_hi = std::max({a.inv_w, b.inv_w, c.inv_w});
     const double db = win_err * 2.0 * perimeter / std::abs(area_f) * (w_hi / w_lo) + 16.0 * 0x1p-24;
+    // llvmpipe (as most rasterizers) evaluates each attribute's plane a0 + dadx x + dady y from
+    // the window origin in binary32, so its rounding error is a few ULPs of the largest term,
+    // not of the result: for 1/w that is kappa times the value; for an attribute, its spread
+    // over the triangle times `reach`, the pixel's distance from the origin in altitudes.
+    const double longest = std::max({std::hypot(b.x - a.x, b.y - a.y), std::hypot(c.x - b.x, c.y - b.y),
+                                     std::hypot(a.x - c.x, a.y - c.y)});
+    const double altitude = std::abs(area_f) / longest;
+    const double wx = ((b.inv_w - a.inv_w) * (c.y - a.y) - (c.inv_w - a.inv_w) * (b.y - a.y)) / area_f;
+    const double wy = ((c.inv_w - a.inv_w) * (b.x - a.x) - (b.inv_w - a.inv_w) * (c.x - a.x)) / area_f;
+    const double wo = a.inv_w - wx * a.x - wy * a.y;  // 1/w at the window origin
     for (int py = y0; py <= y1; ++py) {
       const std::int64_t Py = py * kSubpixel + kSubpixel / 2;
       for (int px = x0; px <= x1; ++px) {
@@ -398,6 +418,10 @@ class Rasterizer {
         en.front = front;
         en.near_count = near_count;
         en.db = db;
+        const double wc = wo + wx * cx + wy * cy;
+        en.kappa = std::max(1.0, (std::abs(wo) + std::abs(wx * cx) + std::abs(wy * cy)) / std::abs(wc));
+        // (from whichever corner the rasterizer counts)
+        en.reach = (std::max(cx, s_.width - cx) + std::max(cy, s_.height - cy)) / altitude;
         if (near_count == 1) {
           en.near_edge = e[near_i].key;
           en.near_side = e[near_i].side;
@@ -457,20 +481,21 @@ class Rasterizer {
     const auto& idx = s_.mesh.indices;
     const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
     const bool back = fx_.has(kTwoSided) && !en.front;
+    const Interp ip{en.bary, en.db, en.kappa, en.reach};
     Vec3<B> rgb;
     if (!fx_.has(kPerFragment)) {
-      rgb = back ? interpolate(v[0]->back, v[1]->back, v[2]->back, en.bary, en.db)
-                 : interpolate(v[0]->front, v[1]->front, v[2]->front, en.bary, en.db);
+      rgb = back ? interpolate(v[0]->back, v[1]->back, v[2]->back, ip)
+                 : interpolate(v[0]->front, v[1]->front, v[2]->front, ip);
     } else {
-      const Vec3<B> p = interpolate(v[0]->world_pos, v[1]->world_pos, v[2]->world_pos, en.bary, en.db);
-      Vec3<B> n = interpolate(v[0]->world_normal, v[1]->world_normal, v[2]->world_normal, en.bary, en.db);
+      const Vec3<B> p = interpolate(v[0]->world_pos, v[1]->world_pos, v[2]->world_pos, ip);
+      Vec3<B> n = interpolate(v[0]->world_normal, v[1]->world_normal, v[2]->world_normal, ip);
       if (back) n = -n;
-      const Vec3<B> color = interpolate(v[0]->color, v[1]->color, v[2]->color, en.bary, en.db);
+      const Vec3<B> color = interpolate(v[0]->color, v[1]->color, v[2]->color, ip);
       const Shade<B> sh = kernel(L, material_at(s_, color, B::input), p, n);
       undefined = undefined || sh.undefined;
       rgb = sh.total();
     }
-    const B alpha = interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, en.bary, en.db);
+    const B alpha = interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, ip);
     if (rgb.x.undef || rgb.y.undef || rgb.z.undef) undefined = true;
     return {rgb.x, rgb.y, rgb.z, alpha};
   }

@@ -35,6 +35,7 @@ struct MutantSpec {
   std::string file;
   std::string file_hash;
   ShaderFile vertex, fragment;
+  std::string profile = "native";          // runs on the cases of this profile only
   std::vector<std::string> case_patterns;  // globs over case names
 };
 

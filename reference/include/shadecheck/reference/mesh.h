@@ -13,6 +13,10 @@ Mesh make_sphere(int stacks, int slices);
 // A square in the z = 0 plane, side 2, normal +z, split into `divisions`^2 quads.
 Mesh make_plane(int divisions);
 
+// A torus around the z axis: tube of radius `minor` at distance `major`; `rings` around the axis,
+// `sides` around the tube; smooth normals.
+Mesh make_torus(double major, double minor, int rings, int sides);
+
 void set_uniform_color(Mesh& mesh, const dvec4& color);
 
 }  // namespace shadecheck::ref
