@@ -29,7 +29,7 @@ foreach(_inc IN LISTS _osmesa_inc _egl_inc)
 endforeach()
 target_link_libraries(shadecheck_harness
   PUBLIC shadecheck::reference nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader PkgConfig::OIIO ${CMAKE_DL_LIBS} Threads::Threads
+  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader pugixml::pugixml PkgConfig::OIIO ${CMAKE_DL_LIBS} Threads::Threads
           shadecheck_warnings)
 
 add_executable(shadecheck src/main.cpp)

@@ -3,6 +3,7 @@
 
 #include <set>
 #include <nlohmann/json.hpp>
+#include <pugixml.hpp>
 
 #include <sys/wait.h>
 
@@ -116,6 +117,29 @@ TEST(Cli, MutantAsACasesOwnShaderFailsWithItsWorstPixelNamed) {
   EXPECT_TRUE(std::regex_search(
       r.out, std::regex(R"(farthest @ \(\d+, \d+, R\): actual 0, band \[0\.796078, 0\.796078\], 202 LSB beyond the loose band\n)")))
       << r.out;
+}
+
+TEST(Cli, JunitReportsAFailingCaseAndACaughtMutant) {
+  TempDir dir;
+  std::string text = read(kCases + "/seed/lighted_cube.toml");
+  text.replace(text.find("shaders/lighted_cube.vert"), 25, kCases + "/mutants/shaders/negated_light.vert");
+  text.replace(text.find("shaders/lighted_cube.frag"), 25, kCases + "/seed/shaders/lighted_cube.frag");
+  const std::string out = dir.str() + "/out";
+  const Outcome r = shadecheck("run '" + dir.write("negated.toml", text) + "' '" + kCases +
+                               "/mutants/half_lambert.toml' --target rgba8 --no-images --out '" + out + "'");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_file((out + "/junit.xml").c_str())) << r.out;
+  const pugi::xml_node cases = doc.child("testsuites").find_child_by_attribute("testsuite", "name", "cases");
+  EXPECT_EQ(cases.attribute("tests").as_int(), 2);  // the case, and the mutant's run on it
+  EXPECT_EQ(cases.attribute("failures").as_int(), 1);
+  const pugi::xml_node own = cases.find_child_by_attribute("testcase", "name", "rgba8");
+  EXPECT_NE(std::string(own.child("failure").attribute("message").value()).find("fail: 21872 of 21872 pixels"),
+            std::string::npos);
+  const pugi::xml_node mutants = doc.child("testsuites").find_child_by_attribute("testsuite", "name", "mutants");
+  EXPECT_EQ(mutants.attribute("tests").as_int(), 1);
+  EXPECT_EQ(mutants.attribute("failures").as_int(), 0);  // caught: the mutant's own test passes
+  EXPECT_TRUE(mutants.child("testcase").child("failure").empty());
 }
 
 TEST(Cli, MissingCaseFileExits2) {

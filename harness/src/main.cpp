@@ -45,7 +45,8 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
   if (!opt.out_dir.empty()) {
     try {
       write_results_json(report, opt.out_dir + "/results.json");
-      std::cout << "Results: " << opt.out_dir << "/results.json\n";
+      write_junit_xml(report, opt.out_dir + "/junit.xml");
+      std::cout << "Results: " << opt.out_dir << "/results.json, " << opt.out_dir << "/junit.xml\n";
     } catch (const std::exception& e) {
       std::cerr << "shadecheck: " << e.what() << "\n";
       return 2;

@@ -7,6 +7,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
+#include <pugixml.hpp>
 
 namespace shadecheck {
 
@@ -171,6 +172,110 @@ void write_results_json(const RunReport& rep, const std::string& path) {
   std::ofstream out(path);
   out << results_json(rep).dump(2) << "\n";
   if (!out) throw EnvironmentError("cannot write " + path);
+}
+
+void write_junit_xml(const RunReport& rep, const std::string& path) {
+  pugi::xml_document doc;
+  pugi::xml_node root = doc.append_child("testsuites");
+  root.append_attribute("name") = "shadecheck";
+  root.append_attribute("time") = rep.wall_seconds;
+  const auto suite = [&](const char* name) {
+    pugi::xml_node s = root.append_child("testsuite");
+    s.append_attribute("name") = name;
+    pugi::xml_node props = s.append_child("properties");
+    const std::pair<const char*, std::string> p[] = {
+        {"backend", rep.driver.backend}, {"context", rep.driver.context}, {"gl_renderer", rep.driver.renderer},
+        {"gl_version", rep.driver.version}, {"mesa_version", rep.driver.mesa_version}, {"cpu", rep.cpu},
+        {"lp_num_threads", rep.lp_num_threads}};
+    for (const auto& [k, v] : p) {
+      pugi::xml_node prop = props.append_child("property");
+      prop.append_attribute("name") = k;
+      prop.append_attribute("value") = v.c_str();
+    }
+    return s;
+  };
+  const auto count = [](pugi::xml_node s, int tests, int failures, int errors, int skipped, double time) {
+    s.append_attribute("tests") = tests;
+    s.append_attribute("failures") = failures;
+    s.append_attribute("errors") = errors;
+    s.append_attribute("skipped") = skipped;
+    s.append_attribute("time") = time;
+  };
+  pugi::xml_node cases = suite("cases");
+  int tests = 0, failures = 0, errors = 0, skipped = 0;
+  double time = 0.0;
+  for (const std::string& e : rep.input_errors) {
+    pugi::xml_node tc = cases.append_child("testcase");
+    tc.append_attribute("classname") = "input";
+    tc.append_attribute("name") = e.substr(0, e.find(':')).c_str();
+    tc.append_child("error").append_attribute("message") = e.c_str();
+    ++tests;
+    ++errors;
+  }
+  for (const CaseResult& r : rep.results) {
+    pugi::xml_node tc = cases.append_child("testcase");
+    tc.append_attribute("classname") = r.case_name.c_str();
+    tc.append_attribute("name") = (std::string(target_name(r.target)) + (r.mutant.empty() ? "" : "@" + r.mutant)).c_str();
+    tc.append_attribute("file") = r.case_file.c_str();
+    tc.append_attribute("time") = r.time.total();
+    time += r.time.total();
+    ++tests;
+    const std::string msg = std::string(verdict_name(r.verdict)) + ": " + r.reason;
+    // A mutant's run is expected to fail: only the mutant's summary below can fail
+    const bool expected_failure = !r.mutant.empty();
+    switch (r.verdict) {
+      case Verdict::fail:
+      case Verdict::crash:
+      case Verdict::timeout:
+        if (!expected_failure) {
+          pugi::xml_node f = tc.append_child("failure");
+          f.append_attribute("message") = msg.c_str();
+          f.append_attribute("type") = verdict_name(r.verdict);
+          ++failures;
+        } else {
+          tc.append_child("system-out").text() = msg.c_str();
+        }
+        break;
+      case Verdict::compile_error:
+      case Verdict::interface_error:
+      case Verdict::case_error: {
+        pugi::xml_node f = tc.append_child("error");
+        f.append_attribute("message") = msg.c_str();
+        f.append_attribute("type") = verdict_name(r.verdict);
+        if (!r.log.empty()) f.text() = r.log.c_str();
+        ++errors;
+        break;
+      }
+      case Verdict::not_applicable:
+        tc.append_child("skipped").append_attribute("message") = r.reason.c_str();
+        ++skipped;
+        break;
+      default: tc.append_child("system-out").text() = msg.c_str(); break;
+    }
+  }
+  count(cases, tests, failures, errors, skipped, time);
+  pugi::xml_node mutants = suite("mutants");
+  int mt = 0, mf = 0, ms = 0;
+  for (const MutantSummary& m : rep.mutants) {
+    pugi::xml_node tc = mutants.append_child("testcase");
+    tc.append_attribute("classname") = "mutants";
+    tc.append_attribute("name") = m.name.c_str();
+    tc.append_attribute("file") = m.file.c_str();
+    ++mt;
+    if (m.runs == 0) {
+      tc.append_child("skipped").append_attribute("message") = "no case of this run applies to it";
+      ++ms;
+    } else if (!m.caught()) {
+      tc.append_child("failure").append_attribute("message") =
+          fmt::format("mutant not caught ({}): passed all {} runs", m.mistake, m.runs).c_str();
+      ++mf;
+    } else {
+      tc.append_child("system-out").text() = fmt::format("caught ({}): failed {} of {} runs", m.mistake, m.failed, m.runs).c_str();
+    }
+  }
+  count(mutants, mt, mf, 0, ms, 0.0);
+  fs::create_directories(fs::path(path).parent_path());
+  if (!doc.save_file(path.c_str(), "  ")) throw EnvironmentError("cannot write " + path);
 }
 
 void write_image(const std::string& path, int width, int height, int channels, const float* data) {

@@ -16,6 +16,12 @@ std::string terminal_line(const CaseResult& r);
 std::string summary_line(const RunReport& report);
 nlohmann::json results_json(const RunReport& report);
 void write_results_json(const RunReport& report, const std::string& path);
+// JUnit XML (the schema Jenkins, GitLab and GitHub test reporters read): a test suite "cases" with
+// one test case per case run (failure: fail, crash, timeout; error: compile, interface or case
+// errors; skipped: not applicable; warn passes with the reason in system-out) and a suite
+// "mutants" with one test case per mutant (failure: not caught). Input errors are errors of a
+// test case named after the file.
+void write_junit_xml(const RunReport& report, const std::string& path);
 
 // Writes expected.png, actual.png, error.png (heat map), coverage.png, and for RGBA32F also
 // expected.exr and actual.exr, into `dir`; returns the file names written.
