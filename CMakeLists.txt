@@ -63,3 +63,7 @@ if(SHADECHECK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Benchmark programs (not tests: their figures depend on the machine; docs/benchmarks.md)
+add_executable(effects_bench bench/effects_bench.cpp)
+target_link_libraries(effects_bench PRIVATE shadecheck::harness shadecheck_warnings)

@@ -203,7 +203,7 @@ class Rasterizer {
         L_(make_lighting<double>(scene, exact)),
         Lt_(make_lighting<HighpBand>(scene, HighpBand::input)),
         Ll_(make_lighting<LooseBand>(scene, LooseBand::input)),
-        kernel_(kernel_for<double>(fx_.mask)),
+        kernel_(kernel_for<double>(opt.kernel_mask ? opt.kernel_mask : fx_.mask)),
         kernel_t_(kernel_for<HighpBand>(fx_.mask)),
         kernel_l_(kernel_for<LooseBand>(fx_.mask)) {
     for (std::size_t i = 0; i < s_.lights.size(); ++i) {
@@ -632,6 +632,11 @@ class Rasterizer {
 };
 
 }  // namespace
+
+LightingT<double> scene_lighting(const Scene& scene) { return make_lighting<double>(scene, exact); }
+MaterialT<double> scene_material(const Scene& scene, const dvec4& color) {
+  return material_at(scene, Vec3<double>(color.r, color.g, color.b), exact);
+}
 
 Expected render(const Scene& scene, const RasterOptions& options) {
   return Rasterizer(scene, options, true).run();

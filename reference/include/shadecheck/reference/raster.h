@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "shadecheck/reference/effects.h"
+#include "shadecheck/reference/model.h"
 #include "shadecheck/reference/scene.h"
 
 namespace shadecheck::ref {
@@ -36,6 +37,9 @@ struct RasterOptions {
   // Compute the per-pixel bands (band.h) as well as the value. Off: the value alone, for
   // benchmarks of the value kernel and coverage tests.
   bool bands = true;
+  // The value kernel's effect mask; 0: the scene's own (derive_effects). A benchmark sets a wider
+  // mask (kAllEffects) to measure what specialisation saves; the image is the same.
+  std::uint32_t kernel_mask = 0;
 };
 
 // The expected image. Images are stored top row first (as written to files); x right, y down.
@@ -60,6 +64,10 @@ struct Expected {
   }
   [[nodiscard]] std::size_t count(Coverage c) const;
 };
+
+// The kernel's inputs for a scene, in double: its lights, and the material at a vertex colour.
+LightingT<double> scene_lighting(const Scene& scene);
+MaterialT<double> scene_material(const Scene& scene, const dvec4& color);
 
 // Renders the scene with the model evaluated in double precision.
 Expected render(const Scene& scene, const RasterOptions& options = {});
