@@ -1,8 +1,21 @@
 #!/usr/bin/env bash
-# The main job: install, build, run every case on OSMesa into results/ (results.json + images).
-# Exit code is shadecheck's: 0 all good, 1 a case failed or a mutant survived, 2 bad input.
-set -euo pipefail
+# The main job: install, build, and run every case on both backends and both targets:
+# OSMesa (desktop GL) into results/osmesa/, EGL surfaceless (desktop GL) into results/egl-gl/ and
+# EGL with a GLES 3 context into results/egl-gles3/ (results.json, junit.xml, images).
+# Exit code: the worst of the runs (0 all good, 1 a case failed or a mutant survived, 2 bad input).
+set -uo pipefail
 cd "$(dirname "$0")/.."
-ci/install-deps.sh
-ci/build.sh
-exec build/release/harness/shadecheck run cases --out results "$@"
+ci/install-deps.sh || exit 2
+ci/build.sh || exit 2
+bin=build/release/harness/shadecheck
+rc=0
+for run in "osmesa --backend osmesa" "egl-gl --backend egl --api gl" "egl-gles3 --backend egl --api gles3"; do
+  set -- $run
+  name=$1
+  shift
+  echo "== shadecheck run cases $* --out results/$name"
+  "$bin" run cases "$@" --out "results/$name"
+  r=$?
+  [ "$r" -gt "$rc" ] && rc=$r
+done
+exit "$rc"

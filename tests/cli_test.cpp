@@ -142,6 +142,29 @@ TEST(Cli, JunitReportsAFailingCaseAndACaughtMutant) {
   EXPECT_TRUE(mutants.child("testcase").child("failure").empty());
 }
 
+// docs/case-matrix.md is the library's cases x effects matrix, as `shadecheck cases --markdown`
+// prints it: a new case without the docs regenerated fails here.
+TEST(Cli, CaseMatrixInTheDocsMatchesTheLibrary) {
+  const Outcome r = shadecheck("cases '" + kCases + "' --markdown");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  const std::string doc = read(kCases + "/../docs/case-matrix.md");
+  const auto table = doc.find("| case |");
+  ASSERT_NE(table, std::string::npos);
+  EXPECT_EQ(doc.substr(table), r.out) << "regenerate docs/case-matrix.md with: shadecheck cases cases --markdown";
+  EXPECT_NE(r.out.find("| `sphere.eight_lights_per_fragment` | 8 |"), std::string::npos) << r.out;
+}
+
+TEST(Cli, CasesListsEffectsAndABadFileExits2) {
+  const Outcome ok = shadecheck("cases '" + kCases + "/seed'");
+  EXPECT_EQ(ok.rc, 0);
+  EXPECT_NE(ok.out.find("seed.lighted_cube                            webgl-guide  diffuse+directional+vertex-color+per-vertex, 1 light"),
+            std::string::npos) << ok.out;
+  TempDir dir;
+  const Outcome bad = shadecheck("cases '" + dir.write("bad.toml", "[case]\nname = 1\n") + "'");
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.out.find("bad.toml:2: 'name' must be a string"), std::string::npos) << bad.out;
+}
+
 TEST(Cli, MissingCaseFileExits2) {
   const Outcome r = shadecheck("run /nonexistent/case.toml");
   EXPECT_EQ(r.rc, 2) << r.out;

@@ -1,5 +1,6 @@
 // shadecheck: the command line.
 //   shadecheck run [PATH...] [--filter GLOB] [--out DIR] [--target rgba8|rgba32f|all] [--backend osmesa|egl]
+//   shadecheck cases [PATH...] [--markdown]
 // Exit codes: 0 all good, 1 some case failed (or a mutant was not caught), 2 bad input or environment.
 #include <cstdlib>
 #include <iostream>
@@ -84,6 +85,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_flag("--no-images", no_images, "write results.json only");
 
+  std::vector<std::string> list_paths;
+  bool markdown = false;
+  CLI::App* cases = app.add_subcommand("cases", "List cases and mutants with their effect sets");
+  cases->add_option("paths", list_paths, "case files or folders")->default_str("cases");
+  cases->add_flag("--markdown", markdown, "print the cases x effects matrix as a Markdown table");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -94,6 +101,17 @@ int main(int argc, char** argv) {
     if (opt.paths.empty()) opt.paths = {"cases"};
     opt.write_images = !no_images;
     return run_command(opt, target, api, gl_threads);
+  }
+  if (cases->parsed()) {
+    if (list_paths.empty()) list_paths = {"cases"};
+    try {
+      const shadecheck::Suite suite = shadecheck::load_suite(list_paths);
+      std::cout << (markdown ? shadecheck::effects_matrix_markdown(suite) : shadecheck::case_list(suite));
+      return 0;
+    } catch (const shadecheck::InputError& e) {
+      std::cerr << "shadecheck: " << e.what() << "\n";
+      return 2;
+    }
   }
   return 2;
 }

@@ -174,6 +174,32 @@ void write_results_json(const RunReport& rep, const std::string& path) {
   if (!out) throw EnvironmentError("cannot write " + path);
 }
 
+std::string effects_matrix_markdown(const Suite& suite) {
+  using namespace ref;
+  std::string out = "| case | lights |";
+  std::string rule = "|---|---:|";
+  for (int i = 0; i < kEffectCount; ++i) {
+    out += std::string(" ") + effect_name(static_cast<Effect>(1u << i)) + " |";
+    rule += ":-:|";
+  }
+  out += " mesh | camera |\n" + rule + "---|---|\n";
+  for (const CaseSpec& c : suite.cases) {
+    const Effects fx = derive_effects(c.scene);
+    out += fmt::format("| `{}` | {} |", c.name, fx.light_count);
+    for (int i = 0; i < kEffectCount; ++i) out += fx.has(static_cast<Effect>(1u << i)) ? " x |" : "   |";
+    out += fmt::format(" {} | {} |\n", c.scene.mesh.name, c.scene.camera.orthographic ? "orthographic" : "perspective");
+  }
+  return out;
+}
+
+std::string case_list(const Suite& suite) {
+  std::string out;
+  for (const CaseSpec& c : suite.cases)
+    out += fmt::format("{:<44} {:<12} {}\n", c.name, c.profile, derive_effects(c.scene).describe());
+  for (const MutantSpec& m : suite.mutants) out += fmt::format("{:<44} {:<12} mutant: {}\n", m.name, m.profile, m.mistake);
+  return out;
+}
+
 void write_junit_xml(const RunReport& rep, const std::string& path) {
   pugi::xml_document doc;
   pugi::xml_node root = doc.append_child("testsuites");

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "shadecheck/case_file.h"
 #include "shadecheck/runner.h"
 
 namespace shadecheck {
@@ -21,6 +22,11 @@ void write_results_json(const RunReport& report, const std::string& path);
 // errors; skipped: not applicable; warn passes with the reason in system-out) and a suite
 // "mutants" with one test case per mutant (failure: not caught). Input errors are errors of a
 // test case named after the file.
+// The cases x effects matrix of a suite, as a Markdown table (docs/case-matrix.md is this, for
+// cases/), or as plain lines "name  effects".
+std::string effects_matrix_markdown(const Suite& suite);
+std::string case_list(const Suite& suite);
+
 void write_junit_xml(const RunReport& report, const std::string& path);
 
 // Writes expected.png, actual.png, error.png (heat map), coverage.png, and for RGBA32F also
