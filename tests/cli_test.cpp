@@ -66,12 +66,30 @@ TEST(Cli, SeedCasesPassAndLeaveResultsAndImages) {
 }
 
 TEST(Cli, SeedCasesPassOnEglSurfacelessToo) {
-  for (const char* api : {"gl", "gles2", "gles3"}) {
+  for (const char* api : {"gl", "gles2"}) {
     const Outcome r = shadecheck("run '" + kCases + "/seed' --no-images --backend egl --api " + api);
     EXPECT_EQ(r.rc, 0) << api << "\n" << r.out;
     EXPECT_NE(r.out.find("Summary: 4 pass, 0 warn, 0 fail"), std::string::npos) << api << "\n" << r.out;
     EXPECT_NE(r.out.find("| egl ("), std::string::npos) << r.out;
   }
+}
+
+// The whole library on EGL: GLSL ES shaders in a GLES 3 context, and legacy GLSL in a desktop
+// core-profile context (where it needs the #version 330 header the renderer gives it).
+TEST(Cli, WholeSuitePassesOnEglGles3AndCore) {
+  for (const char* api : {"gles3", "gl-core"}) {
+    const Outcome r = shadecheck("run '" + kCases + "' --no-images --backend egl --api " + api);
+    EXPECT_EQ(r.rc, 0) << api << "\n" << r.out;
+    EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(Summary: \d+ pass, 0 warn, 0 fail; mutants: (\d+) of \1 caught)")))
+        << api << "\n" << r.out;
+  }
+  const Outcome core = shadecheck("run '" + kCases + "/seed' --no-images --backend egl --api gl-core");
+  EXPECT_NE(core.out.find("| egl (OpenGL core profile) |"), std::string::npos) << core.out;
+}
+
+TEST(Cli, EsApiOnOsmesaExits2) {
+  const Outcome r = shadecheck("run '" + kCases + "/seed' --api gles3");
+  EXPECT_EQ(r.rc, 2) << r.out;
 }
 
 // The library's promise: every golden run lies inside its tight band on every full pixel, and

@@ -20,7 +20,8 @@ namespace {
 
 class EglBackend final : public Backend {
  public:
-  explicit EglBackend(const BackendOptions& opt) : es_(opt.api != ContextApi::gl_compat) {
+  explicit EglBackend(const BackendOptions& opt)
+      : es_(opt.api == ContextApi::gles2 || opt.api == ContextApi::gles3), core_(opt.api == ContextApi::gl_core) {
     const std::string lib = opt.library.empty() ? SHADECHECK_EGL_SONAME : opt.library;
     handle_ = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle_)
@@ -58,7 +59,7 @@ class EglBackend final : public Backend {
       throw EnvironmentError("egl: the display lacks EGL_KHR_surfaceless_context");
     if (!bind_api(es_ ? EGL_OPENGL_ES_API : EGL_OPENGL_API))
       throw EnvironmentError(std::string("egl: eglBindAPI(") + (es_ ? "EGL_OPENGL_ES_API" : "EGL_OPENGL_API") + ") failed");
-    const EGLint renderable = opt.api == ContextApi::gl_compat ? EGL_OPENGL_BIT
+    const EGLint renderable = !es_                             ? EGL_OPENGL_BIT
                               : opt.api == ContextApi::gles3   ? EGL_OPENGL_ES3_BIT
                                                                : EGL_OPENGL_ES2_BIT;
     const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, renderable,
@@ -71,6 +72,13 @@ class EglBackend final : public Backend {
     if (opt.api == ContextApi::gl_compat) {
       ctx_attribs[k++] = EGL_CONTEXT_OPENGL_PROFILE_MASK;
       ctx_attribs[k++] = EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT;
+    } else if (core_) {
+      ctx_attribs[k++] = EGL_CONTEXT_OPENGL_PROFILE_MASK;
+      ctx_attribs[k++] = EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT;
+      ctx_attribs[k++] = EGL_CONTEXT_MAJOR_VERSION;
+      ctx_attribs[k++] = 3;
+      ctx_attribs[k++] = EGL_CONTEXT_MINOR_VERSION;
+      ctx_attribs[k++] = 3;
     } else {
       ctx_attribs[k++] = EGL_CONTEXT_MAJOR_VERSION;
       ctx_attribs[k++] = opt.api == ContextApi::gles3 ? 3 : 2;
@@ -98,6 +106,7 @@ class EglBackend final : public Backend {
   [[nodiscard]] const gl::Api& api() const override { return api_; }
   [[nodiscard]] const DriverInfo& info() const override { return info_; }
   [[nodiscard]] bool is_es() const override { return es_; }
+  [[nodiscard]] bool is_core() const override { return core_; }
 
  private:
   static std::string hex(EGLint v) {
@@ -108,6 +117,7 @@ class EglBackend final : public Backend {
   static std::string context_name(ContextApi a) {
     switch (a) {
       case ContextApi::gl_compat: return "OpenGL compatibility profile";
+      case ContextApi::gl_core: return "OpenGL core profile";
       case ContextApi::gles2: return "OpenGL ES 2";
       case ContextApi::gles3: return "OpenGL ES 3";
     }
@@ -119,7 +129,7 @@ class EglBackend final : public Backend {
     return p;
   }
 
-  bool es_;
+  bool es_, core_;
   void* handle_ = nullptr;
   PFNEGLGETPROCADDRESSPROC get_proc_ = nullptr;
   PFNEGLINITIALIZEPROC initialize_ = nullptr;

@@ -22,7 +22,11 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
   // missing library).
   const char* lib = std::getenv(opt.backend == "egl" ? "SHADECHECK_EGL_LIBRARY" : "SHADECHECK_OSMESA_LIBRARY");
   if (lib && *lib) opt.backend_options.library = lib;
-  opt.backend_options.api = api == "gles2" ? ContextApi::gles2 : api == "gles3" ? ContextApi::gles3 : ContextApi::gl_compat;
+  opt.backend_options.api = api == "gles2"     ? ContextApi::gles2
+                           : api == "gles3"   ? ContextApi::gles3
+                           : api == "gl-core" ? ContextApi::gl_core
+                                              : ContextApi::gl_compat;
+
   // Fixed thread count for llvmpipe, unless the environment sets one: runs are reproducible.
   if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", std::to_string(gl_threads).c_str(), 1);
   RunReport report;
@@ -77,8 +81,8 @@ int main(int argc, char** argv) {
   run->add_option("--backend", opt.backend, "GL backend: osmesa or egl")
       ->check(CLI::IsMember({"osmesa", "egl"}))
       ->capture_default_str();
-  run->add_option("--api", api, "context: gl (desktop compatibility), gles2, gles3 (EGL only)")
-      ->check(CLI::IsMember({"gl", "gles2", "gles3"}))
+  run->add_option("--api", api, "context: gl (desktop compatibility), gl-core (desktop 3.3+ core), gles2, gles3 (all but gl: EGL only)")
+      ->check(CLI::IsMember({"gl", "gl-core", "gles2", "gles3"}))
       ->capture_default_str();
   run->add_option("--gl-threads", gl_threads, "LP_NUM_THREADS for llvmpipe, unless set in the environment")
       ->check(CLI::Range(0, 64))

@@ -1,5 +1,7 @@
 #include "shadecheck/renderer.h"
 
+#include "shadecheck/golden.h"
+
 
 #include <algorithm>
 #include <cstdio>
@@ -91,7 +93,18 @@ Renderer::~Renderer() {
   if (vao_) gl_.DeleteVertexArrays(1, &vao_);
 }
 
-unsigned Renderer::compile(unsigned stage, const ShaderFile& file) {
+namespace {
+// Legacy GLSL (no #version: 1.10, or ES 1.00 style) on a core-profile context: GLSL 3.30 with
+// the old qualifiers and gl_FragColor spelt as macros, so the same text compiles.
+std::string core_header(unsigned stage) {
+  if (stage == GL_VERTEX_SHADER) return "#version 330 core\n#define attribute in\n#define varying out\n";
+  return "#version 330 core\n#define varying in\nout vec4 shadecheck_FragColor;\n#define gl_FragColor shadecheck_FragColor\n";
+}
+}  // namespace
+
+unsigned Renderer::compile(unsigned stage, const ShaderFile& given) {
+  const ShaderFile file =
+      backend_.is_core() && !glsl_version_of(given.text).declared ? with_defines(given, core_header(stage)) : given;
   const GLuint sh = gl_.CreateShader(stage);
   const char* src = file.text.c_str();
   const auto len = static_cast<GLint>(file.text.size());

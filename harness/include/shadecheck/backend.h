@@ -17,7 +17,7 @@
 
 namespace shadecheck {
 
-enum class ContextApi { gl_compat, gles2, gles3 };
+enum class ContextApi { gl_compat, gl_core, gles2, gles3 };
 
 struct BackendOptions {
   ContextApi api = ContextApi::gl_compat;
@@ -41,6 +41,8 @@ class Backend {
   [[nodiscard]] virtual const gl::Api& api() const = 0;
   [[nodiscard]] virtual const DriverInfo& info() const = 0;
   [[nodiscard]] virtual bool is_es() const = 0;
+  // A desktop core-profile context: legacy GLSL (no #version) is not accepted as it is.
+  [[nodiscard]] virtual bool is_core() const { return false; }
 };
 
 std::unique_ptr<Backend> open_osmesa(const BackendOptions& options);

@@ -108,7 +108,7 @@ class Renderer {
   struct Target_ {
     unsigned fbo = 0, color = 0, depth = 0;
   };
-  unsigned compile(unsigned stage, const ShaderFile& file);
+  unsigned compile(unsigned stage, const ShaderFile& given);
   unsigned link(unsigned vs, unsigned fs, const std::string& vs_path, const std::string& fs_path);
   const Target_& framebuffer(int w, int h, Target t);
   // The scene's vertex data in buffer objects, uploaded once per draw and shared by its passes.
