@@ -80,7 +80,7 @@ TEST(Cli, WholeSuitePassesOnEglGles3AndCore) {
   for (const char* api : {"gles3", "gl-core"}) {
     const Outcome r = shadecheck("run '" + kCases + "' --no-images --backend egl --api " + api);
     EXPECT_EQ(r.rc, 0) << api << "\n" << r.out;
-    EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(Summary: \d+ pass, 0 warn, 0 fail; mutants: (\d+) of \1 caught)")))
+    EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(Summary: \d+ pass, 0 warn, 0 fail(, \d+ undefined only)?; mutants: (\d+) of \2 caught)")))
         << api << "\n" << r.out;
   }
   const Outcome core = shadecheck("run '" + kCases + "/seed' --no-images --backend egl --api gl-core");
@@ -106,14 +106,18 @@ TEST(Cli, WholeSuiteCatchesEveryMutant) {
   std::size_t golden_runs = 0;
   for (const auto& c : j["results"]) {
     if (c.contains("mutant")) continue;
-    cases.insert(c["case"].get<std::string>());
+    const std::string name = c["case"].get<std::string>();
+    cases.insert(name);
+    const bool hard = name.rfind("hard.", 0) == 0;
+    // The hard cases where the spec leaves every pixel open are undefined-only, by design
+    if (hard && c["verdict"] == "undefined-only") continue;
     EXPECT_EQ(c["verdict"], "pass") << c["id"] << ": " << c["reason"];
     if (c["tolerance"]["mode"] != "band") continue;
     ++golden_runs;
     EXPECT_EQ(c["metrics"]["over_warn"], 0) << c["id"] << ": pixels outside the tight band";
     // RGBA32F bands stay well under the mistakes the mutants make (1e-2 and up); they are
     // widest where a branch may go either way (the terminator) or a high power amplifies
-    if (c["target"] == "rgba32f") {
+    if (c["target"] == "rgba32f" && !hard) {
       EXPECT_LT(c["metrics"]["mean_band_width"].get<double>(), 1e-3) << c["id"];
     }
   }

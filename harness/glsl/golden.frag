@@ -1,6 +1,10 @@
 // shadecheck's golden fragment shader (see golden.vert for the #defines it takes).
 #ifdef GL_ES
+#ifdef SHADECHECK_MEDIUMP
+precision mediump float;
+#else
 precision highp float;
+#endif
 #endif
 #include_lighting
 #ifdef PER_FRAGMENT

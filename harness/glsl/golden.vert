@@ -5,7 +5,7 @@
 // GLSL 1.10 / GLSL ES 1.00, so that it compiles unchanged on desktop compatibility contexts and
 // on GLES 2 and 3. Profile "native" (world space).
 #ifdef GL_ES
-precision highp float;
+precision highp float;  // highp even for mediump cases: positions (and coverage) stay exact
 #endif
 #include_lighting
 attribute vec3 a_Position;

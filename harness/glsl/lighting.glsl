@@ -1,19 +1,26 @@
 // The illumination equation of MODEL.md, shared by golden.vert and golden.frag (spliced in where
 // they say #include_lighting). Every term and light kind the case does not call for is compiled
 // out, as in the reference's kernel.
-uniform vec3 u_EyePosition;
-uniform vec3 u_Ka;
-uniform vec3 u_Kd;
-uniform vec3 u_Ks;
-uniform float u_Shininess;
-uniform float u_Alpha;
-uniform vec3 u_GlobalAmbient;
-uniform vec3 u_Attenuation;
+// Uniforms are shared by both stages, so their precision must agree: highp on GLES (the vertex
+// stage's), nothing on desktop GLSL 1.10, which has no precision qualifiers.
+#ifdef GL_ES
+#define SHADECHECK_HIGHP highp
+#else
+#define SHADECHECK_HIGHP
+#endif
+uniform SHADECHECK_HIGHP vec3 u_EyePosition;
+uniform SHADECHECK_HIGHP vec3 u_Ka;
+uniform SHADECHECK_HIGHP vec3 u_Kd;
+uniform SHADECHECK_HIGHP vec3 u_Ks;
+uniform SHADECHECK_HIGHP float u_Shininess;
+uniform SHADECHECK_HIGHP float u_Alpha;
+uniform SHADECHECK_HIGHP vec3 u_GlobalAmbient;
+uniform SHADECHECK_HIGHP vec3 u_Attenuation;
 #if NUM_LIGHTS > 0
-uniform vec4 u_LightPosition[NUM_LIGHTS];  // w = 1: point light at xyz; w = 0: unit direction toward it
-uniform vec3 u_LightAmbient[NUM_LIGHTS];
-uniform vec3 u_LightDiffuse[NUM_LIGHTS];
-uniform vec3 u_LightSpecular[NUM_LIGHTS];
+uniform SHADECHECK_HIGHP vec4 u_LightPosition[NUM_LIGHTS];  // w = 1: point light at xyz; w = 0: unit direction toward it
+uniform SHADECHECK_HIGHP vec3 u_LightAmbient[NUM_LIGHTS];
+uniform SHADECHECK_HIGHP vec3 u_LightDiffuse[NUM_LIGHTS];
+uniform SHADECHECK_HIGHP vec3 u_LightSpecular[NUM_LIGHTS];
 #endif
 
 vec3 illuminate(vec3 p, vec3 n_raw, vec3 base) {

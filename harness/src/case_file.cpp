@@ -252,7 +252,8 @@ ref::Mesh load_obj(const std::string& path, const Reader& r, const toml::node* w
 }
 
 ref::Mesh read_mesh(const Reader& r, const toml::table& t) {
-  r.only(t, "[mesh]", {"kind", "color", "stacks", "slices", "divisions", "major", "minor", "rings", "sides", "file"});
+  r.only(t, "[mesh]",
+         {"kind", "color", "stacks", "slices", "divisions", "major", "minor", "rings", "sides", "file", "normal"});
   const std::string kind = r.choice(t, "kind", {"cube", "sphere", "plane", "torus", "obj"}, "cube");
   ref::Mesh m;
   if (kind == "cube") {
@@ -269,6 +270,8 @@ ref::Mesh read_mesh(const Reader& r, const toml::table& t) {
     const std::string rel = r.req_string(t, "file", "[mesh] of kind \"obj\"");
     m = load_obj((fs::path(r.file()).parent_path() / rel).lexically_normal().string(), r, t.get("file"));
   }
+  // Every vertex normal replaced (the hard cases: zero, tiny, subnormal or tilted normals)
+  if (const auto n = r.opt_vec3(t, "normal")) m.normals.assign(m.positions.size(), *n);
   if (const toml::node* n = t.get("color")) {
     auto v = r.numbers(*n, "'color'", 3, 4);
     for (double c : v)
@@ -414,15 +417,21 @@ void load_case(const Reader& r, const toml::table& doc, const std::string& text,
   c.vertex = golden_vertex();
   c.fragment = golden_fragment();
   if (const toml::table* sh = r.table(doc, "shader", false, "")) {
-    r.only(*sh, "[shader]", {"profile", "vertex", "fragment"});
-    c.profile = r.req_string(*sh, "profile", "[shader]");
+    r.only(*sh, "[shader]", {"profile", "vertex", "fragment", "precision"});
+    c.precision = r.choice(*sh, "precision", {"highp", "mediump"}, "highp") == "mediump" ? ref::Precision::mediump
+                                                                                         : ref::Precision::highp;
+    // [shader] with only a precision: still the golden shaders
+    if (sh->contains("vertex") || sh->contains("fragment") || sh->contains("profile"))
+      c.profile = r.req_string(*sh, "profile", "[shader]");
     if (!builtin_profile(c.profile)) {
       std::string known;
       for (const auto& n : builtin_profile_names()) known += (known.empty() ? "" : ", ") + n;
       r.fail(sh->get("profile"), fmt::format("unknown profile '{}' (known: {})", c.profile, known));
     }
-    c.vertex = r.shader(*sh, "vertex", "[shader]", golden_vertex());
-    c.fragment = r.shader(*sh, "fragment", "[shader]", golden_fragment());
+    if (sh->contains("vertex") || sh->contains("fragment") || sh->contains("profile")) {
+      c.vertex = r.shader(*sh, "vertex", "[shader]", golden_vertex());
+      c.fragment = r.shader(*sh, "fragment", "[shader]", golden_fragment());
+    }
   }
 
   ref::Scene& s = c.scene;

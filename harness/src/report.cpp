@@ -61,7 +61,7 @@ std::string terminal_line(const CaseResult& r) {
 }
 
 std::string summary_line(const RunReport& rep) {
-  int pass = 0, warn = 0, fail = 0, other = 0, na = 0;
+  int pass = 0, warn = 0, fail = 0, other = 0, na = 0, undef = 0;
   for (const CaseResult& r : rep.results) {
     if (!r.mutant.empty()) continue;
     switch (r.verdict) {
@@ -69,6 +69,7 @@ std::string summary_line(const RunReport& rep) {
       case Verdict::warn: ++warn; break;
       case Verdict::fail: ++fail; break;
       case Verdict::not_applicable: ++na; break;
+      case Verdict::undefined_only: ++undef; break;
       default: ++other; break;
     }
   }
@@ -79,6 +80,7 @@ std::string summary_line(const RunReport& rep) {
     if (m.caught()) ++caught;
   }
   std::string s = fmt::format("Summary: {} pass, {} warn, {} fail", pass, warn, fail);
+  if (undef) s += fmt::format(", {} undefined only", undef);
   if (na) s += fmt::format(", {} not applicable", na);
   if (other) s += fmt::format(", {} errors", other);
   if (run) s += fmt::format("; mutants: {} of {} caught (mutation score {:.0f}%)", caught, run, 100.0 * caught / run);

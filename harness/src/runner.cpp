@@ -107,7 +107,8 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
   // Shaders of the native profile (the golden ones and those derived from them) take the case's
   // effect set as #defines
   if (c.profile == "native") {
-    const std::string defines = effect_defines(ex.effects);
+    const std::string defines =
+        effect_defines(ex.effects) + (c.precision == ref::Precision::mediump ? "#define SHADECHECK_MEDIUMP\n" : "");
     vs = with_defines(vs, defines);
     fs = with_defines(fs, defines);
   }
@@ -192,7 +193,9 @@ RunReport run_suite(const RunOptions& opt) {
   for (const CaseSpec& c : suite.cases) {
     if (!glob_match(opt.filter, c.name)) continue;
     const auto tr = Clock::now();
-    const ref::Expected ex = ref::render(c.scene);
+    ref::RasterOptions ropt;
+    ropt.precision = c.precision;
+    const ref::Expected ex = ref::render(c.scene, ropt);
     const double ref_seconds = since(tr);
     for (Target t : c.targets) {
       if (std::find(opt.targets.begin(), opt.targets.end(), t) == opt.targets.end()) continue;

@@ -184,7 +184,10 @@ Band<R> interpolate(const Band<R>& v0, const Band<R>& v1, const Band<R>& v2, con
     undef = undef || v[i]->undef;
   }
   const double spread = vmax - vmin;
-  const double d = 2.0 * in.db * spread + 16.0 * R::scale * ulp32(mag * in.kappa + spread * in.reach);
+  // Interpolators work in binary32 whatever the varying's precision; a mediump varying is then
+  // converted to the lower precision (half a rounding of it).
+  const double d = 2.0 * in.db * spread + 16.0 * R::scale * ulp32(mag * in.kappa + spread * in.reach) +
+                   0.5 * R::relative * mag;
   return {lo - d, hi + d, undef};
 }
 template <typename R>
@@ -196,20 +199,22 @@ double base_alpha(const Scene& s, const dvec4& color) {
   return s.material.base_from_vertex ? color.a : s.material.alpha;
 }
 
+// TR, LR: the rules of the tight and the loose band (highp or mediump).
+template <typename TR, typename LR>
 class Rasterizer {
  public:
   Rasterizer(const Scene& scene, const RasterOptions& opt, bool shade)
       : s_(scene), opt_(opt), shade_(shade), bands_(shade && opt.bands), fx_(derive_effects(scene)),
         L_(make_lighting<double>(scene, exact)),
-        Lt_(make_lighting<HighpBand>(scene, HighpBand::input)),
-        Ll_(make_lighting<LooseBand>(scene, LooseBand::input)),
+        Lt_(make_lighting<Band<TR>>(scene, Band<TR>::input)),
+        Ll_(make_lighting<Band<LR>>(scene, Band<LR>::input)),
         kernel_(kernel_for<double>(opt.kernel_mask ? opt.kernel_mask : fx_.mask)),
-        kernel_t_(kernel_for<HighpBand>(fx_.mask)),
-        kernel_l_(kernel_for<LooseBand>(fx_.mask)) {
+        kernel_t_(kernel_for<Band<TR>>(fx_.mask)),
+        kernel_l_(kernel_for<Band<LR>>(fx_.mask)) {
     for (std::size_t i = 0; i < s_.lights.size(); ++i) {
       const dvec3& d = s_.lights[i].direction;
-      Lt_.lights[i].direction = {unit_input<HighpRules>(d.x), unit_input<HighpRules>(d.y), unit_input<HighpRules>(d.z)};
-      Ll_.lights[i].direction = {unit_input<LooseRules>(d.x), unit_input<LooseRules>(d.y), unit_input<LooseRules>(d.z)};
+      Lt_.lights[i].direction = {unit_input<TR>(d.x), unit_input<TR>(d.y), unit_input<TR>(d.z)};
+      Ll_.lights[i].direction = {unit_input<LR>(d.x), unit_input<LR>(d.y), unit_input<LR>(d.z)};
     }
     heads_.assign(static_cast<std::size_t>(s_.width) * static_cast<std::size_t>(s_.height), -1);
   }
@@ -618,14 +623,14 @@ class Rasterizer {
   bool shade_, bands_;
   Effects fx_;
   LightingT<double> L_;
-  LightingT<HighpBand> Lt_;
-  LightingT<LooseBand> Ll_;
+  LightingT<Band<TR>> Lt_;
+  LightingT<Band<LR>> Ll_;
   KernelFn<double> kernel_;
-  KernelFn<HighpBand> kernel_t_;
-  KernelFn<LooseBand> kernel_l_;
+  KernelFn<Band<TR>> kernel_t_;
+  KernelFn<Band<LR>> kernel_l_;
   std::vector<VertexOut> verts_;
-  std::vector<VertexBand<HighpRules>> vt_;
-  std::vector<VertexBand<LooseRules>> vl_;
+  std::vector<VertexBand<TR>> vt_;
+  std::vector<VertexBand<LR>> vl_;
   std::vector<Entry> entries_;
   std::vector<std::int32_t> heads_;
   std::uint32_t next_tri_ = 0;
@@ -639,11 +644,13 @@ MaterialT<double> scene_material(const Scene& scene, const dvec4& color) {
 }
 
 Expected render(const Scene& scene, const RasterOptions& options) {
-  return Rasterizer(scene, options, true).run();
+  if (options.precision == Precision::mediump)
+    return Rasterizer<MediumpRules, MediumpLooseRules>(scene, options, true).run();
+  return Rasterizer<HighpRules, LooseRules>(scene, options, true).run();
 }
 
 std::vector<Coverage> coverage_only(const Scene& scene, const RasterOptions& options) {
-  return Rasterizer(scene, options, false).run().coverage;
+  return Rasterizer<HighpRules, LooseRules>(scene, options, false).run().coverage;
 }
 
 }  // namespace shadecheck::ref

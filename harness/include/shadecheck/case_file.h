@@ -7,6 +7,7 @@
 
 #include "shadecheck/compare.h"
 #include "shadecheck/image.h"
+#include "shadecheck/reference/raster.h"
 #include "shadecheck/reference/scene.h"
 #include "shadecheck/renderer.h"
 
@@ -19,6 +20,7 @@ struct CaseSpec {
   std::string file_hash;    // FNV-1a 64 of the file's bytes, hex
   std::string profile;      // "webgl-guide" | "icg"
   ShaderFile vertex, fragment;
+  ref::Precision precision = ref::Precision::highp;  // what the bands assume; the golden shaders' float precision on GLES
   ref::Scene scene;
   std::vector<Target> targets;  // which targets the case runs on (default: both)
   Tolerance tolerance_rgba32f, tolerance_rgba8;

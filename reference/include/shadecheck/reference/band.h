@@ -29,6 +29,7 @@ namespace shadecheck::ref {
 
 struct HighpRules {
   static constexpr double scale = 1.0;          // multiplies every ULP bound below
+  static constexpr double relative = 0.0;       // > 0: one "ULP" is this fraction of the magnitude
   static constexpr double add = 1.0, mul = 1.0, div = 2.5, isqrt = 2.0;
   static constexpr double exp2_ulp = 3.0, exp2_ulp_per_x = 2.0;
   static constexpr double log2_ulp = 3.0, log2_abs = 0x1p-21;
@@ -38,8 +39,19 @@ struct LooseRules : HighpRules {
   static constexpr double scale = 8.0;
   static constexpr double transcendental_rel = 0x1p-16;
 };
+// ESSL mediump: relative 2^-10 for every operation (ESSL 3.20 section 4.7.3), exp2 and log2
+// included; an implementation may still compute it in binary32.
+struct MediumpRules : HighpRules {
+  static constexpr double relative = 0x1p-10;
+  static constexpr double transcendental_rel = 0x1p-10;
+};
+struct MediumpLooseRules : MediumpRules {
+  static constexpr double scale = 4.0;
+  static constexpr double transcendental_rel = 0x1p-8;
+};
 
 inline constexpr double kMinNormal32 = 0x1p-126;
+inline constexpr double kMaxFloat32 = 3.40282346638528859812e+38;
 inline constexpr double kMaxDivisor32 = 0x1p126;
 
 // One binary32 ULP at magnitude m (m >= 0): the spacing of floats in m's binade.
@@ -50,6 +62,9 @@ inline double ulp32(double m) {
   return std::ldexp(1.0, e - 24);
 }
 
+// One rounding of rules R at magnitude m: a binary32 ULP, or the relative precision.
+template <typename R> double rounding(double m) { return R::relative > 0.0 ? R::relative * m : ulp32(m); }
+
 template <typename R>
 struct Band {
   double lo = 0.0, hi = 0.0;
@@ -59,8 +74,12 @@ struct Band {
   // A constant or an input that is exactly a binary32 value (a uniform, an attribute).
   constexpr Band(double v) : lo(v), hi(v) {}  // NOLINT: implicit, as a literal converts in GLSL
   constexpr Band(double l, double h, bool u = false) : lo(l), hi(h), undef(u) {}
-  // The binary32 value the GL receives for a double input: rounding to nearest.
-  static Band input(double v) { return Band(static_cast<double>(static_cast<float>(v))); }
+  // The binary32 value the GL receives for a double input: rounding to nearest (and, under
+  // relative rules, a conversion to the lower precision: half a rounding).
+  static Band input(double v) {
+    const Band b(static_cast<double>(static_cast<float>(v)));
+    return R::relative > 0.0 ? b.widened(0.5) : b;
+  }
 
   [[nodiscard]] double mid() const { return 0.5 * (lo + hi); }
   [[nodiscard]] double width() const { return hi - lo; }
@@ -68,8 +87,13 @@ struct Band {
   [[nodiscard]] bool contains(double v) const { return v >= lo && v <= hi; }
 
   // Widened by `ulps` binary32 ULPs at the band's magnitude (or at `at`), and by a flush to zero.
+  // A result that may lie beyond binary32's range is undefined (overflow: Inf need not be
+  // produced, and what follows from it is open).
   [[nodiscard]] Band widened(double ulps, double at = -1.0) const {
-    const double d = ulps * R::scale * ulp32(at >= 0.0 ? at : mag()) + kMinNormal32;
+    const double m = at >= 0.0 ? at : mag();
+    const double d = ulps * R::scale * rounding<R>(m) + kMinNormal32;
+    if (!(mag() <= kMaxFloat32))  // kept finite: the value no longer matters, the mark does
+      return {std::max(lo - d, -kMaxFloat32), std::min(hi + d, kMaxFloat32), true};
     return {lo - d, hi + d, undef};
   }
 };
@@ -144,7 +168,7 @@ template <typename R> Band<R> log2_band(double lo, double hi) {
   const bool far = lo < 0.5 || hi > 2.0;
   double d = 0.0;
   if (near_one) d = std::max(d, R::log2_abs * R::scale);
-  if (far) d = std::max(d, R::log2_ulp * R::scale * ulp32(L.mag()));
+  if (far) d = std::max(d, R::log2_ulp * R::scale * rounding<R>(L.mag()));
   d += R::transcendental_rel * std::max(L.mag(), 1.0);
   return {L.lo - d, L.hi + d};
 }
@@ -176,5 +200,7 @@ template <typename R> bool is_undefined(const Vec3<Band<R>>& v) { return v.x.und
 
 using HighpBand = Band<HighpRules>;
 using LooseBand = Band<LooseRules>;
+using MediumpBand = Band<MediumpRules>;
+using MediumpLooseBand = Band<MediumpLooseRules>;
 
 }  // namespace shadecheck::ref

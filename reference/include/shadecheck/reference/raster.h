@@ -25,6 +25,9 @@ namespace shadecheck::ref {
 
 enum class Coverage : std::uint8_t { none = 0, partial = 1, full = 2 };
 
+// The precision the bands assume: GLSL highp (binary32), or ESSL mediump (relative 2^-10).
+enum class Precision { highp, mediump };
+
 struct RasterOptions {
   // A pixel centre closer than this to an edge may fall either side in GL: 1/64 pixel, four
   // times llvmpipe's sub-pixel step of 1/256, to absorb single-precision vertex transforms.
@@ -40,6 +43,7 @@ struct RasterOptions {
   // The value kernel's effect mask; 0: the scene's own (derive_effects). A benchmark sets a wider
   // mask (kAllEffects) to measure what specialisation saves; the image is the same.
   std::uint32_t kernel_mask = 0;
+  Precision precision = Precision::highp;
 };
 
 // The expected image. Images are stored top row first (as written to files); x right, y down.
