@@ -10,3 +10,10 @@ target_link_libraries(shadecheck_reference
   PUBLIC glm::glm
   PRIVATE shadecheck_warnings shadecheck_strict_float)
 target_compile_options(shadecheck_reference PUBLIC -ffp-contract=off)
+
+# The oracle: the model in 128-bit MPFR (mpfr_real.h), for property tests and the accuracy
+# benchmark. A separate target, so that the reference itself links GLM only.
+pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
+add_library(shadecheck_oracle INTERFACE)
+add_library(shadecheck::oracle ALIAS shadecheck_oracle)
+target_link_libraries(shadecheck_oracle INTERFACE shadecheck::reference PkgConfig::MPFR)
