@@ -17,3 +17,14 @@ pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 add_library(shadecheck_oracle INTERFACE)
 add_library(shadecheck::oracle ALIAS shadecheck_oracle)
 target_link_libraries(shadecheck_oracle INTERFACE shadecheck::reference PkgConfig::MPFR)
+
+# The reference in float mode, for speed (fast_render.h): Highway SIMD and threads. Its own
+# target, so that the reference proper keeps to GLM. Highway is used with static dispatch for
+# x86-64-v2 (SSE4.2, 4 lanes), which every x86-64 CPU of the last decade has.
+pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy libhwy-contrib)
+add_library(shadecheck_fast fast/fast_render.cpp)
+add_library(shadecheck::fast ALIAS shadecheck_fast)
+target_link_libraries(shadecheck_fast PUBLIC shadecheck::reference PRIVATE PkgConfig::HWY Threads::Threads shadecheck_warnings)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_options(shadecheck_fast PRIVATE -msse4.2 -mpopcnt)
+endif()

@@ -368,7 +368,8 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
   gl_.BindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
-Frame Renderer::draw(const Program& prog, const Profile& profile, const ref::Scene& scene, Target target) {
+Frame Renderer::draw(const Program& prog, const Profile& profile, const ref::Scene& scene, Target target,
+                     bool coverage) {
   const auto t0 = Clock::now();
   const int w = scene.width, h = scene.height;
   const Target_& fb = framebuffer(w, h, target);
@@ -413,15 +414,17 @@ Frame Renderer::draw(const Program& prog, const Profile& profile, const ref::Sce
   Frame frame;
   read(frame.color);
   // Coverage pass: the same vertex shader, a constant fragment shader
-  clear(0.0f, 0.0f, 0.0f, 0.0f);
-  draw_pass(prog.coverage_id, prog.coverage_attributes, prog.coverage_uniforms, profile, scene, geo);
-  Image cov;
-  read(cov);
+  if (coverage) {
+    clear(0.0f, 0.0f, 0.0f, 0.0f);
+    draw_pass(prog.coverage_id, prog.coverage_attributes, prog.coverage_uniforms, profile, scene, geo);
+    Image cov;
+    read(cov);
+    frame.covered.resize(cov.pixels());
+    for (std::size_t i = 0; i < cov.pixels(); ++i) frame.covered[i] = cov.rgba[4 * i] > 0.5f ? 1 : 0;
+  }
   gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
   for (const auto& [key, buf] : geo.attributes) gl_.DeleteBuffers(1, &buf);
   gl_.DeleteBuffers(1, &geo.indices);
-  frame.covered.resize(cov.pixels());
-  for (std::size_t i = 0; i < cov.pixels(); ++i) frame.covered[i] = cov.rgba[4 * i] > 0.5f ? 1 : 0;
   const GLenum err = gl_.GetError();
   if (err != GL_NO_ERROR) {
     char buf[32];

@@ -116,6 +116,8 @@ nlohmann::json results_json(const RunReport& rep) {
                    {"mesa_version", rep.driver.mesa_version}, {"cpu", rep.cpu},
                    {"lp_num_threads", rep.lp_num_threads}};
   j["wall_seconds"] = rep.wall_seconds;
+  j["context_seconds"] = rep.context_seconds;
+  j["load_seconds"] = rep.load_seconds;
   j["exit_code"] = rep.exit_code();
   j["input_errors"] = rep.input_errors;
   nlohmann::json cases = nlohmann::json::array();
@@ -130,7 +132,7 @@ nlohmann::json results_json(const RunReport& rep) {
                      {"effects", r.effects},
                      {"verdict", verdict_name(r.verdict)},
                      {"reason", r.reason},
-                     {"seconds", {{"reference", r.time.reference}, {"draw", r.time.draw},
+                     {"seconds", {{"reference", r.time.reference}, {"compile", r.time.compile}, {"draw", r.time.draw},
                                   {"compare", r.time.compare}, {"write", r.time.write}}},
                      {"images", r.images}};
     if (!r.mutant.empty()) c["mutant"] = {{"name", r.mutant}, {"mistake", r.mistake}};

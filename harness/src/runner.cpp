@@ -129,7 +129,9 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
   r.id = run_name + "[" + target_name(t) + "]";
   const Profile& profile = *builtin_profile(c.profile);
   try {
-    const Program& prog = renderer.program(vs, fs);
+    const auto t0 = Clock::now();
+    const Program& prog = renderer.program(vs, fs);  // compiled once per source text, then cached
+    r.time.compile = since(t0);
     renderer.check_interface(prog, profile, c.scene, c.file);
     if (std::string why = not_applicable_reason(prog, profile, c.scene); !why.empty()) {
       r.verdict = Verdict::not_applicable;
@@ -185,7 +187,10 @@ RunReport run_suite(const RunOptions& opt) {
     }
   }
 
+  report.load_seconds = since(t0);
+  const auto tc = Clock::now();
   std::unique_ptr<Backend> backend = open_backend(opt.backend, opt.backend_options);
+  report.context_seconds = since(tc);
   report.driver = backend->info();
   Renderer renderer(*backend);
   for (const MutantSpec& m : suite.mutants) report.mutants.push_back({m.name, m.mistake, m.file, 0, 0});

@@ -100,7 +100,9 @@ class Renderer {
   void check_interface(const Program& prog, const Profile& profile, const ref::Scene& scene,
                        const std::string& case_file) const;
 
-  Frame draw(const Program& prog, const Profile& profile, const ref::Scene& scene, Target target);
+  // Draws the scene and reads the colour back; then, unless `coverage` is false, the coverage
+  // pass (frame.covered stays empty without it).
+  Frame draw(const Program& prog, const Profile& profile, const ref::Scene& scene, Target target, bool coverage = true);
 
   [[nodiscard]] const DriverInfo& info() const { return backend_.info(); }
 

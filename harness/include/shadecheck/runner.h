@@ -24,8 +24,8 @@ struct RunOptions {
 };
 
 struct Timings {
-  double reference = 0.0, draw = 0.0, compare = 0.0, write = 0.0;
-  [[nodiscard]] double total() const { return reference + draw + compare + write; }
+  double reference = 0.0, compile = 0.0, draw = 0.0, compare = 0.0, write = 0.0;
+  [[nodiscard]] double total() const { return reference + compile + draw + compare + write; }
 };
 
 struct CaseResult {
@@ -60,6 +60,8 @@ struct RunReport {
   std::vector<CaseResult> results;
   std::vector<MutantSummary> mutants;
   double wall_seconds = 0.0;
+  double context_seconds = 0.0;  // opening the backend and making the context
+  double load_seconds = 0.0;     // reading and parsing the case files
   std::vector<std::string> input_errors;  // bad case files and such, each "file:line: message"
   // 0 all good, 1 a case failed or a mutant was not caught, 2 bad input or environment
   [[nodiscard]] int exit_code() const;

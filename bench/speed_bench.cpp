@@ -1,0 +1,180 @@
+// The speed benchmark: three ratios measured side by side in one run (docs/benchmarks.md).
+//   1. The reference in float mode (fast_render.h: Highway SIMD, threads) against llvmpipe
+//      drawing the same scene through the golden shaders (colour pass and read-back), per case.
+//   2. The comparator against OpenImageIO's idiff on the same pair of RGBA32F images: in memory,
+//      and reading both files first as idiff must.
+//   3. The whole suite on both backends, and where its time goes (context, loading, reference,
+//      compile, draw, compare, write).
+// Usage: speed_bench [CASES...] [--reps N]. Needs idiff (openimageio-tools) for part 2.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
+
+#include "shadecheck/backend.h"
+#include "shadecheck/case_file.h"
+#include "shadecheck/compare.h"
+#include "shadecheck/errors.h"
+#include "shadecheck/golden.h"
+#include "shadecheck/profile.h"
+#include "shadecheck/reference/fast_render.h"
+#include "shadecheck/reference/raster.h"
+#include "shadecheck/renderer.h"
+#include "shadecheck/runner.h"
+
+namespace {
+
+using namespace shadecheck;
+using Clock = std::chrono::steady_clock;
+
+template <typename F> double median_time(int reps, F&& f) {
+  std::vector<double> t;
+  for (int i = 0; i < reps; ++i) {
+    const auto t0 = Clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+void write_exr(const std::string& path, int w, int h, const float* rgba) {
+  auto out = OIIO::ImageOutput::create(path);
+  OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::FLOAT);
+  if (!out || !out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, rgba) || !out->close())
+    throw EnvironmentError("cannot write " + path);
+}
+
+Image read_exr(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw EnvironmentError("cannot read " + path);
+  Image img(in->spec().width, in->spec().height);
+  in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, img.rgba.data());
+  return img;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> paths;
+  int reps = 9;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
+    else paths.push_back(a);
+  }
+  if (paths.empty()) paths.push_back("cases");
+  if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
+  try {
+    const Suite suite = load_suite(paths);
+    {
+    // Parts 1 and 2 share one context; the renderer goes before it does
+    std::unique_ptr<Backend> backend = open_backend("osmesa", {});
+    Renderer renderer(*backend);
+    const Profile& native = *builtin_profile("native");
+
+    // 1. Reference in float mode vs llvmpipe
+    std::printf("1. Reference in float mode (Highway %s, %d lanes, 2 threads) vs llvmpipe (LP_NUM_THREADS=%s), ms per image\n",
+                ref::fast_simd_target(), ref::fast_simd_lanes(), std::getenv("LP_NUM_THREADS"));
+    std::printf("%-40s %10s %10s %8s | %10s %10s\n", "case (golden shaders)", "ref float", "llvmpipe", "ratio",
+                "ref double", "ref+bands");
+    double log_sum = 0.0;
+    int n = 0;
+    double worst = 1e300;
+    for (const CaseSpec& c : suite.cases) {
+      if (c.profile != "native" || c.name.rfind("hard.", 0) == 0) continue;
+      const std::string defines = effect_defines(ref::derive_effects(c.scene));
+      const Program& prog = renderer.program(with_defines(c.vertex, defines), with_defines(c.fragment, defines));
+      renderer.draw(prog, native, c.scene, Target::rgba32f, false);  // warm: JIT, framebuffer
+      ref::render_float(c.scene, 2);
+      const double tf = median_time(reps, [&] { (void)ref::render_float(c.scene, 2); });
+      const double tg = median_time(reps, [&] { (void)renderer.draw(prog, native, c.scene, Target::rgba32f, false); });
+      ref::RasterOptions value_only;
+      value_only.bands = false;
+      const double td = median_time(std::max(1, reps / 3), [&] { (void)ref::render(c.scene, value_only); });
+      const double tb = median_time(std::max(1, reps / 3), [&] { (void)ref::render(c.scene); });
+      std::printf("%-40s %10.2f %10.2f %7.2fx | %10.2f %10.2f\n", c.name.c_str(), 1e3 * tf, 1e3 * tg, tg / tf, 1e3 * td,
+                  1e3 * tb);
+      log_sum += std::log(tg / tf);
+      worst = std::min(worst, tg / tf);
+      ++n;
+    }
+    if (n == 0) throw InputError("", 0, "no golden cases under the given paths");
+    std::printf("llvmpipe / reference float: geometric mean %.2fx, lowest %.2fx over %d cases (goal: >= 1)\n\n",
+                std::exp(log_sum / n), worst, n);
+
+    // 2. Comparator vs idiff on one RGBA32F pair
+    const CaseSpec* pick = nullptr;
+    for (const CaseSpec& c : suite.cases)
+      if (c.profile == "native" && (!pick || c.name == "sphere.phong_directional")) pick = &c;
+    const std::string defines = effect_defines(ref::derive_effects(pick->scene));
+    const Program& prog = renderer.program(with_defines(pick->vertex, defines), with_defines(pick->fragment, defines));
+    const Frame frame = renderer.draw(prog, native, pick->scene, Target::rgba32f);
+    const ref::Expected ex = ref::render(pick->scene);
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("shadecheck_speed_" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir);
+    std::vector<float> exp_rgba(ex.value.begin(), ex.value.end());
+    const std::string fe = (dir / "expected.exr").string(), fa = (dir / "actual.exr").string();
+    write_exr(fe, ex.width, ex.height, exp_rgba.data());
+    write_exr(fa, ex.width, ex.height, frame.color.rgba.data());
+    const Tolerance tol;
+    const double t_mem = median_time(reps * 5, [&] { (void)compare(ex, frame.color, frame.covered, Target::rgba32f, tol); });
+    const double t_files = median_time(reps, [&] {
+      const Image a = read_exr(fa), e = read_exr(fe);
+      (void)compare(ex, a, frame.covered, Target::rgba32f, tol);
+    });
+    const std::string cmd = "idiff -q -fail 1e-5 -abs '" + fe + "' '" + fa + "' > /dev/null 2>&1";
+    const int probe = std::system(cmd.c_str());
+    std::printf("2. Comparator vs OpenImageIO idiff, %s (%dx%d RGBA32F), ms\n", pick->name.c_str(), ex.width, ex.height);
+    if (probe == -1 || (WIFEXITED(probe) && WEXITSTATUS(probe) == 127)) {
+      std::printf("   idiff not found (Debian package openimageio-tools): ratio not measured\n\n");
+    } else {
+      const double t_idiff = median_time(reps, [&] { (void)std::system(cmd.c_str()); });
+      std::printf("   shadecheck compare, images in memory        %8.3f   idiff / this: %6.1fx\n", 1e3 * t_mem, t_idiff / t_mem);
+      std::printf("   shadecheck, reading both EXR files + compare %8.3f   idiff / this: %6.1fx (goal: >= 5)\n",
+                  1e3 * t_files, t_idiff / t_files);
+      std::printf("   idiff (a process: start, read both, compare) %8.3f\n\n", 1e3 * t_idiff);
+    }
+    std::filesystem::remove_all(dir);
+    }
+
+    // 3. The suite on both backends
+    std::printf("3. The whole suite (%zu cases, %zu mutants), images off, s\n", suite.cases.size(), suite.mutants.size());
+    std::printf("%-22s %7s %8s %7s %9s %8s %7s %8s %7s\n", "backend", "wall", "context", "load", "reference", "compile",
+                "draw", "compare", "write");
+    for (const auto& [name, api] : {std::pair<const char*, ContextApi>{"osmesa", ContextApi::gl_compat},
+                                    {"egl", ContextApi::gl_compat}, {"egl", ContextApi::gles3}}) {
+      RunOptions opt;
+      opt.paths = paths;
+      opt.backend = name;
+      opt.backend_options.api = api;
+      opt.write_images = false;
+      const RunReport rep = run_suite(opt);
+      Timings t;
+      for (const CaseResult& r : rep.results) {
+        t.reference += r.time.reference;
+        t.compile += r.time.compile;
+        t.draw += r.time.draw;
+        t.compare += r.time.compare;
+        t.write += r.time.write;
+      }
+      const std::string label = std::string(name) + (api == ContextApi::gles3 ? " gles3" : " gl");
+      std::printf("%-22s %7.2f %8.3f %7.3f %9.2f %8.2f %7.2f %8.2f %7.2f   exit %d\n", label.c_str(), rep.wall_seconds,
+                  rep.context_seconds, rep.load_seconds, t.reference, t.compile, t.draw, t.compare, t.write,
+                  rep.exit_code());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "speed_bench: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,75 @@
+// The float-mode reference (fast_render.h) against the double reference: the same coverage on
+// every full pixel and the same values to binary32 accuracy, on scenes of every frequency.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "shadecheck/reference/fast_render.h"
+#include "shadecheck/reference/mesh.h"
+#include "shadecheck/reference/raster.h"
+
+namespace shadecheck::ref {
+namespace {
+
+Scene sphere(Frequency f, bool two_sided, int lights) {
+  Scene s;
+  s.mesh = make_sphere(16, 32);
+  set_uniform_color(s.mesh, dvec4(0.6, 0.3, 0.9, 1.0));
+  s.material.base_from_vertex = true;
+  s.material.ks = dvec3(1.0);
+  s.material.shininess = 20.0;
+  s.frequency = f;
+  s.two_sided = two_sided;
+  s.global_ambient = dvec3(0.1);
+  s.attenuation = {true, 1.0, 0.05, 0.01};
+  for (int i = 0; i < lights; ++i) {
+    Light l;
+    l.kind = i % 2 ? LightKind::directional : LightKind::point;
+    l.position = dvec3(2.0 - i, 3.0, 4.0);
+    l.direction = glm::normalize(dvec3(1.0, i, 2.0));
+    l.diffuse = l.specular = dvec3(0.6);
+    l.ambient = dvec3(0.02);
+    s.lights.push_back(l);
+  }
+  s.model = glm::scale(glm::rotate(dmat4(1.0), 0.4, dvec3(0, 0, 1)), dvec3(1.2, 0.8, 1.0));
+  s.camera.eye = dvec3(0.0, 1.0, 5.0);
+  s.camera.view = glm::lookAt(s.camera.eye, dvec3(0.0), dvec3(0.0, 1.0, 0.0));
+  s.camera.projection = glm::perspective(0.6, 1.0, 1.0, 20.0);
+  s.width = s.height = 128;
+  return s;
+}
+
+void expect_same(const Scene& s) {
+  RasterOptions o;
+  o.bands = false;
+  const Expected ex = render(s, o);
+  const FastImage f = render_float(s, 2);
+  std::size_t full = 0, missing = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < ex.coverage.size(); ++i) {
+    if (ex.coverage[i] == Coverage::none) {
+      EXPECT_EQ(f.covered[i], 0) << i;
+    }
+    if (ex.coverage[i] != Coverage::full || ex.undefined[i]) continue;
+    ++full;
+    if (!f.covered[i]) ++missing;
+    for (std::size_t c = 0; c < 4; ++c) worst = std::max(worst, std::abs(double(f.rgba[4 * i + c]) - ex.value[4 * i + c]));
+  }
+  EXPECT_GT(full, 3000u);
+  EXPECT_EQ(missing, 0u);
+  EXPECT_LT(worst, 5e-5);
+}
+
+TEST(FastRender, PerFragmentMatchesTheReference) { expect_same(sphere(Frequency::per_fragment, false, 1)); }
+TEST(FastRender, PerVertexMatchesTheReference) { expect_same(sphere(Frequency::per_vertex, false, 2)); }
+TEST(FastRender, ManyLightsTwoSidedMatchTheReference) { expect_same(sphere(Frequency::per_fragment, true, 8)); }
+TEST(FastRender, OneThreadAndManyGiveTheSameImage) {
+  const Scene s = sphere(Frequency::per_fragment, false, 3);
+  EXPECT_EQ(render_float(s, 1).rgba, render_float(s, 3).rgba);
+  EXPECT_GE(fast_simd_lanes(), 1);
+}
+
+}  // namespace
+}  // namespace shadecheck::ref
