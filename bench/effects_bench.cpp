@@ -20,6 +20,7 @@
 
 #include <fmt/format.h>
 
+#include "bench_util.h"
 #include "shadecheck/case_file.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/reference/model.h"
@@ -30,17 +31,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace shadecheck;
 
-// Median of `reps` runs of f, in seconds.
-template <typename F> double median_time(int reps, F&& f) {
-  std::vector<double> t;
-  for (int i = 0; i < reps; ++i) {
-    const auto t0 = Clock::now();
-    f();
-    t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
+using bench::median_time;
 
 // The kernel's inputs at the mesh's vertices, in world space.
 struct Samples {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "shadecheck/reference/band.h"
+#include "shadecheck/reference/kernel_inputs.h"
 #include "shadecheck/reference/mesh.h"
 #include "shadecheck/reference/raster.h"
 
@@ -122,22 +123,7 @@ TEST(Band, KernelContainsTheFloatKernel) {
       const Vec3<float> p = rnd3(), n = rnd3();
       // The same inputs as bands (points)
       const auto b3 = [](const Vec3<float>& x) { return Vec3<B>(B(x.x), B(x.y), B(x.z)); };
-      LightingT<B> Lb;
-      for (const auto& l : Lf.lights) {
-        LightT<B> t;
-        t.point = l.point;
-        t.direction = b3(l.direction);
-        t.position = b3(l.position);
-        t.ambient = b3(l.ambient);
-        t.diffuse = b3(l.diffuse);
-        t.specular = b3(l.specular);
-        Lb.lights.push_back(t);
-      }
-      Lb.global_ambient = b3(Lf.global_ambient);
-      Lb.eye = b3(Lf.eye);
-      Lb.att_a = B(Lf.att_a);
-      Lb.att_b = B(Lf.att_b);
-      Lb.att_c = B(Lf.att_c);
+      const LightingT<B> Lb = convert_lighting<B>(Lf, [](float x) { return B(x); });
       const MaterialT<B> mb{b3(mf.ka), b3(mf.kd), b3(mf.ks), B(mf.shininess)};
       const Shade<float> sf = kernel_for<float>(mask)(Lf, mf, p, n);
       const Shade<B> sb = kernel_for<B>(mask)(Lb, mb, b3(p), b3(n));

@@ -10,6 +10,7 @@
 #include <hwy/contrib/math/math-inl.h>
 
 #include "shadecheck/reference/effects.h"
+#include "shadecheck/reference/kernel_inputs.h"
 #include "shadecheck/reference/model.h"
 
 namespace shadecheck::ref {
@@ -86,58 +87,9 @@ struct Setup {
   float alpha;
 };
 
-LightingT<float> lighting_f(const Scene& s) {
-  const auto v3 = [](const dvec3& x) { return V3f(float(x.x), float(x.y), float(x.z)); };
-  LightingT<float> L;
-  for (const Light& l : s.lights) {
-    LightT<float> t;
-    t.point = l.kind == LightKind::point;
-    t.direction = v3(l.direction);
-    t.position = v3(l.position);
-    t.ambient = v3(l.ambient);
-    t.diffuse = v3(l.diffuse);
-    t.specular = v3(l.specular);
-    L.lights.push_back(t);
-  }
-  L.global_ambient = v3(s.global_ambient);
-  L.eye = v3(s.camera.eye);
-  L.att_a = float(s.attenuation.a);
-  L.att_b = float(s.attenuation.b);
-  L.att_c = float(s.attenuation.c);
-  return L;
-}
-
 Vec3<VF> broadcast(const V3f& x) { return {VF(x.x), VF(x.y), VF(x.z)}; }
-
-LightingT<VF> lighting_v(const LightingT<float>& f) {
-  LightingT<VF> L;
-  for (const LightT<float>& l : f.lights) {
-    LightT<VF> t;
-    t.point = l.point;
-    t.direction = broadcast(l.direction);
-    t.position = broadcast(l.position);
-    t.ambient = broadcast(l.ambient);
-    t.diffuse = broadcast(l.diffuse);
-    t.specular = broadcast(l.specular);
-    L.lights.push_back(t);
-  }
-  L.global_ambient = broadcast(f.global_ambient);
-  L.eye = broadcast(f.eye);
-  L.att_a = VF(f.att_a);
-  L.att_b = VF(f.att_b);
-  L.att_c = VF(f.att_c);
-  return L;
-}
-
-MaterialT<float> material_f(const Scene& s, const V3f& base) {
-  const auto v3 = [](const dvec3& x) { return V3f(float(x.x), float(x.y), float(x.z)); };
-  MaterialT<float> m;
-  m.ka = s.material.base_from_vertex ? base : v3(s.material.ka);
-  m.kd = s.material.base_from_vertex ? base : v3(s.material.kd);
-  m.ks = v3(s.material.ks);
-  m.shininess = float(s.material.shininess);
-  return m;
-}
+float to_f(double x) { return static_cast<float>(x); }
+MaterialT<float> material_f(const Scene& s, const V3f& base) { return material_for<float>(s, base, to_f); }
 
 // Pixels of one row of one triangle waiting to be shaded together, one SIMD vector at a time.
 struct Batch {
@@ -290,8 +242,8 @@ Poly clip(Poly in, float sz) {
 }  // namespace
 
 FastImage render_float(const Scene& s, int threads) {
-  Setup su{s, derive_effects(s), {}, lighting_f(s), {}, nullptr, nullptr, {}, false, false, false, 1.0f};
-  su.Lv = lighting_v(su.Lf);
+  Setup su{s, derive_effects(s), {}, lighting_for<float>(s, to_f), {}, nullptr, nullptr, {}, false, false, false, 1.0f};
+  su.Lv = convert_lighting<VF>(su.Lf, [](float x) { return VF(x); });
   su.kf = kernel_for<float>(su.fx.mask);
   su.kv = kernel_for<VF>(su.fx.mask);
   su.per_fragment = su.fx.has(kPerFragment);

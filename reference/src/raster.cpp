@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "shadecheck/reference/band.h"
+#include "shadecheck/reference/kernel_inputs.h"
 #include "shadecheck/reference/model.h"
 
 namespace shadecheck::ref {
@@ -100,45 +101,6 @@ struct Entry {
   std::int32_t next = -1;
 };
 
-// The scene's lights in the kernel's scalar. `in` maps a double of the scene to that scalar: the
-// identity for the reference's double value, the binary32 value the GL receives for a band.
-template <typename T, typename In>
-LightingT<T> make_lighting(const Scene& s, In in) {
-  const auto v3 = [&](const dvec3& v) { return Vec3<T>(in(v.x), in(v.y), in(v.z)); };
-  LightingT<T> L;
-  for (const Light& l : s.lights) {
-    LightT<T> t;
-    t.point = l.kind == LightKind::point;
-    t.direction = v3(l.direction);
-    t.position = v3(l.position);
-    t.ambient = v3(l.ambient);
-    t.diffuse = v3(l.diffuse);
-    t.specular = v3(l.specular);
-    L.lights.push_back(t);
-  }
-  L.global_ambient = v3(s.global_ambient);
-  L.eye = v3(s.camera.eye);
-  L.att_a = in(s.attenuation.a);
-  L.att_b = in(s.attenuation.b);
-  L.att_c = in(s.attenuation.c);
-  return L;
-}
-
-template <typename T, typename In>
-MaterialT<T> material_at(const Scene& s, const Vec3<T>& color, In in) {
-  const auto v3 = [&](const dvec3& v) { return Vec3<T>(in(v.x), in(v.y), in(v.z)); };
-  MaterialT<T> m;
-  if (s.material.base_from_vertex) {
-    m.ka = m.kd = color;
-  } else {
-    m.ka = v3(s.material.ka);
-    m.kd = v3(s.material.kd);
-  }
-  m.ks = v3(s.material.ks);
-  m.shininess = in(s.material.shininess);
-  return m;
-}
-
 double exact(double v) { return v; }
 
 // A unit direction the shader may renormalise itself: the binary32 input, give or take the
@@ -205,9 +167,9 @@ class Rasterizer {
  public:
   Rasterizer(const Scene& scene, const RasterOptions& opt, bool shade)
       : s_(scene), opt_(opt), shade_(shade), bands_(shade && opt.bands), fx_(derive_effects(scene)),
-        L_(make_lighting<double>(scene, exact)),
-        Lt_(make_lighting<Band<TR>>(scene, Band<TR>::input)),
-        Ll_(make_lighting<Band<LR>>(scene, Band<LR>::input)),
+        L_(lighting_for<double>(scene, exact)),
+        Lt_(lighting_for<Band<TR>>(scene, Band<TR>::input)),
+        Ll_(lighting_for<Band<LR>>(scene, Band<LR>::input)),
         kernel_(kernel_for<double>(opt.kernel_mask ? opt.kernel_mask : fx_.mask)),
         kernel_t_(kernel_for<Band<TR>>(fx_.mask)),
         kernel_l_(kernel_for<Band<LR>>(fx_.mask)) {
@@ -256,7 +218,7 @@ class Rasterizer {
   }
 
   Shade<double> shade(const dvec4& color, const V3& p, const V3& n) const {
-    return kernel_(L_, material_at(s_, V3(color.r, color.g, color.b), exact), p, n);
+    return kernel_(L_, material_for(s_, V3(color.r, color.g, color.b), exact), p, n);
   }
 
   template <typename R>
@@ -276,8 +238,8 @@ class Rasterizer {
       v.color = in3(dvec3(c));
       v.alpha = s_.material.base_from_vertex ? B::input(c.a) : B::input(s_.material.alpha);
       if (per_vertex) {
-        v.front = kernel(L, material_at(s_, v.color, B::input), v.world_pos, v.world_normal).total();
-        if (fx_.has(kTwoSided)) v.back = kernel(L, material_at(s_, v.color, B::input), v.world_pos, -v.world_normal).total();
+        v.front = kernel(L, material_for(s_, v.color, B::input), v.world_pos, v.world_normal).total();
+        if (fx_.has(kTwoSided)) v.back = kernel(L, material_for(s_, v.color, B::input), v.world_pos, -v.world_normal).total();
       }
     }
   }
@@ -496,7 +458,7 @@ class Rasterizer {
       Vec3<B> n = interpolate(v[0]->world_normal, v[1]->world_normal, v[2]->world_normal, ip);
       if (back) n = -n;
       const Vec3<B> color = interpolate(v[0]->color, v[1]->color, v[2]->color, ip);
-      const Shade<B> sh = kernel(L, material_at(s_, color, B::input), p, n);
+      const Shade<B> sh = kernel(L, material_for(s_, color, B::input), p, n);
       undefined = undefined || sh.undefined;
       rgb = sh.total();
     }
@@ -638,9 +600,9 @@ class Rasterizer {
 
 }  // namespace
 
-LightingT<double> scene_lighting(const Scene& scene) { return make_lighting<double>(scene, exact); }
+LightingT<double> scene_lighting(const Scene& scene) { return lighting_for<double>(scene, exact); }
 MaterialT<double> scene_material(const Scene& scene, const dvec4& color) {
-  return material_at(scene, Vec3<double>(color.r, color.g, color.b), exact);
+  return material_for(scene, Vec3<double>(color.r, color.g, color.b), exact);
 }
 
 Expected render(const Scene& scene, const RasterOptions& options) {
