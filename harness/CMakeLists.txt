@@ -10,7 +10,8 @@ add_library(shadecheck_harness
   src/compare.cpp
   src/case_file.cpp
   src/runner.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/bench_accuracy.cpp)
 add_library(shadecheck::harness ALIAS shadecheck_harness)
 target_include_directories(shadecheck_harness
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -29,6 +30,7 @@ foreach(_inc IN LISTS _osmesa_inc _egl_inc)
 endforeach()
 target_link_libraries(shadecheck_harness
   PUBLIC shadecheck::reference nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE shadecheck::oracle shadecheck::fast
   PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader pugixml::pugixml PkgConfig::OIIO ${CMAKE_DL_LIBS} Threads::Threads
           shadecheck_warnings)
 

@@ -8,7 +8,7 @@ add_library(shadecheck::reference ALIAS shadecheck_reference)
 target_include_directories(shadecheck_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(shadecheck_reference
   PUBLIC glm::glm
-  PRIVATE shadecheck_warnings shadecheck_strict_float)
+  PRIVATE Threads::Threads shadecheck_warnings shadecheck_strict_float)
 target_compile_options(shadecheck_reference PUBLIC -ffp-contract=off)
 
 # The oracle: the model in 128-bit MPFR (mpfr_real.h), for property tests and the accuracy

@@ -187,6 +187,23 @@ TEST(Cli, CasesListsEffectsAndABadFileExits2) {
   EXPECT_NE(bad.out.find("bad.toml:2: 'name' must be a string"), std::string::npos) << bad.out;
 }
 
+TEST(Cli, BenchAccuracyPrintsItsTableAndWritesThePlot) {
+  TempDir dir;
+  const std::string out = dir.str() + "/acc";
+  const Outcome r = shadecheck("bench accuracy --cases '" + kCases + "' --samples 2000 --out '" + out + "'");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(reference +double: sphere\.phong_point_per_fragment +[0-9.]+ +[0-9.e-]+)"))) << r.out;
+  EXPECT_NE(r.out.find("oracle outside the band at 0 of"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("per-vertex sphere 6x12, RGBA32F, highp"), std::string::npos) << r.out;
+  const std::string svg = read(out + "/accuracy.svg");
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("<circle"), std::string::npos);
+  EXPECT_NE(read(out + "/accuracy.csv").find("part,what,ms_per_megapixel"), std::string::npos);
+  const Outcome bad = shadecheck("bench accuracy --cases /nonexistent --out '" + out + "'");
+  EXPECT_EQ(bad.rc, 2) << bad.out;
+  EXPECT_NE(bad.out.find("/nonexistent"), std::string::npos) << bad.out;
+}
+
 TEST(Cli, MissingCaseFileExits2) {
   const Outcome r = shadecheck("run /nonexistent/case.toml");
   EXPECT_EQ(r.rc, 2) << r.out;

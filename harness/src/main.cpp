@@ -1,6 +1,7 @@
 // shadecheck: the command line.
 //   shadecheck run [PATH...] [--filter GLOB] [--out DIR] [--target rgba8|rgba32f|all] [--backend osmesa|egl]
 //   shadecheck cases [PATH...] [--markdown]
+//   shadecheck bench accuracy [--cases DIR] [--out DIR] [--backend osmesa|egl]
 // Exit codes: 0 all good, 1 some case failed (or a mutant was not caught), 2 bad input or environment.
 #include <cstdlib>
 #include <iostream>
@@ -8,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "shadecheck/bench_accuracy.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/report.h"
 #include "shadecheck/runner.h"
@@ -95,6 +97,19 @@ int main(int argc, char** argv) {
   cases->add_option("paths", list_paths, "case files or folders")->default_str("cases");
   cases->add_flag("--markdown", markdown, "print the cases x effects matrix as a Markdown table");
 
+  shadecheck::AccuracyOptions acc;
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks (not tests): what accuracy costs in time");
+  CLI::App* accuracy = bench->add_subcommand("accuracy", "Reference modes and GL settings: time per megapixel against error");
+  bench->require_subcommand(1);
+  accuracy->add_option("--cases", acc.cases, "the case library whose scenes it uses")->capture_default_str();
+  accuracy->add_option("--out", acc.out_dir, "where accuracy.md, accuracy.csv and accuracy.svg go")->capture_default_str();
+  accuracy->add_option("--backend", acc.backend, "GL backend for the GL side: osmesa or egl")
+      ->check(CLI::IsMember({"osmesa", "egl"}))
+      ->capture_default_str();
+  accuracy->add_option("--samples", acc.samples, "kernel evaluations per reference mode")
+      ->check(CLI::Range(1000, 100000000))
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -105,6 +120,10 @@ int main(int argc, char** argv) {
     if (opt.paths.empty()) opt.paths = {"cases"};
     opt.write_images = !no_images;
     return run_command(opt, target, api, gl_threads);
+  }
+  if (accuracy->parsed()) {
+    if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
+    return shadecheck::bench_accuracy(acc);
   }
   if (cases->parsed()) {
     if (list_paths.empty()) list_paths = {"cases"};

@@ -202,10 +202,12 @@ RunReport run_suite(const RunOptions& opt) {
     ropt.precision = c.precision;
     const ref::Expected ex = ref::render(c.scene, ropt);
     const double ref_seconds = since(tr);
+    bool first = true;  // one reference image serves every target: its time goes to the first
     for (Target t : c.targets) {
       if (std::find(opt.targets.begin(), opt.targets.end(), t) == opt.targets.end()) continue;
       CaseResult r = run_case(renderer, c, ex, nullptr, t, opt.out_dir, opt.write_images);
-      r.time.reference = ref_seconds;
+      r.time.reference = first ? ref_seconds : 0.0;
+      first = false;
       report.results.push_back(std::move(r));
       for (std::size_t k = 0; k < suite.mutants.size(); ++k) {
         const MutantSpec& m = suite.mutants[k];

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <tuple>
 
 #include "shadecheck/reference/band.h"
@@ -504,8 +505,11 @@ class Rasterizer {
       ex.diffuse.assign(3 * n, 0.0);
       ex.specular.assign(3 * n, 0.0);
     }
+    // Rows in bands over threads: each pixel is resolved from read-only entry lists and
+    // written once, so the bands need no locking.
+    const auto rows = [&](int row0, int row1) {
     std::vector<const Entry*> cand;
-    for (int py = 0; py < s_.height; ++py) {
+    for (int py = row0; py < row1; ++py) {
       for (int px = 0; px < s_.width; ++px) {
         const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
                                 static_cast<std::size_t>(px);
@@ -577,6 +581,13 @@ class Rasterizer {
         ex.undefined[out_pix] = undefined ? 1 : 0;
       }
     }
+    };
+    int threads = opt_.threads > 0 ? opt_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::clamp(threads, 1, std::max(1, s_.height / 8));
+    std::vector<std::thread> pool;
+    for (int k = 1; k < threads; ++k) pool.emplace_back(rows, s_.height * k / threads, s_.height * (k + 1) / threads);
+    rows(0, s_.height / threads);
+    for (std::thread& t : pool) t.join();
     return ex;
   }
 

@@ -44,6 +44,8 @@ struct RasterOptions {
   // mask (kAllEffects) to measure what specialisation saves; the image is the same.
   std::uint32_t kernel_mask = 0;
   Precision precision = Precision::highp;
+  // Threads for the per-pixel resolve (values and bands); 0: one per hardware thread.
+  int threads = 0;
 };
 
 // The expected image. Images are stored top row first (as written to files); x right, y down.
