@@ -11,7 +11,9 @@ add_library(shadecheck_harness
   src/case_file.cpp
   src/runner.cpp
   src/report.cpp
-  src/bench_accuracy.cpp)
+  src/bench_accuracy.cpp
+  src/submission.cpp
+  src/grade.cpp)
 add_library(shadecheck::harness ALIAS shadecheck_harness)
 target_include_directories(shadecheck_harness
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -247,6 +247,8 @@ ref::Mesh load_obj(const std::string& path, const Reader& r, const toml::node* w
       const dvec3 n = glm::cross(m.positions[m.indices[t + 1]] - p0, m.positions[m.indices[t + 2]] - p0);
       for (int k = 0; k < 3; ++k) m.normals[m.indices[t + static_cast<std::size_t>(k)]] += n;
     }
+    for (dvec3& n : m.normals)
+      if (glm::length(n) > 0.0) n = glm::normalize(n);  // unit, as a file's normals would be
   }
   return m;
 }

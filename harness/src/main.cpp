@@ -1,8 +1,10 @@
 // shadecheck: the command line.
 //   shadecheck run [PATH...] [--filter GLOB] [--out DIR] [--target rgba8|rgba32f|all] [--backend osmesa|egl]
 //   shadecheck cases [PATH...] [--markdown]
+//   shadecheck grade --assignment FILE SUBMISSION... [--out DIR]
 //   shadecheck bench accuracy [--cases DIR] [--out DIR] [--backend osmesa|egl]
 // Exit codes: 0 all good, 1 some case failed (or a mutant was not caught), 2 bad input or environment.
+#include <chrono>
 #include <cstdlib>
 #include <iostream>
 
@@ -11,6 +13,7 @@
 
 #include "shadecheck/bench_accuracy.h"
 #include "shadecheck/errors.h"
+#include "shadecheck/grade.h"
 #include "shadecheck/report.h"
 #include "shadecheck/runner.h"
 
@@ -110,6 +113,19 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1000, 100000000))
       ->capture_default_str();
 
+  std::string assignment_file;
+  std::vector<std::string> submissions;
+  shadecheck::GradeOptions gopt;
+  bool grade_no_images = false;
+  CLI::App* grade = app.add_subcommand("grade", "Grade student submissions against an assignment");
+  grade->add_option("--assignment", assignment_file, "the assignment file (docs/grading.md)")->required();
+  grade->add_option("submissions", submissions, "a submission (folder, .js or .html) or a folder of them")->required();
+  grade->add_option("--out", gopt.out_dir, "where results.json, report.html and gradebook.csv go")->capture_default_str();
+  grade->add_option("--backend", gopt.backend, "GL backend: osmesa or egl")
+      ->check(CLI::IsMember({"osmesa", "egl"}))
+      ->capture_default_str();
+  grade->add_flag("--no-images", grade_no_images, "no images in the reports");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -120,6 +136,34 @@ int main(int argc, char** argv) {
     if (opt.paths.empty()) opt.paths = {"cases"};
     opt.write_images = !no_images;
     return run_command(opt, target, api, gl_threads);
+  }
+  if (grade->parsed()) {
+    using namespace shadecheck;
+    if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
+    gopt.images = !grade_no_images;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      const Assignment a = load_assignment(assignment_file);
+      const std::vector<SubmissionGrade> grades = shadecheck::grade(a, submissions, gopt);
+      for (const SubmissionGrade& g : grades) {
+        std::cout << fmt::format("{:<32} {:>6g} / {:<6g} {}\n", g.name, g.score, g.max_score,
+                                 g.status == "graded" ? fmt::format("({:.2f} s)", g.seconds) : g.status + ": " + g.message);
+        for (const CaseGrade& c : g.cases) {
+          std::cout << fmt::format("    {:<14} {:<40} {:>5g} / {:<5g} {}\n", c.verdict, c.name, c.points, c.max_points,
+                                   c.points >= c.max_points ? c.attribution : c.reason);
+          if (c.points < c.max_points && !c.attribution.empty()) std::cout << "                   terms: " << c.attribution << "\n";
+        }
+      }
+      std::cout << fmt::format("Graded {} submission(s) in {:.2f} s; gradebook: {}/gradebook.csv\n", grades.size(),
+                               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), gopt.out_dir);
+      return 0;
+    } catch (const InputError& e) {
+      std::cerr << "shadecheck: " << e.what() << "\n";
+      return 2;
+    } catch (const EnvironmentError& e) {
+      std::cerr << "shadecheck: " << e.what() << "\n";
+      return 2;
+    }
   }
   if (accuracy->parsed()) {
     if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);

@@ -101,7 +101,7 @@ std::string cpu_model() {
 }
 
 CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& ex, const MutantSpec* mutant,
-                    Target t, const std::string& out_dir, bool write_images) {
+                    Target t, const std::string& out_dir, bool write_images, bool keep_actual) {
   ShaderFile vs = mutant ? mutant->vertex : c.vertex;
   ShaderFile fs = mutant ? mutant->fragment : c.fragment;
   // Shaders of the native profile (the golden ones and those derived from them) take the case's
@@ -154,6 +154,7 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
       for (auto& f : r.images) f = rel + "/" + f;
       r.time.write = since(t3);
     }
+    if (keep_actual) r.actual = frame.color;
   } catch (const ShaderError& e) {
     r.verdict = e.kind() == ShaderError::Kind::interface ? Verdict::interface_error : Verdict::compile_error;
     r.reason = e.what();

@@ -80,6 +80,7 @@ template <typename R>
 struct VertexBand {
   using B = Band<R>;
   Vec3<B> world_pos, world_normal, color;
+  Vec3<B> world_normal_raw;  // before normalisation: a shader may interpolate it so
   B alpha;
   Vec3<B> front, back;  // lit colour, total of the terms (per-vertex frequency only)
 };
@@ -212,6 +213,15 @@ class Rasterizer {
         if (fx_.has(kTwoSided)) v.back = shade(v.color, to_v3(v.world_pos), -to_v3(v.world_normal));
       }
     }
+    if (bands_ && fx_.has(kPerFragment)) {
+      // Do the transformed normals differ in length (non-uniform scale, or normals of a file)?
+      double lo = HUGE_VAL, hi = 0.0;
+      for (std::size_t i = 0; i < m.positions.size() && i < m.normals.size(); ++i) {
+        const double len = glm::length(nm * m.normals[i]);
+        lo = std::min(lo, len), hi = std::max(hi, len);
+      }
+      raw_normals_differ_ = hi > 0.0 && (hi - lo) > 1e-6 * hi;
+    }
     if (bands_) {
       vertex_bands(vt_, Lt_, kernel_t_);
       vertex_bands(vl_, Ll_, kernel_l_);
@@ -234,6 +244,7 @@ class Rasterizer {
       const auto in3 = [](const dvec3& x) { return Vec3<B>(B::input(x.x), B::input(x.y), B::input(x.z)); };
       v.world_pos = transform(s_.model, in3(m.positions[i]), 1.0, B::input);
       const Vec3<B> raw = transform(nm, in3(i < m.normals.size() ? m.normals[i] : dvec3(0.0)), 0.0, B::input);
+      v.world_normal_raw = raw;
       normalize_checked(raw, v.world_normal);
       const dvec4 c = verts_[i].color;
       v.color = in3(dvec3(c));
@@ -462,6 +473,17 @@ class Rasterizer {
       const Shade<B> sh = kernel(L, material_for(s_, color, B::input), p, n);
       undefined = undefined || sh.undefined;
       rgb = sh.total();
+      // Whether the normal is normalised before it is interpolated is the shader's choice (the
+      // textbooks do both); where the vertex normals' lengths differ, both results are allowed
+      if (raw_normals_differ_) {
+        Vec3<B> nr = interpolate(v[0]->world_normal_raw, v[1]->world_normal_raw, v[2]->world_normal_raw, ip);
+        if (back) nr = -nr;
+        const Shade<B> alt = kernel(L, material_for(s_, color, B::input), p, nr);
+        if (!alt.undefined) {
+          const Vec3<B> t = alt.total();
+          rgb = {hull(rgb.x, t.x), hull(rgb.y, t.y), hull(rgb.z, t.z)};
+        }
+      }
     }
     const B alpha = interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, ip);
     if (rgb.x.undef || rgb.y.undef || rgb.z.undef) undefined = true;
@@ -594,6 +616,7 @@ class Rasterizer {
   const Scene& s_;
   RasterOptions opt_;
   bool shade_, bands_;
+  bool raw_normals_differ_ = false;
   Effects fx_;
   LightingT<double> L_;
   LightingT<Band<TR>> Lt_;

@@ -8,6 +8,7 @@
 
 #include "shadecheck/case_file.h"
 #include "shadecheck/compare.h"
+#include "shadecheck/image.h"
 #include "shadecheck/reference/raster.h"
 #include "shadecheck/renderer.h"
 
@@ -45,6 +46,7 @@ struct CaseResult {
   Tolerance tolerance;
   Timings time;
   std::vector<std::string> images;  // written files, relative to the output folder
+  Image actual;                     // what GL drew, where run_case was asked to keep it
 };
 
 struct MutantSummary {
@@ -70,7 +72,7 @@ struct RunReport {
 // Runs one case on one target with the given shaders: the case's own (mutant == nullptr) or a
 // mutant's. `expected` is the reference's image of the case, shared by every run of it.
 CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& expected, const MutantSpec* mutant,
-                    Target t, const std::string& out_dir, bool write_images);
+                    Target t, const std::string& out_dir, bool write_images, bool keep_actual = false);
 
 // Loads the suite and runs it. Throws EnvironmentError when no context can be made; input errors
 // of single files are collected in the report and the rest goes on.

@@ -1,0 +1,454 @@
+#include "shadecheck/grade.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "shadecheck/backend.h"
+#include "shadecheck/case_file.h"
+#include "shadecheck/errors.h"
+#include "shadecheck/profile.h"
+#include "shadecheck/reference/raster.h"
+#include "shadecheck/renderer.h"
+#include "shadecheck/report.h"
+#include "shadecheck/runner.h"
+#include "shadecheck/submission.h"
+
+namespace shadecheck {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+int line_of(const toml::node* n) { return n ? static_cast<int>(n->source().begin.line) : 0; }
+}  // namespace
+
+Assignment load_assignment(const std::string& path) {
+  Assignment a;
+  a.file = path;
+  toml::table doc;
+  try {
+    doc = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    const std::string d(e.description());
+    if (d.find("could not be opened") != std::string::npos || !fs::exists(path))
+      throw InputError(path, 0, "no such assignment file");
+    throw InputError(path, static_cast<int>(e.source().begin.line), "syntax error: " + d);
+  }
+  const toml::table* t = doc["assignment"].as_table();
+  if (!t) throw InputError(path, 1, "an assignment file needs an [assignment] table");
+  for (const auto& [k, v] : *t) {
+    static const char* known[] = {"title", "profile", "specular", "frequency", "cases_dir", "target", "timeout",
+                                  "memory_mb"};
+    if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return k.str() == x; }))
+      throw InputError(path, line_of(&v), fmt::format("unknown key '{}' in [assignment]", k.str()));
+  }
+  a.title = (*t)["title"].value_or(std::string(fs::path(path).stem().string()));
+  a.profile = (*t)["profile"].value_or(std::string("webgl-guide"));
+  if (!builtin_profile(a.profile)) throw InputError(path, line_of(t->get("profile")), "unknown profile '" + a.profile + "'");
+  if (auto sp = (*t)["specular"].value<std::string>()) {
+    if (*sp != "phong" && *sp != "blinn") throw InputError(path, line_of(t->get("specular")), "'specular' is phong or blinn");
+    a.specular = *sp == "phong" ? ref::SpecularModel::phong : ref::SpecularModel::blinn;
+  }
+  if (auto fr = (*t)["frequency"].value<std::string>()) {
+    if (*fr != "per-vertex" && *fr != "per-fragment")
+      throw InputError(path, line_of(t->get("frequency")), "'frequency' is per-vertex or per-fragment");
+    a.frequency = *fr == "per-vertex" ? ref::Frequency::per_vertex : ref::Frequency::per_fragment;
+  }
+  if (auto tg = (*t)["target"].value<std::string>()) {
+    if (*tg != "rgba8" && *tg != "rgba32f") throw InputError(path, line_of(t->get("target")), "'target' is rgba8 or rgba32f");
+    a.target = *tg == "rgba8" ? Target::rgba8 : Target::rgba32f;
+  }
+  a.timeout_seconds = (*t)["timeout"].value_or(5.0);
+  a.memory_mb = (*t)["memory_mb"].value_or(2048.0);
+  if (!(a.timeout_seconds > 0.0)) throw InputError(path, line_of(t->get("timeout")), "'timeout' must be > 0 seconds");
+  a.cases_dir = (fs::path(path).parent_path() / (*t)["cases_dir"].value_or(std::string("cases"))).lexically_normal().string();
+  const toml::array* cases = doc["case"].as_array();
+  if (!cases || cases->empty())
+    throw InputError(path, 1, "an assignment needs [[case]] tables with 'name' and 'points'");
+  for (const toml::node& n : *cases) {
+    const toml::table* c = n.as_table();
+    AssignmentCase ac;
+    ac.name = (*c)["name"].value_or(std::string());
+    ac.points = (*c)["points"].value_or(1.0);
+    if (ac.name.empty()) throw InputError(path, line_of(&n), "a [[case]] needs a 'name' (a case of the library)");
+    if (!(ac.points >= 0.0)) throw InputError(path, line_of(&n), "'points' must be >= 0");
+    a.cases.push_back(ac);
+  }
+  return a;
+}
+
+std::string Attribution::describe() const {
+  std::string out;
+  const auto part = [&](bool has, const char* name, double v) {
+    if (!has) return;
+    if (!out.empty()) out += ", ";
+    out += fmt::format("{} {:.0f}%", name, 100.0 * v);
+  };
+  part(has_ambient, "ambient", ambient);
+  part(has_diffuse, "diffuse", diffuse);
+  part(has_specular, "specular", specular);
+  return out.empty() ? out : out + " of what the model gives";
+}
+
+Attribution attribute_terms(const ref::Expected& ex, const Image& act) {
+  // Normal equations of min sum (a A + d D + s S - Y)^2 over full, defined pixels and RGB
+  double M[3][3] = {}, b[3] = {};
+  Attribution r;
+  for (std::size_t i = 0; i < ex.coverage.size(); ++i) {
+    if (ex.coverage[i] != ref::Coverage::full || ex.undefined[i]) continue;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double x[3] = {ex.ambient[3 * i + c], ex.diffuse[3 * i + c], ex.specular[3 * i + c]};
+      const double y = act.rgba[4 * i + c];
+      for (int j = 0; j < 3; ++j) {
+        b[j] += x[j] * y;
+        for (int k = 0; k < 3; ++k) M[j][k] += x[j] * x[k];
+      }
+    }
+  }
+  const bool has[3] = {M[0][0] > 1e-9, M[1][1] > 1e-9, M[2][2] > 1e-9};
+  // Drop absent terms, solve the rest by Gaussian elimination
+  int idx[3], n = 0;
+  for (int j = 0; j < 3; ++j)
+    if (has[j]) idx[n++] = j;
+  double A[3][4] = {};
+  for (int j = 0; j < n; ++j) {
+    for (int k = 0; k < n; ++k) A[j][k] = M[idx[j]][idx[k]];
+    A[j][n] = b[idx[j]];
+  }
+  for (int col = 0; col < n; ++col) {
+    int piv = col;
+    for (int row = col + 1; row < n; ++row)
+      if (std::abs(A[row][col]) > std::abs(A[piv][col])) piv = row;
+    std::swap(A[col], A[piv]);
+    if (std::abs(A[col][col]) < 1e-12) continue;
+    for (int row = 0; row < n; ++row) {
+      if (row == col) continue;
+      const double f = A[row][col] / A[col][col];
+      for (int k = col; k <= n; ++k) A[row][k] -= f * A[col][k];
+    }
+  }
+  double coef[3] = {};
+  for (int j = 0; j < n; ++j) coef[idx[j]] = std::abs(A[j][j]) < 1e-12 ? 0.0 : A[j][n] / A[j][j];
+  r.ambient = coef[0], r.diffuse = coef[1], r.specular = coef[2];
+  r.has_ambient = has[0], r.has_diffuse = has[1], r.has_specular = has[2];
+  return r;
+}
+
+namespace {
+
+nlohmann::json to_json(const CaseGrade& g) {
+  return {{"name", g.name},     {"points", g.points},         {"max_points", g.max_points}, {"verdict", g.verdict},
+          {"reason", g.reason}, {"attribution", g.attribution}, {"log", g.log},             {"max_error", g.max_error},
+          {"images", g.images}, {"seconds", g.seconds}};
+}
+CaseGrade from_json(const nlohmann::json& j) {
+  CaseGrade g;
+  g.name = j["name"], g.points = j["points"], g.max_points = j["max_points"], g.verdict = j["verdict"];
+  g.reason = j["reason"], g.attribution = j["attribution"], g.log = j["log"], g.max_error = j["max_error"];
+  g.images = j["images"].get<std::vector<std::string>>(), g.seconds = j["seconds"];
+  return g;
+}
+
+// In the child: grade cases [first, end) and write one JSON line per case as each finishes.
+[[noreturn]] void child(const Assignment& a, const std::vector<CaseSpec>& cases, const Submission& sub, std::size_t first,
+                        int fd, const GradeOptions& opt, const std::string& sub_dir) {
+  const rlim_t limit = static_cast<rlim_t>(a.memory_mb * 1024.0 * 1024.0);
+  const rlimit rl{limit, limit};
+  setrlimit(RLIMIT_AS, &rl);
+  int rc = 0;
+  std::size_t k = first;
+  try {
+    // Textbook shaders in the context they are written for: webgl-guide is GLSL ES 1.00 (GLES 2),
+    // icg GLSL ES 3.00 (GLES 3)
+    BackendOptions bo;
+    if (opt.backend == "egl")
+      bo.api = a.profile == "icg" ? ContextApi::gles3 : a.profile == "webgl-guide" ? ContextApi::gles2 : ContextApi::gl_compat;
+    std::unique_ptr<Backend> backend;
+    try {
+      backend = open_backend(opt.backend, bo);
+    } catch (const std::exception& e) {  // no context: the machine's fault, not the shader's
+      const std::string line = nlohmann::json{{"error", e.what()}}.dump() + "\n";
+      (void)!write(fd, line.data(), line.size());
+      _exit(3);
+    }
+    Renderer renderer(*backend);
+    for (; k < cases.size(); ++k) {
+      const auto t0 = Clock::now();
+      CaseSpec c = cases[k];
+      c.vertex = sub.vertex;
+      c.fragment = sub.fragment;
+      c.profile = a.profile;
+      const ref::Expected ex = ref::render(c.scene);
+      const std::string img_dir = opt.images ? sub_dir : std::string();
+      CaseResult r = run_case(renderer, c, ex, nullptr, a.target, img_dir, opt.images, true);
+      CaseGrade g;
+      g.name = c.name;
+      g.max_points = a.cases[k].points;
+      g.verdict = verdict_name(r.verdict);
+      g.reason = r.reason;
+      g.log = r.log;
+      g.images = r.images;
+      if (r.has_compare) {
+        g.max_error = r.cmp.max_error;
+        g.attribution = attribute_terms(ex, r.actual).describe();
+      }
+      const bool ok = r.verdict == Verdict::pass || r.verdict == Verdict::warn || r.verdict == Verdict::undefined_only;
+      g.points = ok ? g.max_points : 0.0;
+      g.seconds = since(t0);
+      const std::string line = to_json(g).dump() + "\n";
+      if (write(fd, line.data(), line.size()) < 0) break;
+    }
+  } catch (const std::exception& e) {
+    // The case's run failed inside the driver or for want of memory: a crash of this case; the
+    // parent starts a fresh process for the rest
+    CaseGrade g;
+    g.name = cases[k].name;
+    g.max_points = a.cases[k].points;
+    g.verdict = "crash";
+    g.reason = std::string("the run failed: ") + e.what();
+    const std::string line = to_json(g).dump() + "\n";
+    (void)!write(fd, line.data(), line.size());
+    rc = 4;
+  }
+  close(fd);
+  _exit(rc);
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      case '\'': o += "&#39;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw EnvironmentError("cannot write " + path);
+}
+
+// Gradescope's autograder results.json
+nlohmann::json gradescope(const SubmissionGrade& g) {
+  nlohmann::json tests = nlohmann::json::array();
+  for (const CaseGrade& c : g.cases) {
+    std::string out = c.verdict + ": " + c.reason;
+    if (!c.attribution.empty()) out += "\nTerms: " + c.attribution;
+    if (!c.log.empty()) out += "\n" + c.log;
+    tests.push_back({{"name", c.name},
+                     {"score", c.points},
+                     {"max_score", c.max_points},
+                     {"status", c.points >= c.max_points ? "passed" : "failed"},
+                     {"output", out},
+                     {"visibility", "visible"}});
+  }
+  return {{"score", g.score},
+          {"execution_time", g.seconds},
+          {"output", g.status == "graded" ? fmt::format("{:g} of {:g} points", g.score, g.max_score) : g.message},
+          {"tests", tests}};
+}
+
+std::string html_report(const Assignment& a, const SubmissionGrade& g, const Submission* sub) {
+  std::string h = "<!doctype html><meta charset=\"utf-8\"><title>" + html_escape(a.title + ": " + g.name) + "</title>\n";
+  h += "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}img{width:256px;image-rendering:pixelated;"
+       "margin-right:6px}pre{background:#f4f4f4;padding:8px;overflow:auto}.pass{color:#070}.fail{color:#a00}</style>\n";
+  h += "<h1>" + html_escape(a.title) + "</h1><h2>" + html_escape(g.name) + ": " +
+       fmt::format("{:g} / {:g}", g.score, g.max_score) + "</h2>\n";
+  if (!g.message.empty()) h += "<p class=\"fail\">" + html_escape(g.message) + "</p>\n";
+  for (const CaseGrade& c : g.cases) {
+    const bool ok = c.points >= c.max_points;
+    h += "<h3 class=\"" + std::string(ok ? "pass" : "fail") + "\">" + html_escape(c.name) + ": " + html_escape(c.verdict) +
+         fmt::format(" ({:g} / {:g})", c.points, c.max_points) + "</h3>\n<p>" + html_escape(c.reason) + "</p>\n";
+    if (!c.attribution.empty()) h += "<p>Terms in your image: " + html_escape(c.attribution) + "</p>\n";
+    std::string imgs;
+    for (const std::string& f : c.images)
+      if (f.size() > 4 && f.compare(f.size() - 4, 4, ".png") == 0)
+        imgs += "<figure style=\"display:inline-block\"><img src=\"" + html_escape(f) + "\"><figcaption>" +
+                html_escape(fs::path(f).stem().string()) + "</figcaption></figure>";
+    if (!imgs.empty()) h += "<div>" + imgs + "</div>\n";
+    if (!c.log.empty()) h += "<pre>" + html_escape(c.log) + "</pre>\n";
+  }
+  if (sub) {
+    h += "<h3>Your vertex shader (" + html_escape(sub->vertex.path) + ")</h3><pre>" + html_escape(sub->vertex.text) + "</pre>\n";
+    h += "<h3>Your fragment shader (" + html_escape(sub->fragment.path) + ")</h3><pre>" + html_escape(sub->fragment.text) +
+         "</pre>\n";
+  }
+  return h;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+// Runs the cases of one submission in child processes: one for all while nothing goes wrong; a
+// case that times out or crashes its child gets that verdict, and a fresh child takes the rest.
+void run_isolated(const Assignment& a, const std::vector<CaseSpec>& cases, const Submission& sub, const GradeOptions& opt,
+                  const std::string& sub_dir, SubmissionGrade& g) {
+  std::size_t next = 0;
+  while (next < cases.size()) {
+    int fds[2];
+    if (pipe(fds) != 0) throw EnvironmentError("cannot make a pipe for a child process");
+    std::cout.flush();
+    const pid_t pid = fork();
+    if (pid < 0) throw EnvironmentError("cannot fork a child process");
+    if (pid == 0) {
+      close(fds[0]);
+      child(a, cases, sub, next, fds[1], opt, sub_dir);
+    }
+    close(fds[1]);
+    std::string buf;
+    bool restart = false;
+    // The first case also pays for the context; allow it a few seconds more
+    double budget = a.timeout_seconds + 5.0;
+    auto started = Clock::now();
+    while (next < cases.size() && !restart) {
+      pollfd pfd{fds[0], POLLIN, 0};
+      const double left = budget - since(started);
+      const int ready = left > 0.0 ? poll(&pfd, 1, static_cast<int>(left * 1000.0)) : 0;
+      if (ready == 0) {  // timeout: this case hangs
+        kill(pid, SIGKILL);
+        CaseGrade c;
+        c.name = cases[next].name;
+        c.max_points = a.cases[next].points;
+        c.verdict = "timeout";
+        c.reason = fmt::format("no result within {:g} s: the shader hangs or is far too slow (killed)", a.timeout_seconds);
+        c.seconds = since(started);
+        g.cases.push_back(c);
+        ++next;
+        restart = true;
+        break;
+      }
+      std::array<char, 4096> chunk{};
+      const ssize_t n = read(fds[0], chunk.data(), chunk.size());
+      if (n <= 0) {  // the child ended: done, or crashed
+        int status = 0;
+        waitpid(pid, &status, 0);
+        // Status 4: the child reported its failed case itself and ended; the rest goes on
+        const bool reported = WIFEXITED(status) && WEXITSTATUS(status) == 4;
+        if (next < cases.size() && !reported) {
+          CaseGrade c;
+          c.name = cases[next].name;
+          c.max_points = a.cases[next].points;
+          c.verdict = "crash";
+          c.reason = WIFSIGNALED(status)
+                         ? fmt::format("the process running it died of signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)))
+                         : fmt::format("the process running it exited with status {}", WEXITSTATUS(status));
+          g.cases.push_back(c);
+          ++next;
+        }
+        restart = true;
+        close(fds[0]);
+        break;
+      }
+      buf.append(chunk.data(), static_cast<std::size_t>(n));
+      for (std::size_t nl = buf.find('\n'); nl != std::string::npos; nl = buf.find('\n')) {
+        const nlohmann::json j = nlohmann::json::parse(buf.substr(0, nl));
+        buf.erase(0, nl + 1);
+        if (j.contains("error")) {  // the child could not run at all (no context): the environment's fault
+          kill(pid, SIGKILL);
+          waitpid(pid, nullptr, 0);
+          close(fds[0]);
+          throw EnvironmentError(j["error"].get<std::string>());
+        }
+        g.cases.push_back(from_json(j));
+        ++next;
+        budget = a.timeout_seconds;
+        started = Clock::now();
+      }
+    }
+    if (!restart) {
+      close(fds[0]);
+      waitpid(pid, nullptr, 0);
+    } else if (next >= cases.size()) {
+      waitpid(pid, nullptr, WNOHANG);
+    } else {
+      waitpid(pid, nullptr, 0);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::string>& paths, const GradeOptions& opt) {
+  // The assignment's cases, from the library, with the model it requires
+  const Suite suite = load_suite({a.cases_dir});
+  std::vector<CaseSpec> cases;
+  for (const AssignmentCase& ac : a.cases) {
+    const auto it = std::find_if(suite.cases.begin(), suite.cases.end(), [&](const CaseSpec& c) { return c.name == ac.name; });
+    if (it == suite.cases.end())
+      throw InputError(a.file, 0, "case '" + ac.name + "' is not in the library " + a.cases_dir);
+    CaseSpec c = *it;
+    if (a.specular) c.scene.specular_model = *a.specular;
+    if (a.frequency) c.scene.frequency = *a.frequency;
+    cases.push_back(c);
+  }
+  std::vector<std::string> subs;
+  for (const std::string& p : paths)
+    for (const std::string& s : list_submissions(p)) subs.push_back(s);
+  std::vector<SubmissionGrade> grades;
+  for (const std::string& path : subs) {
+    const auto t0 = Clock::now();
+    SubmissionGrade g;
+    g.path = path;
+    g.name = fs::path(path).stem().string();
+    for (const AssignmentCase& ac : a.cases) g.max_score += ac.points;
+    std::optional<Submission> sub;
+    try {
+      sub = load_submission(path);
+      g.name = sub->name;
+    } catch (const InputError& e) {
+      g.status = std::string(e.what()).find("no shaders") != std::string::npos ? "no-shaders" : "input-error";
+      g.message = e.what();
+      for (std::size_t k = 0; k < cases.size(); ++k)
+        g.cases.push_back({cases[k].name, 0.0, a.cases[k].points, g.status, e.what(), "", "", 0.0, {}, 0.0});
+    }
+    const std::string sub_dir = opt.out_dir + "/" + g.name;
+    if (sub) run_isolated(a, cases, *sub, opt, sub_dir, g);
+    for (const CaseGrade& c : g.cases) g.score += c.points;
+    g.seconds = since(t0);
+    write_file(sub_dir + "/results.json", gradescope(g).dump(2) + "\n");
+    write_file(sub_dir + "/report.html", html_report(a, g, sub ? &*sub : nullptr));
+    grades.push_back(std::move(g));
+  }
+  std::string csv = "submission,score,max_score,status";
+  for (const CaseSpec& c : cases) csv += "," + csv_field(c.name);
+  csv += "\n";
+  for (const SubmissionGrade& g : grades) {
+    csv += fmt::format("{},{:g},{:g},{}", csv_field(g.name), g.score, g.max_score, g.status);
+    for (const CaseGrade& c : g.cases) csv += fmt::format(",{:g}", c.points);
+    csv += "\n";
+  }
+  write_file(opt.out_dir + "/gradebook.csv", csv);
+  return grades;
+}
+
+}  // namespace shadecheck

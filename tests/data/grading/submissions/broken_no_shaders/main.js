@@ -1,0 +1,2 @@
+// Forgot to paste the shaders in.
+function main() { var gl = getWebGLContext(canvas); }

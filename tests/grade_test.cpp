@@ -1,0 +1,148 @@
+// `shadecheck grade` on a folder of submissions in the webgl-guide convention: correct ones in
+// several styles (.vert/.frag, .js concatenations, a template literal, an HTML page), wrong ones
+// with one typical mistake each, and broken ones.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "test_util.h"
+
+namespace {
+
+using shadecheck::testing::TempDir;
+namespace fs = std::filesystem;
+
+const std::string kData = std::string(SHADECHECK_SOURCE_DIR) + "/tests/data/grading";
+
+struct Outcome {
+  int rc = -1;
+  std::string out;
+};
+Outcome run(const std::string& args) {
+  const std::string cmd = "'" SHADECHECK_BINARY "' " + args + " 2>&1";
+  Outcome r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// submission -> (score, status) from the gradebook
+std::map<std::string, std::pair<double, std::string>> gradebook(const std::string& path) {
+  std::map<std::string, std::pair<double, std::string>> out;
+  std::istringstream in(read(path));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    out[f[0]] = {std::stod(f[1]), f[3]};
+  }
+  return out;
+}
+
+TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
+  TempDir dir;
+  const std::string out = dir.str() + "/grades";
+  const Outcome r = run("grade --assignment '" + kData + "/assignment.toml' '" + kData + "/submissions' --out '" + out + "'");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("Graded 17 submission(s) in "), std::string::npos) << r.out;
+  const auto book = gradebook(out + "/gradebook.csv");
+  ASSERT_EQ(book.size(), 17u);
+  for (const auto& [name, entry] : book) {
+    if (name.rfind("good_", 0) == 0) {
+      EXPECT_EQ(entry.first, 14.0) << name;
+    }
+    if (name.rfind("wrong_", 0) == 0) {
+      EXPECT_LT(entry.first, 14.0) << name;
+      EXPECT_EQ(entry.second, "graded") << name;
+    }
+    if (name.rfind("broken_", 0) == 0) {
+      EXPECT_EQ(entry.first, 0.0) << name;
+    }
+  }
+  EXPECT_EQ(book.at("broken_no_shaders").second, "no-shaders");
+  // Each broken one with its own clear status and message
+  EXPECT_NE(r.out.find("compile-error  sphere.phong_point_per_fragment"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("shader.frag:18: fragment shader does not compile"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("uniform 'u_LigthPosition' is not part of profile webgl-guide (nearest known names: u_LightPosition"),
+            std::string::npos) << r.out;
+  // The view vector reversed: the fit says the highlight is gone
+  EXPECT_NE(r.out.find("specular 0% of what the model gives"), std::string::npos) << r.out;
+  // Gradescope's format, and the HTML report with its images
+  const nlohmann::json gs = nlohmann::json::parse(read(out + "/wrong_unclamped/results.json"));
+  EXPECT_LT(gs["score"].get<double>(), 14.0);
+  EXPECT_TRUE(gs.contains("execution_time"));
+  ASSERT_EQ(gs["tests"].size(), 5u);
+  for (const auto& t : gs["tests"]) {
+    for (const char* k : {"name", "score", "max_score", "status", "output", "visibility"}) EXPECT_TRUE(t.contains(k)) << k;
+  }
+  EXPECT_EQ(gs["tests"][0]["status"], "failed");
+  const std::string html = read(out + "/good_js/report.html");
+  EXPECT_NE(html.find("<img src=\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(out + "/good_js/sphere.phong_point_per_fragment/rgba32f/actual.png"));
+}
+
+TEST(Grade, StudentTextIsEscapedInTheReport) {
+  TempDir dir;
+  std::string frag = read(kData + "/submissions/good_reference/shader.frag");
+  frag = "// </pre><script>alert('x')</script> & more\n" + frag;
+  dir.write("sub/evil/shader.frag", frag);
+  dir.write("sub/evil/shader.vert", read(kData + "/submissions/good_reference/shader.vert"));
+  const Outcome r = run("grade --assignment '" + kData + "/assignment.toml' '" + dir.str() + "/sub' --no-images --out '" +
+                        dir.str() + "/g'");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const std::string html = read(dir.str() + "/g/evil/report.html");
+  EXPECT_EQ(html.find("<script>alert"), std::string::npos);
+  EXPECT_NE(html.find("&lt;/pre&gt;&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt; &amp; more"), std::string::npos);
+}
+
+// A case that does not finish in time is killed and marked; the other cases still get graded,
+// in a fresh process.
+TEST(Grade, ATimeoutIsContainedAndTheRestGoesOn) {
+  TempDir dir;
+  std::string a = read(kData + "/assignment.toml");
+  a.replace(a.find("timeout = 4.0"), 13, "timeout = 0.02");
+  a.replace(a.find("../../../cases"), 14, std::string(SHADECHECK_SOURCE_DIR) + "/cases");
+  const std::string file = dir.write("short.toml", a);
+  const Outcome r = run("grade --assignment '" + file + "' '" + kData + "/submissions/good_reference' --no-images --out '" +
+                        dir.str() + "/g'");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("timeout        "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no result within 0.02 s"), std::string::npos) << r.out;
+  // The first case had the context's allowance and passed; the last one ran in a later child
+  EXPECT_NE(r.out.find("pass           sphere.phong_point_per_fragment"), std::string::npos) << r.out;
+}
+
+TEST(Grade, ABadAssignmentExits2NamingTheLine) {
+  TempDir dir;
+  const std::string file = dir.write("bad.toml", "[assignment]\nprofile = \"webgl-guide\"\ntimout = 3\n\n[[case]]\nname = \"x\"\n");
+  const Outcome r = run("grade --assignment '" + file + "' '" + kData + "/submissions/good_reference'");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("bad.toml:3: unknown key 'timout' in [assignment]"), std::string::npos) << r.out;
+  const std::string missing = dir.write("missing.toml", "[assignment]\ncases_dir = \"" + std::string(SHADECHECK_SOURCE_DIR) +
+                                                           "/cases\"\n\n[[case]]\nname = \"no.such_case\"\n");
+  const Outcome m = run("grade --assignment '" + missing + "' '" + kData + "/submissions/good_reference'");
+  EXPECT_EQ(m.rc, 2) << m.out;
+  EXPECT_NE(m.out.find("case 'no.such_case' is not in the library"), std::string::npos) << m.out;
+}
+
+}  // namespace
