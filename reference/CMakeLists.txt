@@ -3,7 +3,8 @@
 add_library(shadecheck_reference
   src/effects.cpp
   src/mesh.cpp
-  src/raster.cpp)
+  src/raster.cpp
+  src/mistakes.cpp)
 add_library(shadecheck::reference ALIAS shadecheck_reference)
 target_include_directories(shadecheck_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(shadecheck_reference

@@ -6,7 +6,7 @@ set(SHADECHECK_TEST_DEFS
   SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>")
 
 # Pure reference tests: no GL.
-add_executable(reference_tests model_test.cpp raster_test.cpp band_test.cpp property_test.cpp fast_render_test.cpp)
+add_executable(reference_tests model_test.cpp raster_test.cpp band_test.cpp property_test.cpp fast_render_test.cpp mistakes_test.cpp)
 target_link_libraries(reference_tests PRIVATE shadecheck::reference shadecheck::oracle shadecheck::fast GTest::gtest_main shadecheck_warnings)
 gtest_discover_tests(reference_tests)
 

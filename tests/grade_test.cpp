@@ -64,9 +64,9 @@ TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
   const std::string out = dir.str() + "/grades";
   const Outcome r = run("grade --assignment '" + kData + "/assignment.toml' '" + kData + "/submissions' --out '" + out + "'");
   ASSERT_EQ(r.rc, 0) << r.out;
-  EXPECT_NE(r.out.find("Graded 17 submission(s) in "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Graded 23 submission(s) in "), std::string::npos) << r.out;
   const auto book = gradebook(out + "/gradebook.csv");
-  ASSERT_EQ(book.size(), 17u);
+  ASSERT_EQ(book.size(), 23u);
   for (const auto& [name, entry] : book) {
     if (name.rfind("good_", 0) == 0) {
       EXPECT_EQ(entry.first, 14.0) << name;
@@ -87,6 +87,31 @@ TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
             std::string::npos) << r.out;
   // The view vector reversed: the fit says the highlight is gone
   EXPECT_NE(r.out.find("specular 0% of what the model gives"), std::string::npos) << r.out;
+  // Where the catalogue knows the mistake, the report names it
+  const std::pair<const char*, const char*> named[] = {
+      {"wrong_unclamped", "n.l is not clamped at 0"},
+      {"wrong_blinn_for_phong", "Phong and Blinn are swapped"},
+      {"wrong_not_renormalised", "the interpolated normal is not renormalised"},
+      {"wrong_specular_ungated", "the specular term is not gated by n.l > 0"},
+      {"wrong_view_reversed", "the view vector is reversed"},
+      {"wrong_attenuated_ambient", "the distance term is applied to the ambient term too"},
+      {"wrong_model_matrix_normals", "normals are transformed by the model matrix"},
+      {"wrong_light_negated", "the light direction is negated"},
+      {"wrong_per_vertex", "lighting is computed per vertex where per fragment is asked"},
+      {"wrong_reflect_sign", "reflect(l, n) is used for reflect(-l, n)"},
+  };
+  for (const auto& [sub, mistake] : named) {
+    const nlohmann::json j = nlohmann::json::parse(read(out + "/" + sub + "/results.json"));
+    bool found = false;
+    for (const auto& t : j["tests"]) {
+      const std::string o = t["output"].get<std::string>();
+      const auto at = o.find("This looks like a known mistake: ");
+      found = found || (at != std::string::npos && o.find(mistake, at) != std::string::npos);
+    }
+    EXPECT_TRUE(found) << sub << " not told: " << mistake;
+  }
+  // and a correct one is never told a mistake
+  EXPECT_EQ(read(out + "/good_reference/results.json").find("known mistake"), std::string::npos);
   // Gradescope's format, and the HTML report with its images
   const nlohmann::json gs = nlohmann::json::parse(read(out + "/wrong_unclamped/results.json"));
   EXPECT_LT(gs["score"].get<double>(), 14.0);
@@ -99,6 +124,26 @@ TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
   const std::string html = read(out + "/good_js/report.html");
   EXPECT_NE(html.find("<img src=\""), std::string::npos);
   EXPECT_TRUE(fs::exists(out + "/good_js/sphere.phong_point_per_fragment/rgba32f/actual.png"));
+}
+
+// The other convention: Angel & Shreiner's names, GLSL ES 3.00, lighting in eye space
+TEST(Grade, IcgSubmissionsInEyeSpace) {
+  TempDir dir;
+  const std::string out = dir.str() + "/g";
+  const Outcome r = run("grade --assignment '" + kData + "/icg/assignment.toml' '" + kData + "/icg/submissions' --no-images --out '" +
+                        out + "'");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto book = gradebook(out + "/gradebook.csv");
+  ASSERT_EQ(book.size(), 6u);
+  for (const auto& [name, entry] : book) {
+    if (name.rfind("good_", 0) == 0) {
+      EXPECT_EQ(entry.first, 10.0) << name << "\n" << r.out;
+    } else {
+      EXPECT_LT(entry.first, 10.0) << name;
+    }
+  }
+  EXPECT_NE(r.out.find("looks like: the light direction is negated"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("looks like: the specular term is not gated"), std::string::npos) << r.out;
 }
 
 TEST(Grade, StudentTextIsEscapedInTheReport) {

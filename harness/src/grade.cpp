@@ -24,6 +24,7 @@
 #include "shadecheck/case_file.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/profile.h"
+#include "shadecheck/reference/mistakes.h"
 #include "shadecheck/reference/raster.h"
 #include "shadecheck/renderer.h"
 #include "shadecheck/report.h"
@@ -154,16 +155,57 @@ Attribution attribute_terms(const ref::Expected& ex, const Image& act) {
 
 namespace {
 
+// RMS difference over the pixels both images define (full, not undefined), RGB
+double rms(const ref::Expected& ex, const ref::Expected* other, const Image& act, Target t) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < ex.coverage.size(); ++i) {
+    if (ex.coverage[i] != ref::Coverage::full || ex.undefined[i]) continue;
+    if (other && (other->coverage[i] == ref::Coverage::none || other->undefined[i])) continue;
+    for (std::size_t c = 0; c < 3; ++c) {
+      double e = (other ? other->value : ex.value)[4 * i + c];
+      if (t == Target::rgba8) e = std::clamp(e, 0.0, 1.0);
+      const double d = double(act.rgba[4 * i + c]) - e;
+      sum += d * d;
+      ++n;
+    }
+  }
+  return n ? std::sqrt(sum / double(n)) : HUGE_VAL;
+}
+
+}  // namespace
+
+std::string name_the_mistake(const ref::Scene& scene, const ref::Expected& ex, const Image& act, Target t) {
+  const double correct = rms(ex, nullptr, act, t);
+  std::vector<std::pair<double, const char*>> fits;
+  for (ref::Mistake m : ref::all_mistakes()) {
+    if (!ref::mistake_applies(m, scene)) continue;
+    const ref::Expected v = ref::render_mistake(scene, m);
+    fits.emplace_back(rms(ex, &v, act, t), ref::mistake_description(m));
+  }
+  std::sort(fits.begin(), fits.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Far better than the correct model, and close in itself
+  if (fits.empty() || !(fits[0].first < 0.25 * correct && fits[0].first < 0.02)) return {};
+  std::string out = fits[0].second;
+  // Mistakes that draw the same image (reflect(l, n) and a reversed v do) are named together
+  for (std::size_t k = 1; k < fits.size() && fits[k].first <= fits[0].first + 1e-6; ++k)
+    out += std::string("; or, the same image: ") + fits[k].second;
+  return out;
+}
+
+namespace {
+
 nlohmann::json to_json(const CaseGrade& g) {
   return {{"name", g.name},     {"points", g.points},         {"max_points", g.max_points}, {"verdict", g.verdict},
           {"reason", g.reason}, {"attribution", g.attribution}, {"log", g.log},             {"max_error", g.max_error},
-          {"images", g.images}, {"seconds", g.seconds}};
+          {"images", g.images}, {"seconds", g.seconds},    {"mistake", g.mistake}};
 }
 CaseGrade from_json(const nlohmann::json& j) {
   CaseGrade g;
   g.name = j["name"], g.points = j["points"], g.max_points = j["max_points"], g.verdict = j["verdict"];
   g.reason = j["reason"], g.attribution = j["attribution"], g.log = j["log"], g.max_error = j["max_error"];
   g.images = j["images"].get<std::vector<std::string>>(), g.seconds = j["seconds"];
+  g.mistake = j.value("mistake", std::string());
   return g;
 }
 
@@ -206,11 +248,12 @@ CaseGrade from_json(const nlohmann::json& j) {
       g.reason = r.reason;
       g.log = r.log;
       g.images = r.images;
+      const bool ok = r.verdict == Verdict::pass || r.verdict == Verdict::warn || r.verdict == Verdict::undefined_only;
       if (r.has_compare) {
         g.max_error = r.cmp.max_error;
         g.attribution = attribute_terms(ex, r.actual).describe();
+        if (!ok) g.mistake = name_the_mistake(c.scene, ex, r.actual, a.target);
       }
-      const bool ok = r.verdict == Verdict::pass || r.verdict == Verdict::warn || r.verdict == Verdict::undefined_only;
       g.points = ok ? g.max_points : 0.0;
       g.seconds = since(t0);
       const std::string line = to_json(g).dump() + "\n";
@@ -259,6 +302,7 @@ nlohmann::json gradescope(const SubmissionGrade& g) {
   nlohmann::json tests = nlohmann::json::array();
   for (const CaseGrade& c : g.cases) {
     std::string out = c.verdict + ": " + c.reason;
+    if (!c.mistake.empty()) out += "\nThis looks like a known mistake: " + c.mistake;
     if (!c.attribution.empty()) out += "\nTerms: " + c.attribution;
     if (!c.log.empty()) out += "\n" + c.log;
     tests.push_back({{"name", c.name},
@@ -285,6 +329,7 @@ std::string html_report(const Assignment& a, const SubmissionGrade& g, const Sub
     const bool ok = c.points >= c.max_points;
     h += "<h3 class=\"" + std::string(ok ? "pass" : "fail") + "\">" + html_escape(c.name) + ": " + html_escape(c.verdict) +
          fmt::format(" ({:g} / {:g})", c.points, c.max_points) + "</h3>\n<p>" + html_escape(c.reason) + "</p>\n";
+    if (!c.mistake.empty()) h += "<p><b>This looks like a known mistake:</b> " + html_escape(c.mistake) + "</p>\n";
     if (!c.attribution.empty()) h += "<p>Terms in your image: " + html_escape(c.attribution) + "</p>\n";
     std::string imgs;
     for (const std::string& f : c.images)
@@ -429,7 +474,14 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
       g.status = std::string(e.what()).find("no shaders") != std::string::npos ? "no-shaders" : "input-error";
       g.message = e.what();
       for (std::size_t k = 0; k < cases.size(); ++k)
-        g.cases.push_back({cases[k].name, 0.0, a.cases[k].points, g.status, e.what(), "", "", 0.0, {}, 0.0});
+      {
+        CaseGrade c;
+        c.name = cases[k].name;
+        c.max_points = a.cases[k].points;
+        c.verdict = g.status;
+        c.reason = e.what();
+        g.cases.push_back(c);
+      }
     }
     const std::string sub_dir = opt.out_dir + "/" + g.name;
     if (sub) run_isolated(a, cases, *sub, opt, sub_dir, g);

@@ -151,6 +151,7 @@ int main(int argc, char** argv) {
         for (const CaseGrade& c : g.cases) {
           std::cout << fmt::format("    {:<14} {:<40} {:>5g} / {:<5g} {}\n", c.verdict, c.name, c.points, c.max_points,
                                    c.points >= c.max_points ? c.attribution : c.reason);
+          if (c.points < c.max_points && !c.mistake.empty()) std::cout << "                   looks like: " << c.mistake << "\n";
           if (c.points < c.max_points && !c.attribution.empty()) std::cout << "                   terms: " << c.attribution << "\n";
         }
       }

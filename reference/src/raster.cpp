@@ -172,7 +172,7 @@ class Rasterizer {
         L_(lighting_for<double>(scene, exact)),
         Lt_(lighting_for<Band<TR>>(scene, Band<TR>::input)),
         Ll_(lighting_for<Band<LR>>(scene, Band<LR>::input)),
-        kernel_(kernel_for<double>(opt.kernel_mask ? opt.kernel_mask : fx_.mask)),
+        kernel_(opt.value_kernel ? opt.value_kernel : kernel_for<double>(opt.kernel_mask ? opt.kernel_mask : fx_.mask)),
         kernel_t_(kernel_for<Band<TR>>(fx_.mask)),
         kernel_l_(kernel_for<Band<LR>>(fx_.mask)) {
     for (std::size_t i = 0; i < s_.lights.size(); ++i) {
@@ -195,7 +195,7 @@ class Rasterizer {
   void vertex_stage() {
     const Mesh& m = s_.mesh;
     const dmat4 mvp = s_.camera.projection * s_.camera.view * s_.model;
-    const dmat3 nm = normal_matrix(s_.model);
+    const dmat3 nm = opt_.normals_by_model ? dmat3(s_.model) : normal_matrix(s_.model);
     const bool per_vertex = shade_ && !fx_.has(kPerFragment);
     verts_.resize(m.positions.size());
     for (std::size_t i = 0; i < m.positions.size(); ++i) {
@@ -236,7 +236,7 @@ class Rasterizer {
   void vertex_bands(std::vector<VertexBand<R>>& out, const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel) {
     using B = Band<R>;
     const Mesh& m = s_.mesh;
-    const dmat3 nm = normal_matrix(s_.model);
+    const dmat3 nm = opt_.normals_by_model ? dmat3(s_.model) : normal_matrix(s_.model);
     const bool per_vertex = !fx_.has(kPerFragment);
     out.resize(m.positions.size());
     for (std::size_t i = 0; i < m.positions.size(); ++i) {

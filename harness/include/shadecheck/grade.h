@@ -41,6 +41,7 @@ struct CaseGrade {
   std::string reason;
   std::string attribution;  // "ambient 100%, diffuse 98%, specular 0% of what the model gives"
   std::string log;          // driver log of a compile error
+  std::string mistake;      // the catalogue's mistake the image matches, if one does
   double max_error = 0.0;
   std::vector<std::string> images;  // relative to the submission's output folder
   double seconds = 0.0;
@@ -73,5 +74,9 @@ struct Attribution {
   [[nodiscard]] std::string describe() const;
 };
 Attribution attribute_terms(const ref::Expected& ex, const Image& actual);
+
+// The catalogue's mistake (mistakes.h) whose image matches the GL image far better than the
+// correct model does (RMS a quarter or less, and under 0.02), in words; empty where none does.
+std::string name_the_mistake(const ref::Scene& scene, const ref::Expected& ex, const Image& actual, Target t);
 
 }  // namespace shadecheck

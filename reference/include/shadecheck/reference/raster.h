@@ -46,6 +46,10 @@ struct RasterOptions {
   Precision precision = Precision::highp;
   // Threads for the per-pixel resolve (values and bands); 0: one per hardware thread.
   int threads = 0;
+  // The catalogue of mistakes (mistakes.h) draws what a wrong shader would: another value
+  // kernel, or normals carried by the model matrix. Off for everything else.
+  KernelFn<double> value_kernel = nullptr;
+  bool normals_by_model = false;
 };
 
 // The expected image. Images are stored top row first (as written to files); x right, y down.
