@@ -134,7 +134,7 @@ TEST(Grade, IcgSubmissionsInEyeSpace) {
                         out + "'");
   ASSERT_EQ(r.rc, 0) << r.out;
   const auto book = gradebook(out + "/gradebook.csv");
-  ASSERT_EQ(book.size(), 6u);
+  ASSERT_EQ(book.size(), 7u);
   for (const auto& [name, entry] : book) {
     if (name.rfind("good_", 0) == 0) {
       EXPECT_EQ(entry.first, 10.0) << name << "\n" << r.out;
