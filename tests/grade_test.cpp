@@ -121,6 +121,7 @@ TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
     for (const char* k : {"name", "score", "max_score", "status", "output", "visibility"}) EXPECT_TRUE(t.contains(k)) << k;
   }
   EXPECT_EQ(gs["tests"][0]["status"], "failed");
+  EXPECT_NE(gs["tests"][0]["output"].get<std::string>().find("Worst pixels:\n  ("), std::string::npos) << gs["tests"][0]["output"];
   const std::string html = read(out + "/good_js/report.html");
   EXPECT_NE(html.find("<img src=\""), std::string::npos);
   EXPECT_TRUE(fs::exists(out + "/good_js/sphere.phong_point_per_fragment/rgba32f/actual.png"));
@@ -144,6 +145,20 @@ TEST(Grade, IcgSubmissionsInEyeSpace) {
   }
   EXPECT_NE(r.out.find("looks like: the light direction is negated"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("looks like: the specular term is not gated"), std::string::npos) << r.out;
+}
+
+// A course's own names, in a profile file the assignment names
+TEST(Grade, UserProfileFromAFile) {
+  TempDir dir;
+  const Outcome r = run("grade --assignment '" + kData + "/assignment_course.toml' '" + kData +
+                        "/course_submissions' --no-images --out '" + dir.str() + "/g'");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("good_course_names                    14 / 14"), std::string::npos) << r.out;
+  const std::string bad = dir.write("p.toml", "[profile]\nname = \"x\"\n[names]\nuFoo = \"light_direktion\"\n");
+  const std::string a = dir.write("a.toml", "[assignment]\nprofile_file = \"p.toml\"\n[[case]]\nname = \"a\"\n");
+  const Outcome b = run("grade --assignment '" + a + "' '" + kData + "/course_submissions'");
+  EXPECT_EQ(b.rc, 2) << b.out;
+  EXPECT_NE(b.out.find("p.toml:4: unknown quantity 'light_direktion' (known: position, normal"), std::string::npos) << b.out;
 }
 
 TEST(Grade, StudentTextIsEscapedInTheReport) {

@@ -56,13 +56,18 @@ Assignment load_assignment(const std::string& path) {
   const toml::table* t = doc["assignment"].as_table();
   if (!t) throw InputError(path, 1, "an assignment file needs an [assignment] table");
   for (const auto& [k, v] : *t) {
-    static const char* known[] = {"title", "profile", "specular", "frequency", "cases_dir", "target", "timeout",
-                                  "memory_mb"};
+    static const char* known[] = {"title", "profile", "profile_file", "specular", "frequency", "cases_dir", "target",
+                                  "timeout", "memory_mb"};
     if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return k.str() == x; }))
       throw InputError(path, line_of(&v), fmt::format("unknown key '{}' in [assignment]", k.str()));
   }
   a.title = (*t)["title"].value_or(std::string(fs::path(path).stem().string()));
   a.profile = (*t)["profile"].value_or(std::string("webgl-guide"));
+  // A user profile: loaded (and registered) from its file, relative to the assignment
+  if (auto pf = (*t)["profile_file"].value<std::string>()) {
+    const std::string name = load_profile_file((fs::path(path).parent_path() / *pf).lexically_normal().string());
+    if (!t->contains("profile")) a.profile = name;
+  }
   if (!builtin_profile(a.profile)) throw InputError(path, line_of(t->get("profile")), "unknown profile '" + a.profile + "'");
   if (auto sp = (*t)["specular"].value<std::string>()) {
     if (*sp != "phong" && *sp != "blinn") throw InputError(path, line_of(t->get("specular")), "'specular' is phong or blinn");
@@ -198,7 +203,7 @@ namespace {
 nlohmann::json to_json(const CaseGrade& g) {
   return {{"name", g.name},     {"points", g.points},         {"max_points", g.max_points}, {"verdict", g.verdict},
           {"reason", g.reason}, {"attribution", g.attribution}, {"log", g.log},             {"max_error", g.max_error},
-          {"images", g.images}, {"seconds", g.seconds},    {"mistake", g.mistake}};
+          {"images", g.images}, {"seconds", g.seconds},    {"mistake", g.mistake}, {"worst", g.worst}};
 }
 CaseGrade from_json(const nlohmann::json& j) {
   CaseGrade g;
@@ -206,6 +211,7 @@ CaseGrade from_json(const nlohmann::json& j) {
   g.reason = j["reason"], g.attribution = j["attribution"], g.log = j["log"], g.max_error = j["max_error"];
   g.images = j["images"].get<std::vector<std::string>>(), g.seconds = j["seconds"];
   g.mistake = j.value("mistake", std::string());
+  g.worst = j.value("worst", std::vector<std::string>());
   return g;
 }
 
@@ -251,6 +257,10 @@ CaseGrade from_json(const nlohmann::json& j) {
       const bool ok = r.verdict == Verdict::pass || r.verdict == Verdict::warn || r.verdict == Verdict::undefined_only;
       if (r.has_compare) {
         g.max_error = r.cmp.max_error;
+        static const char* ch = "RGBA";
+        for (const PixelError& w : r.cmp.worst_pixels)
+          if (w.error > 0.0)
+            g.worst.push_back(fmt::format("({}, {}, {}): expected {:.6g}, yours {:.6g}", w.x, w.y, ch[w.channel], w.expected, w.actual));
         g.attribution = attribute_terms(ex, r.actual).describe();
         if (!ok) g.mistake = name_the_mistake(c.scene, ex, r.actual, a.target);
       }
@@ -303,6 +313,10 @@ nlohmann::json gradescope(const SubmissionGrade& g) {
   for (const CaseGrade& c : g.cases) {
     std::string out = c.verdict + ": " + c.reason;
     if (!c.mistake.empty()) out += "\nThis looks like a known mistake: " + c.mistake;
+    if (c.points < c.max_points && !c.worst.empty()) {
+      out += "\nWorst pixels:";
+      for (const std::string& w : c.worst) out += "\n  " + w;
+    }
     if (!c.attribution.empty()) out += "\nTerms: " + c.attribution;
     if (!c.log.empty()) out += "\n" + c.log;
     tests.push_back({{"name", c.name},
@@ -337,6 +351,11 @@ std::string html_report(const Assignment& a, const SubmissionGrade& g, const Sub
         imgs += "<figure style=\"display:inline-block\"><img src=\"" + html_escape(f) + "\"><figcaption>" +
                 html_escape(fs::path(f).stem().string()) + "</figcaption></figure>";
     if (!imgs.empty()) h += "<div>" + imgs + "</div>\n";
+    if (!ok && !c.worst.empty()) {
+      h += "<p>Worst pixels (image coordinates, origin top-left):</p><ul>";
+      for (const std::string& w : c.worst) h += "<li>" + html_escape(w) + "</li>";
+      h += "</ul>\n";
+    }
     if (!c.log.empty()) h += "<pre>" + html_escape(c.log) + "</pre>\n";
   }
   if (sub) {

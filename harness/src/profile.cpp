@@ -1,5 +1,13 @@
 #include "shadecheck/profile.h"
 
+#include <deque>
+#include <filesystem>
+#include <mutex>
+
+#include <toml++/toml.h>
+
+#include "shadecheck/errors.h"
+
 #include <GL/gl.h>
 #include <GL/glext.h>
 
@@ -178,17 +186,112 @@ dvec3 ambient_sum(const ref::Scene& s) {
 
 }  // namespace
 
+namespace {
+// The built-in profiles and the user profiles loaded so far (a process-wide registry: profiles
+// are loaded before any case runs and never change after)
+std::deque<Profile>& registry() {
+  static std::deque<Profile> all = {make_webgl_guide(), make_icg(), make_native()};
+  return all;
+}
+std::mutex registry_mutex;
+}  // namespace
+
 const Profile* builtin_profile(std::string_view name) {
-  static const Profile webgl = make_webgl_guide();
-  static const Profile icg = make_icg();
-  static const Profile native = make_native();
-  if (name == webgl.name) return &webgl;
-  if (name == icg.name) return &icg;
-  if (name == native.name) return &native;
+  const std::lock_guard<std::mutex> lock(registry_mutex);
+  for (const Profile& p : registry())
+    if (p.name == name) return &p;
   return nullptr;
 }
 
-std::vector<std::string> builtin_profile_names() { return {"webgl-guide", "icg", "native"}; }
+std::vector<std::string> builtin_profile_names() {
+  const std::lock_guard<std::mutex> lock(registry_mutex);
+  std::vector<std::string> out;
+  for (const Profile& p : registry()) out.push_back(p.name);
+  return out;
+}
+
+const char* quantity_name(Quantity q) {
+  switch (q) {
+    case Quantity::position: return "position";
+    case Quantity::normal: return "normal";
+    case Quantity::color: return "color";
+    case Quantity::mvp_matrix: return "mvp_matrix";
+    case Quantity::model_matrix: return "model_matrix";
+    case Quantity::normal_matrix4: return "normal_matrix4";
+    case Quantity::light_color: return "light_color";
+    case Quantity::light_direction: return "light_direction";
+    case Quantity::light_position: return "light_position";
+    case Quantity::ambient_light: return "ambient_light";
+    case Quantity::specular_light: return "specular_light";
+    case Quantity::shininess: return "shininess";
+    case Quantity::eye_position: return "eye_position";
+    case Quantity::attenuation: return "attenuation";
+    case Quantity::model_view_matrix: return "model_view_matrix";
+    case Quantity::projection_matrix: return "projection_matrix";
+    case Quantity::normal_matrix3_eye: return "normal_matrix3_eye";
+    case Quantity::light_position_eye: return "light_position_eye";
+    case Quantity::ambient_product: return "ambient_product";
+    case Quantity::diffuse_product: return "diffuse_product";
+    case Quantity::specular_product: return "specular_product";
+    case Quantity::normal_matrix3: return "normal_matrix3";
+    case Quantity::material_ka: return "material_ka";
+    case Quantity::material_kd: return "material_kd";
+    case Quantity::material_ks: return "material_ks";
+    case Quantity::material_alpha: return "material_alpha";
+    case Quantity::global_ambient: return "global_ambient";
+    case Quantity::light_count: return "light_count";
+    case Quantity::lights_position: return "lights_position";
+    case Quantity::lights_ambient: return "lights_ambient";
+    case Quantity::lights_diffuse: return "lights_diffuse";
+    case Quantity::lights_specular: return "lights_specular";
+  }
+  return "?";
+}
+
+std::string load_profile_file(const std::string& path) {
+  toml::table doc;
+  try {
+    doc = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    if (!std::filesystem::exists(path)) throw InputError(path, 0, "no such profile file");
+    throw InputError(path, static_cast<int>(e.source().begin.line), "syntax error: " + std::string(e.description()));
+  }
+  const auto line = [](const toml::node* n) { return n ? static_cast<int>(n->source().begin.line) : 0; };
+  const toml::table* head = doc["profile"].as_table();
+  const toml::table* names = doc["names"].as_table();
+  if (!head || !names) throw InputError(path, 1, "a profile file needs a [profile] table (name, description) and a [names] table");
+  Profile p;
+  p.name = (*head)["name"].value_or(std::string());
+  p.description = (*head)["description"].value_or(std::string("user profile from ") + path);
+  if (p.name.empty()) throw InputError(path, line(head), "[profile] needs a 'name'");
+  if (builtin_profile(p.name)) throw InputError(path, line(head->get("name")), "profile '" + p.name + "' already exists");
+  for (const auto& [k, v] : *names) {
+    const auto q = v.value<std::string>();
+    if (!q) throw InputError(path, line(&v), "'" + std::string(k.str()) + "' must name a quantity (a string)");
+    // The built-in entry of that quantity gives the type and how it is supplied
+    const ProfileEntry* model = nullptr;
+    std::string known;
+    std::vector<Quantity> seen;
+    for (const char* base : {"webgl-guide", "icg", "native"}) {
+      for (const ProfileEntry& e : builtin_profile(base)->entries) {
+        if (std::find(seen.begin(), seen.end(), e.quantity) == seen.end()) {
+          seen.push_back(e.quantity);
+          known += (known.empty() ? "" : ", ") + std::string(quantity_name(e.quantity));
+        }
+        if (!model && *q == quantity_name(e.quantity)) model = &e;
+      }
+    }
+    if (!model) throw InputError(path, line(&v), "unknown quantity '" + *q + "' (known: " + known + ")");
+    ProfileEntry e = *model;
+    e.name = std::string(k.str());
+    p.entries.push_back(e);
+  }
+  if (const toml::table* al = doc["aliases"].as_table())
+    for (const auto& [k, v] : *al) p.aliases.emplace_back(std::string(k.str()), v.value_or(std::string()));
+  const std::lock_guard<std::mutex> lock(registry_mutex);
+  registry().push_back(p);
+  return p.name;
+}
 
 const char* gl_type_name(unsigned t) {
   switch (t) {

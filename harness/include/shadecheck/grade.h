@@ -42,6 +42,7 @@ struct CaseGrade {
   std::string attribution;  // "ambient 100%, diffuse 98%, specular 0% of what the model gives"
   std::string log;          // driver log of a compile error
   std::string mistake;      // the catalogue's mistake the image matches, if one does
+  std::vector<std::string> worst;  // the worst pixels: "(x, y, G): expected 0.25, yours 0.5"
   double max_error = 0.0;
   std::vector<std::string> images;  // relative to the submission's output folder
   double seconds = 0.0;

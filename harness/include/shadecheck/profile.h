@@ -49,9 +49,17 @@ struct Profile {
   [[nodiscard]] std::vector<std::string> nearest(std::string_view declared, bool attribute) const;
 };
 
-// "webgl-guide" | "icg" | "native"; nullptr for an unknown name.
+// "webgl-guide" | "icg" | "native", or a user profile loaded with load_profile_file; nullptr for
+// an unknown name.
 const Profile* builtin_profile(std::string_view name);
 std::vector<std::string> builtin_profile_names();
+
+// A user profile in a TOML file: names -> model quantities (docs/profiles.md). The quantities are
+// those of the built-in profiles, by name ("light_direction", "mvp_matrix", ...); each new name
+// takes the type and the supply of the built-in entry of that quantity. Registers the profile
+// (so builtin_profile finds it) and returns its name. Throws InputError naming the file and line.
+std::string load_profile_file(const std::string& path);
+const char* quantity_name(Quantity q);
 
 // The value of a uniform quantity for a scene, as floats (matrices column-major), or the reason
 // the case cannot supply it.
