@@ -64,9 +64,9 @@ TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
   const std::string out = dir.str() + "/grades";
   const Outcome r = run("grade --assignment '" + kData + "/assignment.toml' '" + kData + "/submissions' --out '" + out + "'");
   ASSERT_EQ(r.rc, 0) << r.out;
-  EXPECT_NE(r.out.find("Graded 23 submission(s) in "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Graded 24 submission(s) in "), std::string::npos) << r.out;
   const auto book = gradebook(out + "/gradebook.csv");
-  ASSERT_EQ(book.size(), 23u);
+  ASSERT_EQ(book.size(), 24u);
   for (const auto& [name, entry] : book) {
     if (name.rfind("good_", 0) == 0) {
       EXPECT_EQ(entry.first, 14.0) << name;
@@ -80,6 +80,8 @@ TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
     }
   }
   EXPECT_EQ(book.at("broken_no_shaders").second, "no-shaders");
+  // The one that loops: every case killed at the timeout, and the batch went on
+  EXPECT_NE(r.out.find("timeout        sphere.backlit_point"), std::string::npos) << r.out;
   // Each broken one with its own clear status and message
   EXPECT_NE(r.out.find("compile-error  sphere.phong_point_per_fragment"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("shader.frag:18: fragment shader does not compile"), std::string::npos) << r.out;
@@ -180,7 +182,7 @@ TEST(Grade, StudentTextIsEscapedInTheReport) {
 TEST(Grade, ATimeoutIsContainedAndTheRestGoesOn) {
   TempDir dir;
   std::string a = read(kData + "/assignment.toml");
-  a.replace(a.find("timeout = 4.0"), 13, "timeout = 0.02");
+  a.replace(a.find("timeout = 2.0"), 13, "timeout = 0.02");
   a.replace(a.find("../../../cases"), 14, std::string(SHADECHECK_SOURCE_DIR) + "/cases");
   const std::string file = dir.write("short.toml", a);
   const Outcome r = run("grade --assignment '" + file + "' '" + kData + "/submissions/good_reference' --no-images --out '" +

@@ -391,8 +391,8 @@ void run_isolated(const Assignment& a, const std::vector<CaseSpec>& cases, const
     close(fds[1]);
     std::string buf;
     bool restart = false;
-    // The first case also pays for the context; allow it a few seconds more
-    double budget = a.timeout_seconds + 5.0;
+    // The first case of a child also pays for the context and the compile; allow it 2 s more
+    double budget = a.timeout_seconds + 2.0;
     auto started = Clock::now();
     while (next < cases.size() && !restart) {
       pollfd pfd{fds[0], POLLIN, 0};
