@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <tuple>
 #include <nlohmann/json.hpp>
 #include <pugixml.hpp>
 
@@ -202,6 +203,43 @@ TEST(Cli, BenchAccuracyPrintsItsTableAndWritesThePlot) {
   const Outcome bad = shadecheck("bench accuracy --cases /nonexistent --out '" + out + "'");
   EXPECT_EQ(bad.rc, 2) << bad.out;
   EXPECT_NE(bad.out.find("/nonexistent"), std::string::npos) << bad.out;
+}
+
+// Shards (interleaved) merged give the unsharded run: the same runs, verdicts and pixels. Two
+// runs in separate processes give identical pixel hashes (determinism).
+TEST(Cli, ShardsMergedEqualTheUnshardedRunAndRunsAreDeterministic) {
+  TempDir dir;
+  const std::string paths = "'" + kCases + "/seed' '" + kCases + "/sphere' '" + kCases + "/mutants'";
+  const auto ids = [](const std::string& file) {
+    std::vector<std::tuple<std::string, std::string, std::string>> out;
+    const nlohmann::json j = nlohmann::json::parse(read(file));
+    for (const auto& r : j["results"]) out.emplace_back(r["id"], r["verdict"], r["image_hash"]);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  for (const char* k : {"1", "2", "3"}) {
+    const Outcome r = shadecheck("run " + paths + " --no-images --shard " + k + "/3 --out '" + dir.str() + "/s" + k + "'");
+    ASSERT_EQ(r.rc, 0) << r.out;
+  }
+  const Outcome all = shadecheck("run " + paths + " --no-images --out '" + dir.str() + "/all'");
+  ASSERT_EQ(all.rc, 0) << all.out;
+  const Outcome m = shadecheck("merge --out '" + dir.str() + "/merged.json' '" + dir.str() + "/s1/results.json' '" + dir.str() +
+                               "/s2/results.json' '" + dir.str() + "/s3/results.json'");
+  ASSERT_EQ(m.rc, 0) << m.out;
+  const auto merged = ids(dir.str() + "/merged.json"), whole = ids(dir.str() + "/all/results.json");
+  EXPECT_GT(whole.size(), 50u);
+  EXPECT_EQ(merged, whole);
+  const Outcome again = shadecheck("run " + paths + " --no-images --out '" + dir.str() + "/again'");
+  EXPECT_EQ(ids(dir.str() + "/again/results.json"), whole);
+  // results.csv: one row per run
+  const std::string csv = read(dir.str() + "/all/results.csv");
+  EXPECT_EQ(csv.rfind("id,case,target,mutant,status,seconds,max_error,unit,image_hash\n", 0), 0u);
+  EXPECT_NE(csv.find("\nseed.lighted_cube[rgba8],seed.lighted_cube,rgba8,,pass,"), std::string::npos) << csv;
+  // Bad input
+  EXPECT_EQ(shadecheck("run " + paths + " --shard 4/3").rc, 2);
+  const Outcome notres = shadecheck("merge --out '" + dir.str() + "/x.json' '" + dir.write("x.json", "{}") + "'");
+  EXPECT_EQ(notres.rc, 2);
+  EXPECT_NE(notres.out.find("not a shadecheck results file"), std::string::npos) << notres.out;
 }
 
 TEST(Cli, MissingCaseFileExits2) {

@@ -2,9 +2,13 @@
 //   shadecheck run [PATH...] [--filter GLOB] [--out DIR] [--target rgba8|rgba32f|all] [--backend osmesa|egl]
 //   shadecheck cases [PATH...] [--markdown]
 //   shadecheck grade --assignment FILE SUBMISSION... [--out DIR]
+//   shadecheck run ... --shard K/N;  shadecheck merge --out FILE RESULTS...
 //   shadecheck bench accuracy [--cases DIR] [--out DIR] [--backend osmesa|egl]
 // Exit codes: 0 all good, 1 some case failed (or a mutant was not caught), 2 bad input or environment.
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <cstdlib>
 #include <iostream>
 
@@ -15,6 +19,8 @@
 #include "shadecheck/errors.h"
 #include "shadecheck/grade.h"
 #include "shadecheck/report.h"
+
+#include <nlohmann/json.hpp>
 #include "shadecheck/runner.h"
 
 namespace {
@@ -56,7 +62,8 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
     try {
       write_results_json(report, opt.out_dir + "/results.json");
       write_junit_xml(report, opt.out_dir + "/junit.xml");
-      std::cout << "Results: " << opt.out_dir << "/results.json, " << opt.out_dir << "/junit.xml\n";
+      write_results_csv(report, opt.out_dir + "/results.csv");
+      std::cout << "Results: " << opt.out_dir << "/results.json, junit.xml, results.csv\n";
     } catch (const std::exception& e) {
       std::cerr << "shadecheck: " << e.what() << "\n";
       return 2;
@@ -126,14 +133,53 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   grade->add_flag("--no-images", grade_no_images, "no images in the reports");
 
+  std::string shard = "1/1";
+  run->add_option("--shard", shard, "K/N: run every Nth case, starting with the Kth (interleaved)")->capture_default_str();
+  std::vector<std::string> merge_inputs;
+  std::string merge_out;
+  CLI::App* merge = app.add_subcommand("merge", "Join the results.json of shard runs into one");
+  merge->add_option("--out", merge_out, "the merged results.json")->required();
+  merge->add_option("inputs", merge_inputs, "results.json files of the shards")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
+  if (merge->parsed()) {
+    try {
+      const nlohmann::json m = shadecheck::merge_results(merge_inputs);
+      std::filesystem::create_directories(std::filesystem::path(merge_out).parent_path().empty()
+                                              ? std::filesystem::path(".")
+                                              : std::filesystem::path(merge_out).parent_path());
+      std::ofstream out(merge_out);
+      out << m.dump(2) << "\n";
+      if (!out) throw shadecheck::EnvironmentError("cannot write " + merge_out);
+      std::cout << fmt::format("Merged {} results from {} files into {}; exit code {}\n", m["results"].size(),
+                               merge_inputs.size(), merge_out, m["exit_code"].get<int>());
+      return m["exit_code"].get<int>();
+    } catch (const shadecheck::InputError& e) {
+      std::cerr << "shadecheck: " << e.what() << "\n";
+      return 2;
+    } catch (const shadecheck::EnvironmentError& e) {
+      std::cerr << "shadecheck: " << e.what() << "\n";
+      return 2;
+    }
+  }
   if (run->parsed()) {
     if (opt.paths.empty()) opt.paths = {"cases"};
+    {
+      int k = 0, n = 0;
+      char slash = 0;
+      std::istringstream ss(shard);
+      if (!(ss >> k >> slash >> n) || slash != '/' || n < 1 || k < 1 || k > n || !ss.eof()) {
+        std::cerr << "shadecheck: --shard must be K/N with 1 <= K <= N, not '" << shard << "'\n";
+        return 2;
+      }
+      opt.shard = k;
+      opt.shards = n;
+    }
     opt.write_images = !no_images;
     return run_command(opt, target, api, gl_threads);
   }

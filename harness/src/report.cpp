@@ -1,9 +1,12 @@
 #include "shadecheck/report.h"
 
+#include "shadecheck/errors.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
@@ -134,7 +137,8 @@ nlohmann::json results_json(const RunReport& rep) {
                      {"reason", r.reason},
                      {"seconds", {{"reference", r.time.reference}, {"compile", r.time.compile}, {"draw", r.time.draw},
                                   {"compare", r.time.compare}, {"write", r.time.write}}},
-                     {"images", r.images}};
+                     {"images", r.images},
+                     {"image_hash", r.image_hash}};
     if (!r.mutant.empty()) c["mutant"] = {{"name", r.mutant}, {"mistake", r.mistake}};
     if (!r.log.empty()) c["driver_log"] = r.log;
     if (r.has_compare) {
@@ -202,6 +206,84 @@ std::string case_list(const Suite& suite) {
     out += fmt::format("{:<44} {:<12} {}\n", c.name, c.profile, derive_effects(c.scene).describe());
   for (const MutantSpec& m : suite.mutants) out += fmt::format("{:<44} {:<12} mutant: {}\n", m.name, m.profile, m.mistake);
   return out;
+}
+
+nlohmann::json merge_results(const std::vector<std::string>& files) {
+  nlohmann::json merged;
+  nlohmann::json results = nlohmann::json::array(), errors = nlohmann::json::array(), shards = nlohmann::json::array();
+  std::map<std::string, nlohmann::json> mutants;
+  double wall = 0.0;
+  for (const std::string& f : files) {
+    std::ifstream in(f);
+    if (!in) throw InputError(f, 0, "cannot read the results file");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InputError(f, 0, std::string("not JSON: ") + e.what());
+    }
+    if (j.value("schema", "") != "shadecheck.results")
+      throw InputError(f, 0, "not a shadecheck results file (schema shadecheck.results)");
+    if (merged.is_null()) {
+      merged = j;
+    } else if (j["producer"] != merged["producer"]) {
+      throw InputError(f, 0, "produced by another backend or machine than " + files.front() + ": shards must match");
+    }
+    for (const auto& r : j["results"]) results.push_back(r);
+    for (const auto& e : j["input_errors"]) errors.push_back(e);
+    for (const auto& m : j["mutants"]) {
+      auto& t = mutants[m["name"].get<std::string>()];
+      if (t.is_null()) {
+        t = m;
+        t["runs"] = 0;
+        t["failed_runs"] = 0;
+      }
+      t["runs"] = t["runs"].get<int>() + m["runs"].get<int>();
+      t["failed_runs"] = t["failed_runs"].get<int>() + m["failed_runs"].get<int>();
+      t["caught"] = t["failed_runs"].get<int>() > 0;
+    }
+    wall = std::max(wall, j.value("wall_seconds", 0.0));
+    shards.push_back({{"file", f}, {"wall_seconds", j.value("wall_seconds", 0.0)}});
+  }
+  std::sort(results.begin(), results.end(), [](const nlohmann::json& a, const nlohmann::json& b) { return a["id"] < b["id"]; });
+  int code = errors.empty() ? 0 : 2;
+  for (const auto& r : results) {
+    if (r.contains("mutant")) continue;
+    const std::string v = r["verdict"];
+    if (v == "compile-error" || v == "interface-error" || v == "case-error") code = 2;
+    if ((v == "fail" || v == "crash" || v == "timeout") && code == 0) code = 1;
+  }
+  nlohmann::json ms = nlohmann::json::array();
+  for (auto& [name, m] : mutants) {
+    if (m["runs"].get<int>() > 0 && !m["caught"].get<bool>() && code == 0) code = 1;
+    ms.push_back(m);
+  }
+  merged["results"] = results;
+  merged["input_errors"] = errors;
+  merged["mutants"] = ms;
+  merged["wall_seconds"] = wall;
+  merged["exit_code"] = code;
+  merged["merged_from"] = shards;
+  return merged;
+}
+
+void write_results_csv(const RunReport& rep, const std::string& path) {
+  const auto field = [](const std::string& v) {
+    if (v.find_first_of(",\"\n") == std::string::npos) return v;
+    std::string o = "\"";
+    for (char c : v) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return o + "\"";
+  };
+  std::string out = "id,case,target,mutant,status,seconds,max_error,unit,image_hash\n";
+  for (const CaseResult& r : rep.results)
+    out += fmt::format("{},{},{},{},{},{:.4f},{},{},{}\n", field(r.id), field(r.case_name), target_name(r.target),
+                       field(r.mutant), verdict_name(r.verdict), r.time.total(),
+                       r.has_compare ? fmt::format("{:.6g}", r.cmp.max_error) : "", r.has_compare ? r.cmp.unit : "",
+                       r.image_hash);
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream f(path);
+  f << out;
+  if (!f) throw EnvironmentError("cannot write " + path);
 }
 
 void write_junit_xml(const RunReport& rep, const std::string& path) {

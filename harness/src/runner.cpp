@@ -155,6 +155,8 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
       r.time.write = since(t3);
     }
     if (keep_actual) r.actual = frame.color;
+    r.image_hash = fnv1a64_hex(std::string(reinterpret_cast<const char*>(frame.color.rgba.data()),
+                                           frame.color.rgba.size() * sizeof(float)));
   } catch (const ShaderError& e) {
     r.verdict = e.kind() == ShaderError::Kind::interface ? Verdict::interface_error : Verdict::compile_error;
     r.reason = e.what();
@@ -196,8 +198,11 @@ RunReport run_suite(const RunOptions& opt) {
   Renderer renderer(*backend);
   for (const MutantSpec& m : suite.mutants) report.mutants.push_back({m.name, m.mistake, m.file, 0, 0});
 
+  std::size_t selected = 0;
   for (const CaseSpec& c : suite.cases) {
     if (!glob_match(opt.filter, c.name)) continue;
+    // Interleaved shards, so that neighbouring near-duplicates spread over the machines
+    if (selected++ % static_cast<std::size_t>(opt.shards) != static_cast<std::size_t>(opt.shard - 1)) continue;
     const auto tr = Clock::now();
     ref::RasterOptions ropt;
     ropt.precision = c.precision;

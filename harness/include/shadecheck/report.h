@@ -28,6 +28,12 @@ std::string effects_matrix_markdown(const Suite& suite);
 std::string case_list(const Suite& suite);
 
 void write_junit_xml(const RunReport& report, const std::string& path);
+// results.csv: one row per run: id, case, target, mutant, status, seconds, max_error, unit,
+// image_hash (the verdict names: pass, warn, fail, crash, timeout, not-applicable, ...).
+void write_results_csv(const RunReport& report, const std::string& path);
+// Joins results.json files of shard runs into one report (results in case order, mutant runs
+// summed); throws InputError naming a file that is not a shadecheck results file.
+nlohmann::json merge_results(const std::vector<std::string>& files);
 
 // Writes expected.png, actual.png, error.png (heat map), coverage.png, and for RGBA32F also
 // expected.exr and actual.exr, into `dir`; returns the file names written.

@@ -17,6 +17,7 @@ namespace shadecheck {
 struct RunOptions {
   std::vector<std::string> paths;
   std::string filter = "*";           // glob over case names
+  int shard = 1, shards = 1;          // run the cases k with k % shards == shard - 1 (after the filter)
   std::string out_dir;                // empty: write nothing
   std::vector<Target> targets = {Target::rgba32f, Target::rgba8};
   std::string backend = "osmesa";
@@ -47,6 +48,7 @@ struct CaseResult {
   Timings time;
   std::vector<std::string> images;  // written files, relative to the output folder
   Image actual;                     // what GL drew, where run_case was asked to keep it
+  std::string image_hash;           // FNV-1a 64 of the drawn pixels as stored: "changed at all"
 };
 
 struct MutantSummary {
