@@ -242,6 +242,54 @@ TEST(Cli, ShardsMergedEqualTheUnshardedRunAndRunsAreDeterministic) {
   EXPECT_NE(notres.out.find("not a shadecheck results file"), std::string::npos) << notres.out;
 }
 
+// A baseline taken from one run; the shaders edited to break one case and fix another; the next
+// run exits 1 naming exactly the regression and the unexpected pass.
+TEST(Cli, BaselineNamesTheRegressionAndTheUnexpectedPass) {
+  TempDir dir;
+  const std::string seed = read(kCases + "/seed/lighted_cube.toml");
+  const std::string good = kCases + "/seed/shaders/lighted_cube.vert", bad = kCases + "/mutants/shaders/negated_light.vert";
+  const auto write_case = [&](const std::string& name, const std::string& vert) {
+    std::string t = seed;
+    t.replace(t.find("seed.lighted_cube"), 17, name);
+    t.replace(t.find("shaders/lighted_cube.vert"), 25, vert);
+    t.replace(t.find("shaders/lighted_cube.frag"), 25, kCases + "/seed/shaders/lighted_cube.frag");
+    dir.write("cases/" + name + ".toml", t);
+  };
+  write_case("t.a", good);
+  write_case("t.b", bad);
+  const std::string cases = "'" + dir.str() + "/cases' --target rgba8 --no-images";
+  const Outcome first = shadecheck("run " + cases + " --out '" + dir.str() + "/run1'");
+  EXPECT_EQ(first.rc, 1) << first.out;  // t.b fails, before there is a baseline
+  const std::string failures = read(dir.str() + "/run1/failures.csv");
+  EXPECT_TRUE(failures.empty());  // failures.csv comes with a baseline run
+  // Take the baseline from the run's own failures: t.b fails
+  const std::string base = dir.write("baseline.csv", "# taken from run 1\nt.b[rgba8],fail\n");
+  const Outcome same = shadecheck("run " + cases + " --baseline '" + base + "' --out '" + dir.str() + "/run2'");
+  EXPECT_EQ(same.rc, 0) << same.out;
+  EXPECT_NE(same.out.find("Baseline: 0 regression(s), 0 unexpected pass(es), 0 flake(s)"), std::string::npos) << same.out;
+  EXPECT_EQ(read(dir.str() + "/run2/failures.csv"), "# shadecheck failures: usable as the next --baseline\nt.b[rgba8],fail\n");
+  // Break t.a, fix t.b
+  write_case("t.a", bad);
+  write_case("t.b", good);
+  const Outcome next = shadecheck("run " + cases + " --baseline '" + base + "'");
+  EXPECT_EQ(next.rc, 1) << next.out;
+  EXPECT_NE(next.out.find("REGRESSION      t.a[rgba8]: expected pass, now fail"), std::string::npos) << next.out;
+  EXPECT_NE(next.out.find("UNEXPECTED PASS t.b[rgba8]: expected fail, now pass"), std::string::npos) << next.out;
+  EXPECT_NE(next.out.find("Baseline: 1 regression(s), 1 unexpected pass(es)"), std::string::npos) << next.out;
+  // A run the baseline expects that is gone is missing; a known flake is not a regression
+  const std::string base2 = dir.write("baseline2.csv", "t.gone[rgba8],fail\n");
+  const std::string flakes = dir.write("flakes.txt", "# known flaky\nt.a*\n");
+  const Outcome missing = shadecheck("run " + cases + " --baseline '" + base2 + "' --flakes '" + flakes + "'");
+  EXPECT_EQ(missing.rc, 1) << missing.out;
+  EXPECT_NE(missing.out.find("REGRESSION      t.gone[rgba8]: expected fail, now missing"), std::string::npos) << missing.out;
+  EXPECT_NE(missing.out.find("FLAKE           t.a[rgba8]: fail (a known flake)"), std::string::npos) << missing.out;
+  EXPECT_EQ(missing.out.find("REGRESSION      t.a"), std::string::npos) << missing.out;
+  // A malformed baseline names its line
+  const Outcome badfile = shadecheck("run " + cases + " --baseline '" + dir.write("b.csv", "t.a[rgba8],broken\n") + "'");
+  EXPECT_EQ(badfile.rc, 2);
+  EXPECT_NE(badfile.out.find("b.csv:1: unknown status 'broken'"), std::string::npos) << badfile.out;
+}
+
 TEST(Cli, MissingCaseFileExits2) {
   const Outcome r = shadecheck("run /nonexistent/case.toml");
   EXPECT_EQ(r.rc, 2) << r.out;

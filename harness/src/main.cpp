@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <cstdlib>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "shadecheck/baseline.h"
 #include "shadecheck/bench_accuracy.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/grade.h"
@@ -25,8 +27,18 @@
 
 namespace {
 
-int run_command(shadecheck::RunOptions opt, const std::string& target, const std::string& api, int gl_threads) {
+int run_command(shadecheck::RunOptions opt, const std::string& target, const std::string& api, int gl_threads,
+                const std::string& baseline_file, const std::string& flakes_file) {
   using namespace shadecheck;
+  std::map<std::string, std::string> baseline;
+  std::vector<std::string> flakes;
+  try {
+    if (!baseline_file.empty()) baseline = load_baseline(baseline_file);
+    if (!flakes_file.empty()) flakes = load_flakes(flakes_file);
+  } catch (const InputError& e) {
+    std::cerr << "shadecheck: " << e.what() << "\n";
+    return 2;
+  }
   if (target == "rgba8") opt.targets = {Target::rgba8};
   else if (target == "rgba32f") opt.targets = {Target::rgba32f};
   // Where the GL library lives, for machines that keep it elsewhere (and for the tests of a
@@ -69,7 +81,43 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
       return 2;
     }
   }
-  return report.exit_code();
+  if (baseline_file.empty() && flakes_file.empty()) return report.exit_code();
+  // Against the baseline: a failing run is rerun once, and a changed outcome is a flake
+  std::vector<std::string> rerun_passed;
+  for (const CaseResult& r : report.results) {
+    if (!r.mutant.empty() || r.verdict == Verdict::pass || r.verdict == Verdict::warn ||
+        r.verdict == Verdict::undefined_only || r.verdict == Verdict::not_applicable)
+      continue;
+    if (const auto it = baseline.find(r.id); it != baseline.end() && it->second == verdict_name(r.verdict)) continue;
+    RunOptions again = opt;
+    again.filter = r.case_name;
+    again.targets = {r.target};
+    again.shard = again.shards = 1;
+    again.out_dir.clear();
+    again.write_images = false;
+    try {
+      const RunReport rr = run_suite(again);
+      for (const CaseResult& x : rr.results)
+        if (x.id == r.id && (x.verdict == Verdict::pass || x.verdict == Verdict::warn)) rerun_passed.push_back(r.id);
+    } catch (const EnvironmentError&) {
+    }
+  }
+  const BaselineOutcome b = compare_to_baseline(report, baseline, flakes, rerun_passed);
+  for (const std::string& f : b.flakes) std::cout << "FLAKE           " << f << "\n";
+  for (const std::string& f : b.regressions) std::cout << "REGRESSION      " << f << "\n";
+  for (const std::string& f : b.unexpected_passes) std::cout << "UNEXPECTED PASS " << f << " (update the baseline)\n";
+  std::cout << fmt::format("Baseline: {} regression(s), {} unexpected pass(es), {} flake(s)\n", b.regressions.size(),
+                           b.unexpected_passes.size(), b.flakes.size());
+  if (!opt.out_dir.empty()) {
+    try {
+      write_failures_csv(report, opt.out_dir + "/failures.csv");
+    } catch (const std::exception& e) {
+      std::cerr << "shadecheck: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  if (!report.input_errors.empty()) return 2;
+  return b.ok() ? 0 : 1;
 }
 
 }  // namespace
@@ -133,7 +181,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   grade->add_flag("--no-images", grade_no_images, "no images in the reports");
 
-  std::string shard = "1/1";
+  std::string shard = "1/1", baseline_file, flakes_file;
+  run->add_option("--baseline", baseline_file, "expected statuses (id,status lines): exit 1 on a regression or an unexpected pass");
+  run->add_option("--flakes", flakes_file, "globs over run ids known to be flaky");
   run->add_option("--shard", shard, "K/N: run every Nth case, starting with the Kth (interleaved)")->capture_default_str();
   std::vector<std::string> merge_inputs;
   std::string merge_out;
@@ -181,7 +231,7 @@ int main(int argc, char** argv) {
       opt.shards = n;
     }
     opt.write_images = !no_images;
-    return run_command(opt, target, api, gl_threads);
+    return run_command(opt, target, api, gl_threads, baseline_file, flakes_file);
   }
   if (grade->parsed()) {
     using namespace shadecheck;
