@@ -14,7 +14,8 @@ add_library(shadecheck_harness
   src/bench_accuracy.cpp
   src/submission.cpp
   src/grade.cpp
-  src/baseline.cpp)
+  src/baseline.cpp
+  src/shadecheck_api.cpp)
 add_library(shadecheck::harness ALIAS shadecheck_harness)
 target_include_directories(shadecheck_harness
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -11,7 +11,7 @@ target_link_libraries(reference_tests PRIVATE shadecheck::reference shadecheck::
 gtest_discover_tests(reference_tests)
 
 # Harness tests: comparator, case files, profiles, and real OSMesa contexts.
-add_executable(harness_tests compare_test.cpp case_file_test.cpp renderer_test.cpp gl_coverage_test.cpp hard_cases_test.cpp submission_test.cpp)
+add_executable(harness_tests compare_test.cpp case_file_test.cpp renderer_test.cpp gl_coverage_test.cpp hard_cases_test.cpp submission_test.cpp api_test.cpp)
 target_link_libraries(harness_tests PRIVATE shadecheck::harness GTest::gtest_main shadecheck_warnings)
 target_compile_definitions(harness_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 gtest_discover_tests(harness_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
@@ -27,3 +27,15 @@ gtest_discover_tests(cli_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
 add_test(NAME cli.help COMMAND shadecheck --help)
 add_test(NAME cli.version COMMAND shadecheck --version)
 set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "shadecheck ${PROJECT_VERSION}")
+
+# The project's cases as ctest tests, one per case file: `ctest -R lighted_cube`
+file(GLOB_RECURSE _case_files RELATIVE ${PROJECT_SOURCE_DIR}/cases ${PROJECT_SOURCE_DIR}/cases/*.toml)
+foreach(_f IN LISTS _case_files)
+  if(_f MATCHES "^mutants/")
+    continue()
+  endif()
+  string(REGEX REPLACE "\\.toml$" "" _name "${_f}")
+  string(REPLACE "/" "." _name "${_name}")
+  add_test(NAME case.${_name} COMMAND shadecheck run ${PROJECT_SOURCE_DIR}/cases/${_f} --no-images)
+  set_tests_properties(case.${_name} PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
+endforeach()
