@@ -3,6 +3,7 @@
 // behaviour each case is about.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -37,6 +38,8 @@ const std::map<std::string, Rendered>& hard() {
   }();
   return all;
 }
+
+double max_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
 
 const Rendered& get(const std::string& name) {
   const auto it = hard().find(name);
@@ -124,30 +127,19 @@ TEST(HardCases, AFarPointLightConvergesToTheDirectionalOne) {
 }
 
 TEST(HardCases, SaturationOnlyOnTheUnormTarget) {
-  double max8 = 0.0, max100 = 0.0;
-  for (double v : get("hard.eight_lights_saturate").ex.value) max8 = std::max(max8, v);
-  for (double v : get("hard.hdr_specular_100").ex.value) max100 = std::max(max100, v);
-  EXPECT_GT(max8, 2.0);
-  EXPECT_GT(max100, 50.0);
-  double near = 0.0;
-  for (double v : get("hard.light_very_near").ex.value) near = std::max(near, v);
-  EXPECT_GT(near, 100.0);  // 1/d^2 grows toward the point under the light
+  EXPECT_GT(max_of(get("hard.eight_lights_saturate").ex.value), 2.0);
+  EXPECT_GT(max_of(get("hard.hdr_specular_100").ex.value), 50.0);
+  EXPECT_GT(max_of(get("hard.light_very_near").ex.value), 100.0);  // 1/d^2 grows toward the point under the light
 }
 
 TEST(HardCases, PerVertexMissesTheHighlightPerFragmentFindsIt) {
-  double pv = 0.0, pf = 0.0;
-  for (double v : get("hard.quad_highlight_per_vertex").ex.specular) pv = std::max(pv, v);
-  for (double v : get("hard.quad_highlight_per_fragment").ex.specular) pf = std::max(pf, v);
-  EXPECT_GT(pf, 0.9);
-  EXPECT_LT(pv, 0.05);
+  EXPECT_GT(max_of(get("hard.quad_highlight_per_fragment").ex.specular), 0.9);
+  EXPECT_LT(max_of(get("hard.quad_highlight_per_vertex").ex.specular), 0.05);
 }
 
 TEST(HardCases, BackFaceLitOnlyWhenTwoSided) {
-  double one = 0.0, two = 0.0;
-  for (double v : get("hard.back_face_one_sided").ex.diffuse) one = std::max(one, v);
-  for (double v : get("hard.back_face_two_sided").ex.diffuse) two = std::max(two, v);
-  EXPECT_EQ(one, 0.0);
-  EXPECT_GT(two, 0.3);
+  EXPECT_EQ(max_of(get("hard.back_face_one_sided").ex.diffuse), 0.0);
+  EXPECT_GT(max_of(get("hard.back_face_two_sided").ex.diffuse), 0.3);
 }
 
 TEST(HardCases, MediumpBandsAreWiderThanHighp) {

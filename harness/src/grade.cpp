@@ -400,6 +400,8 @@ void run_isolated(const Assignment& a, const std::vector<CaseSpec>& cases, const
       const int ready = left > 0.0 ? poll(&pfd, 1, static_cast<int>(left * 1000.0)) : 0;
       if (ready == 0) {  // timeout: this case hangs
         kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+        close(fds[0]);
         CaseGrade c;
         c.name = cases[next].name;
         c.max_points = a.cases[next].points;
@@ -449,12 +451,9 @@ void run_isolated(const Assignment& a, const std::vector<CaseSpec>& cases, const
         started = Clock::now();
       }
     }
+    // A child that timed out or ended has been reaped and its pipe closed above
     if (!restart) {
       close(fds[0]);
-      waitpid(pid, nullptr, 0);
-    } else if (next >= cases.size()) {
-      waitpid(pid, nullptr, WNOHANG);
-    } else {
       waitpid(pid, nullptr, 0);
     }
   }
