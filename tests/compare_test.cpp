@@ -192,11 +192,14 @@ Pair banded(double w, double lw) {
 
 TEST(CompareBand, InsideTheTightBandPasses) {
   Pair p = banded(1e-6, 8e-6);
+  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba32f, Tolerance{}).max_band_use, 0.0);  // at the centre
   p.act.at(10, 11)[0] += 0.9e-6f;
   const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba32f, Tolerance{});
   EXPECT_EQ(r.verdict, Verdict::pass) << r.reason;
   EXPECT_NEAR(r.max_band_width, 2e-6, 1e-12);
   EXPECT_EQ(r.over_warn, 0u);
+  // 0.9e-6 of a half-width of 1e-6 (up to the binary32 spacing at 0.5, 6e-8)
+  EXPECT_NEAR(r.max_band_use, 0.9, 0.07);
 }
 
 TEST(CompareBand, BetweenTheBandsWarnsAndBeyondTheLooseOneFails) {
@@ -208,6 +211,7 @@ TEST(CompareBand, BetweenTheBandsWarnsAndBeyondTheLooseOneFails) {
   EXPECT_EQ(w.over_fail, 0u);
   EXPECT_EQ(w.worst.x, 10);
   EXPECT_EQ(w.worst.y, 11);
+  EXPECT_NEAR(w.max_band_use, 4.0, 0.07);  // outside the tight band: above 1
   p.act.at(20, 12)[2] -= 2e-5f;
   const CompareResult f = compare(p.ex, p.act, p.covered, Target::rgba32f, Tolerance{});
   EXPECT_EQ(f.verdict, Verdict::fail) << f.reason;

@@ -96,6 +96,10 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
       const double q = unorm ? std::round(a * 255.0) / 255.0 : a;
       const double te = std::isfinite(a) ? std::max({tb.lo - q, q - tb.hi, 0.0}) * scale : HUGE_VAL;
       const double le = std::isfinite(a) ? std::max({lb.lo - q, q - lb.hi, 0.0}) * scale : HUGE_VAL;
+      if (band_mode && std::isfinite(a)) {
+        const double half = std::max(0.5 * w, 1e-9);
+        r.max_band_use = std::max(r.max_band_use, std::abs(q - 0.5 * (tb.lo + tb.hi)) * scale / half);
+      }
       if (err > pw.error) pw = PixelError{x, y, c, e, a, err, tb.lo, tb.hi, 0.0};
       if (le > pf.excess) pf = PixelError{x, y, c, e, a, err, tb.lo, tb.hi, le};
       if (te > pt.excess) pt = PixelError{x, y, c, e, a, err, tb.lo, tb.hi, te};
@@ -118,6 +122,8 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
     }
     per_pixel_worst.push_back(pw);
   }
+  if (!band_mode)
+    r.max_band_use = tol.fail > 0.0 ? r.max_error / tol.fail : std::numeric_limits<double>::quiet_NaN();
   if (r.compared > 0) r.mean_band_width = band_sum / (4.0 * static_cast<double>(r.compared));
   if (samples > 0) {
     r.mean_error = sum / static_cast<double>(samples);

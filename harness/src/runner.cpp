@@ -120,6 +120,7 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
   r.case_name = c.name;
   r.case_file = c.file;
   r.case_hash = c.file_hash;
+  r.shader_hash = fnv1a64_hex(vs.text + std::string(1, '\0') + fs.text);
   r.vertex_path = vs.path;
   r.fragment_path = fs.path;
   r.target = t;

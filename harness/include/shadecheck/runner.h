@@ -36,6 +36,7 @@ struct CaseResult {
   std::string mutant;      // empty for the case's own shaders
   std::string mistake;
   std::string case_file, case_hash;
+  std::string shader_hash;  // FNV-1a 64 of the vertex and fragment sources as compiled
   std::string vertex_path, fragment_path;
   Target target = Target::rgba32f;
   std::string effects;
