@@ -22,6 +22,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(pugixml REQUIRED)
+find_package(SQLite3 REQUIRED)
 # OpenImageIO through pkg-config: Debian 12's CMake package names /usr/include/opencv4, which
 # only libopencv-dev provides, and refuses to generate without it.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

@@ -15,6 +15,8 @@ add_library(shadecheck_harness
   src/submission.cpp
   src/grade.cpp
   src/baseline.cpp
+  src/history.cpp
+  src/history_report.cpp
   src/shadecheck_api.cpp)
 add_library(shadecheck::harness ALIAS shadecheck_harness)
 target_include_directories(shadecheck_harness
@@ -35,7 +37,7 @@ endforeach()
 target_link_libraries(shadecheck_harness
   PUBLIC shadecheck::reference nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE shadecheck::oracle shadecheck::fast
-  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader pugixml::pugixml PkgConfig::OIIO ${CMAKE_DL_LIBS} Threads::Threads
+  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader pugixml::pugixml PkgConfig::OIIO SQLite::SQLite3 ${CMAKE_DL_LIBS} Threads::Threads
           shadecheck_warnings)
 
 add_executable(shadecheck src/main.cpp)

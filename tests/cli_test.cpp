@@ -42,6 +42,10 @@ Outcome shadecheck(const std::string& args, const std::string& env = "") {
 
 const std::string kCases = SHADECHECK_SOURCE_DIR "/cases";
 
+std::string fmt_count(const std::string& before, std::size_t n, const std::string& after) {
+  return before + std::to_string(n) + after;
+}
+
 std::string read(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;
@@ -229,6 +233,16 @@ TEST(Cli, ShardsMergedEqualTheUnshardedRunAndRunsAreDeterministic) {
   const auto merged = ids(dir.str() + "/merged.json"), whole = ids(dir.str() + "/all/results.json");
   EXPECT_GT(whole.size(), 50u);
   EXPECT_EQ(merged, whole);
+  // diff agrees: nothing changed from the unsharded run to the merged shards; and the merged
+  // results go into a history as one run
+  const Outcome d = shadecheck("diff '" + dir.str() + "/all/results.json' '" + dir.str() + "/merged.json'");
+  EXPECT_EQ(d.rc, 0) << d.out;
+  EXPECT_NE(d.out.find(fmt_count(" 0 changed, 0 added, ", whole.size(), " unchanged")), std::string::npos) << d.out;
+  const std::string db = dir.str() + "/h.db";
+  const Outcome rec = shadecheck("history --record '" + dir.str() + "/merged.json' --label merged --history '" + db + "'");
+  EXPECT_EQ(rec.rc, 0) << rec.out;
+  EXPECT_NE(rec.out.find("History: run 1 recorded from " + dir.str() + "/merged.json"), std::string::npos) << rec.out;
+  EXPECT_TRUE(std::regex_search(shadecheck("history --history '" + db + "'").out, std::regex(R"(\n +1  \S+  merged )")));
   const Outcome again = shadecheck("run " + paths + " --no-images --out '" + dir.str() + "/again'");
   EXPECT_EQ(ids(dir.str() + "/again/results.json"), whole);
   // results.csv: one row per run
@@ -242,9 +256,12 @@ TEST(Cli, ShardsMergedEqualTheUnshardedRunAndRunsAreDeterministic) {
   EXPECT_NE(notres.out.find("not a shadecheck results file"), std::string::npos) << notres.out;
 }
 
-// A baseline taken from one run; the shaders edited to break one case and fix another; the next
-// run exits 1 naming exactly the regression and the unexpected pass.
-TEST(Cli, BaselineNamesTheRegressionAndTheUnexpectedPass) {
+// The issue's scenario, as a new user goes through it: a baseline taken from one run; the shaders
+// edited to break one case, fix another and change a third a little; the next run exits 1 naming
+// exactly the regression and the unexpected pass; `diff` and `history` show them, and the small
+// change (still passing) shows as drift where it moved the error, and not at all where the
+// pixels did not change.
+TEST(Cli, BaselineDiffAndHistoryNameTheRegressionTheFixAndTheDrift) {
   TempDir dir;
   const std::string seed = read(kCases + "/seed/lighted_cube.toml");
   const std::string good = kCases + "/seed/shaders/lighted_cube.vert", bad = kCases + "/mutants/shaders/negated_light.vert";
@@ -255,39 +272,151 @@ TEST(Cli, BaselineNamesTheRegressionAndTheUnexpectedPass) {
     t.replace(t.find("shaders/lighted_cube.frag"), 25, kCases + "/seed/shaders/lighted_cube.frag");
     dir.write("cases/" + name + ".toml", t);
   };
+  // t.c's shader: the seed's, with the diffuse term scaled by 1 + 2e-6 (far inside the band)
+  std::string tiny = read(good);
+  tiny.replace(tiny.find("* nDotL;"), 8, "* nDotL * 1.000002;");
+  const std::string tiny_vert = dir.write("tiny.vert", tiny);
   write_case("t.a", good);
   write_case("t.b", bad);
-  const std::string cases = "'" + dir.str() + "/cases' --target rgba8 --no-images";
-  const Outcome first = shadecheck("run " + cases + " --out '" + dir.str() + "/run1'");
+  write_case("t.c", good);
+  const std::string db = dir.str() + "/history.db";
+  const std::string cases = "'" + dir.str() + "/cases' --no-images --history '" + db + "'";
+  const Outcome first = shadecheck("run " + cases + " --label first --out '" + dir.str() + "/run1'");
   EXPECT_EQ(first.rc, 1) << first.out;  // t.b fails, before there is a baseline
-  const std::string failures = read(dir.str() + "/run1/failures.csv");
-  EXPECT_TRUE(failures.empty());  // failures.csv comes with a baseline run
-  // Take the baseline from the run's own failures: t.b fails
-  const std::string base = dir.write("baseline.csv", "# taken from run 1\nt.b[rgba8],fail\n");
+  EXPECT_NE(first.out.find("History: run 1 recorded in " + db), std::string::npos) << first.out;
+  // The baseline is the first run's failures.csv, as it is
+  const std::string base = dir.str() + "/run1/failures.csv";
+  EXPECT_EQ(read(base), "# shadecheck failures: usable as the next --baseline\nt.b[rgba32f],fail\nt.b[rgba8],fail\n");
   const Outcome same = shadecheck("run " + cases + " --baseline '" + base + "' --out '" + dir.str() + "/run2'");
   EXPECT_EQ(same.rc, 0) << same.out;
   EXPECT_NE(same.out.find("Baseline: 0 regression(s), 0 unexpected pass(es), 0 flake(s)"), std::string::npos) << same.out;
-  EXPECT_EQ(read(dir.str() + "/run2/failures.csv"), "# shadecheck failures: usable as the next --baseline\nt.b[rgba8],fail\n");
-  // Break t.a, fix t.b
+  // Break t.a, fix t.b, change t.c a little
   write_case("t.a", bad);
   write_case("t.b", good);
-  const Outcome next = shadecheck("run " + cases + " --baseline '" + base + "'");
+  write_case("t.c", tiny_vert);
+  const Outcome next = shadecheck("run " + cases + " --label third --baseline '" + base + "' --out '" + dir.str() + "/run3'");
   EXPECT_EQ(next.rc, 1) << next.out;
-  EXPECT_NE(next.out.find("REGRESSION      t.a[rgba8]: expected pass, now fail"), std::string::npos) << next.out;
-  EXPECT_NE(next.out.find("UNEXPECTED PASS t.b[rgba8]: expected fail, now pass"), std::string::npos) << next.out;
-  EXPECT_NE(next.out.find("Baseline: 1 regression(s), 1 unexpected pass(es)"), std::string::npos) << next.out;
+  for (const char* t : {"rgba32f", "rgba8"}) {
+    EXPECT_NE(next.out.find(std::string("REGRESSION      t.a[") + t + "]: expected pass, now fail"), std::string::npos) << next.out;
+    EXPECT_NE(next.out.find(std::string("UNEXPECTED PASS t.b[") + t + "]: expected fail, now pass"), std::string::npos) << next.out;
+  }
+  EXPECT_NE(next.out.find("Baseline: 2 regression(s), 2 unexpected pass(es), 0 flake(s)"), std::string::npos) << next.out;
+  EXPECT_EQ(next.out.find("REGRESSION      t.c"), std::string::npos) << next.out;
+
+  // diff: from the history (latest~1 = run 2) and from the two results files alike
+  for (const std::string& args : {std::string("latest~1 latest"),
+                                  "'" + dir.str() + "/run2/results.json' '" + dir.str() + "/run3/results.json'"}) {
+    const Outcome d = shadecheck("diff " + args + " --history '" + db + "'");
+    EXPECT_EQ(d.rc, 1) << d.out;  // a regression
+    for (const char* t : {"rgba32f", "rgba8"}) {
+      EXPECT_NE(d.out.find(std::string("REGRESSION      t.a[") + t + "] pass -> fail"), std::string::npos) << d.out;
+      EXPECT_NE(d.out.find(std::string("FIX             t.b[") + t + "] fail -> pass"), std::string::npos) << d.out;
+    }
+    EXPECT_TRUE(std::regex_search(d.out, std::regex(R"(DRIFT +t\.c\[rgba32f\] pass: max error .* \(x[0-9.]+, worse\))")))
+        << d.out;
+    EXPECT_EQ(d.out.find("t.c[rgba8]"), std::string::npos) << d.out;  // same pixels: unchanged, not listed
+    EXPECT_NE(d.out.find("Diff: 2 regression(s), 0 missing, 2 fix(es), 1 drift (factor 2), 0 changed, 0 added, 1 unchanged"),
+              std::string::npos)
+        << d.out;
+  }
+  // With a factor the change does not reach, it is only "changed": the pixel hash moved
+  const Outcome loose = shadecheck("diff latest~1 latest --factor 1000 --history '" + db + "'");
+  EXPECT_TRUE(std::regex_search(loose.out, std::regex(R"(CHANGED +t\.c\[rgba32f\] pass: pixels differ)"))) << loose.out;
+  // Run 1 to run 2 changed nothing
+  const Outcome calm = shadecheck("diff 1 2 --history '" + db + "'");
+  EXPECT_EQ(calm.rc, 0) << calm.out;
+  EXPECT_NE(calm.out.find("Diff: 0 regression(s), 0 missing, 0 fix(es), 0 drift (factor 2), 0 changed, 0 added, 6 unchanged"),
+            std::string::npos)
+      << calm.out;
+
+  // history: the runs, and t.c's trend with the change in its pixels
+  const Outcome runs = shadecheck("history --history '" + db + "'");
+  EXPECT_EQ(runs.rc, 0) << runs.out;
+  EXPECT_TRUE(std::regex_search(runs.out, std::regex(R"(\n +3  \S+  third +osmesa .* +4 +2 +0 )"))) << runs.out;
+  EXPECT_NE(runs.out.find("3 run(s) shown"), std::string::npos) << runs.out;
+  const Outcome trend = shadecheck("history t.c --history '" + db + "'");
+  EXPECT_EQ(trend.rc, 0) << trend.out;
+  EXPECT_NE(trend.out.find("t.c[rgba32f]"), std::string::npos) << trend.out;
+  EXPECT_NE(trend.out.find("(max error, 3 runs; pixels changed 1 time(s))"), std::string::npos) << trend.out;
+  EXPECT_NE(trend.out.find("(max error, 3 runs; pixels changed 0 time(s))"), std::string::npos) << trend.out;  // rgba8
+  EXPECT_TRUE(std::regex_search(trend.out, std::regex(R"(run +3 .* third .* pass .* \(changed\))"))) << trend.out;
+  // report.html of run 3: a sparkline per run, over the three runs
+  const std::string html = read(dir.str() + "/run3/report.html");
+  EXPECT_NE(html.find("shadecheck run 3 (third)"), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("3 runs</small>"), std::string::npos);
+  EXPECT_NE(html.find("run 3 (third): pass, max error"), std::string::npos);
+
   // A run the baseline expects that is gone is missing; a known flake is not a regression
   const std::string base2 = dir.write("baseline2.csv", "t.gone[rgba8],fail\n");
   const std::string flakes = dir.write("flakes.txt", "# known flaky\nt.a*\n");
-  const Outcome missing = shadecheck("run " + cases + " --baseline '" + base2 + "' --flakes '" + flakes + "'");
+  const Outcome missing =
+      shadecheck("run " + cases + " --target rgba8 --baseline '" + base2 + "' --flakes '" + flakes + "'");
   EXPECT_EQ(missing.rc, 1) << missing.out;
   EXPECT_NE(missing.out.find("REGRESSION      t.gone[rgba8]: expected fail, now missing"), std::string::npos) << missing.out;
   EXPECT_NE(missing.out.find("FLAKE           t.a[rgba8]: fail (a known flake)"), std::string::npos) << missing.out;
   EXPECT_EQ(missing.out.find("REGRESSION      t.a"), std::string::npos) << missing.out;
+  // diff of that run (rgba8 only) against run 3: the rgba32f runs are missing
+  const Outcome gone = shadecheck("diff latest~1 latest --history '" + db + "'");
+  EXPECT_EQ(gone.rc, 1) << gone.out;
+  EXPECT_NE(gone.out.find("MISSING         t.a[rgba32f] in A (fail), not run in B"), std::string::npos) << gone.out;
   // A malformed baseline names its line
   const Outcome badfile = shadecheck("run " + cases + " --baseline '" + dir.write("b.csv", "t.a[rgba8],broken\n") + "'");
   EXPECT_EQ(badfile.rc, 2);
   EXPECT_NE(badfile.out.find("b.csv:1: unknown status 'broken'"), std::string::npos) << badfile.out;
+}
+
+// Two runs at once into one history: both recorded, whole.
+TEST(Cli, TwoRunsAtOnceAreBothRecorded) {
+  TempDir dir;
+  const std::string db = dir.str() + "/h.db";
+  const std::string one = "'" SHADECHECK_BINARY "' run '" + kCases + "/seed' --no-images --history '" + db + "'";
+  const std::string two = "'" SHADECHECK_BINARY "' run '" + kCases + "/sphere' --no-images --history '" + db + "'";
+  FILE* p = popen(("(" + one + " & " + two + " & wait) >/dev/null 2>&1; echo done").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[16] = {};
+  (void)!fread(buf, 1, sizeof buf - 1, p);
+  pclose(p);
+  const Outcome runs = shadecheck("history --history '" + db + "'");
+  EXPECT_EQ(runs.rc, 0) << runs.out;
+  EXPECT_NE(runs.out.find("2 run(s) shown"), std::string::npos) << runs.out;
+  // Each run holds all of its own results: seed has 4 runs, sphere more
+  const Outcome seed = shadecheck("history 'seed.*' --history '" + db + "'");
+  EXPECT_EQ(std::count(seed.out.begin(), seed.out.end(), '\n'), 4 * 2) << seed.out;  // 4 ids, 1 run each
+  const Outcome sphere = shadecheck("diff 1 2 --history '" + db + "'");
+  EXPECT_NE(sphere.out.find(" 0 unchanged"), std::string::npos) << sphere.out;  // different cases: missing and added
+}
+
+// Bad input to history and diff: exit 2 with the file named.
+TEST(Cli, HistoryAndDiffRefuseWhatTheyCannotRead) {
+  TempDir dir;
+  const std::string db = dir.str() + "/h.db";
+  const Outcome none = shadecheck("history --history '" + db + "'");
+  EXPECT_EQ(none.rc, 2);
+  EXPECT_NE(none.out.find(db + ": no history here yet"), std::string::npos) << none.out;
+  const std::string junk = dir.write("junk.db", std::string(4096, 'x'));
+  const Outcome notdb = shadecheck("history --history '" + junk + "'");
+  EXPECT_EQ(notdb.rc, 2);
+  EXPECT_NE(notdb.out.find(junk + ": not an SQLite database"), std::string::npos) << notdb.out;
+  const Outcome run = shadecheck("run '" + kCases + "/seed' --no-images --target rgba8 --history '" + db + "'");
+  ASSERT_EQ(run.rc, 0) << run.out;
+  const Outcome norun = shadecheck("diff 1 7 --history '" + db + "'");
+  EXPECT_EQ(norun.rc, 2);
+  EXPECT_NE(norun.out.find(db + ": no run 7 in the history"), std::string::npos) << norun.out;
+  const Outcome few = shadecheck("diff latest~3 latest --history '" + db + "'");
+  EXPECT_EQ(few.rc, 2);
+  EXPECT_NE(few.out.find("fewer than 4 runs"), std::string::npos) << few.out;
+  const Outcome word = shadecheck("diff yesterday latest --history '" + db + "'");
+  EXPECT_EQ(word.rc, 2);
+  EXPECT_NE(word.out.find("yesterday: neither a results.json file nor a run"), std::string::npos) << word.out;
+  const Outcome nomatch = shadecheck("history 'nothing.*' --history '" + db + "'");
+  EXPECT_EQ(nomatch.rc, 2);
+  EXPECT_NE(nomatch.out.find("no run of the history matches 'nothing.*'"), std::string::npos) << nomatch.out;
+  const Outcome badjson = shadecheck("diff '" + dir.write("r.json", "{\"schema\": \"other\"}") + "' latest --history '" + db + "'");
+  EXPECT_EQ(badjson.rc, 2);
+  EXPECT_NE(badjson.out.find("r.json: not a shadecheck results file"), std::string::npos) << badjson.out;
+  const Outcome factor = shadecheck("diff 1 1 --factor 0.5 --history '" + db + "'");
+  EXPECT_EQ(factor.rc, 2) << factor.out;
 }
 
 TEST(Cli, MissingCaseFileExits2) {

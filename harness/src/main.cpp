@@ -3,6 +3,9 @@
 //   shadecheck cases [PATH...] [--markdown]
 //   shadecheck grade --assignment FILE SUBMISSION... [--out DIR]
 //   shadecheck run ... --shard K/N;  shadecheck merge --out FILE RESULTS...
+//   shadecheck run ... [--baseline FILE] [--flakes FILE] [--history DB | --no-history] [--label TEXT]
+//   shadecheck history [CASE] [--history DB] [--last N] [--record RESULTS...]
+//   shadecheck diff RUN_A RUN_B [--history DB] [--factor F] [--all] [--fail-on-drift]
 //   shadecheck bench accuracy [--cases DIR] [--out DIR] [--backend osmesa|egl]
 // Exit codes: 0 all good, 1 some case failed (or a mutant was not caught), 2 bad input or environment.
 #include <chrono>
@@ -20,6 +23,7 @@
 #include "shadecheck/bench_accuracy.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/grade.h"
+#include "shadecheck/history.h"
 #include "shadecheck/report.h"
 
 #include <nlohmann/json.hpp>
@@ -27,62 +31,33 @@
 
 namespace {
 
-int run_command(shadecheck::RunOptions opt, const std::string& target, const std::string& api, int gl_threads,
-                const std::string& baseline_file, const std::string& flakes_file) {
-  using namespace shadecheck;
-  std::map<std::string, std::string> baseline;
-  std::vector<std::string> flakes;
+// Runs a subcommand's body; bad input and an unusable environment end it with their message and
+// exit code 2 (never an uncaught exception).
+template <class Body>
+int guarded(Body&& body) {
   try {
-    if (!baseline_file.empty()) baseline = load_baseline(baseline_file);
-    if (!flakes_file.empty()) flakes = load_flakes(flakes_file);
-  } catch (const InputError& e) {
+    return body();
+  } catch (const shadecheck::InputError& e) {
     std::cerr << "shadecheck: " << e.what() << "\n";
-    return 2;
+  } catch (const shadecheck::EnvironmentError& e) {
+    std::cerr << "shadecheck: " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "shadecheck: " << e.what() << "\n";
   }
-  if (target == "rgba8") opt.targets = {Target::rgba8};
-  else if (target == "rgba32f") opt.targets = {Target::rgba32f};
-  // Where the GL library lives, for machines that keep it elsewhere (and for the tests of a
-  // missing library).
-  const char* lib = std::getenv(opt.backend == "egl" ? "SHADECHECK_EGL_LIBRARY" : "SHADECHECK_OSMESA_LIBRARY");
-  if (lib && *lib) opt.backend_options.library = lib;
-  opt.backend_options.api = api == "gles2"     ? ContextApi::gles2
-                           : api == "gles3"   ? ContextApi::gles3
-                           : api == "gl-core" ? ContextApi::gl_core
-                                              : ContextApi::gl_compat;
+  return 2;
+}
 
-  // Fixed thread count for llvmpipe, unless the environment sets one: runs are reproducible.
-  if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", std::to_string(gl_threads).c_str(), 1);
-  RunReport report;
-  try {
-    report = run_suite(opt);
-  } catch (const EnvironmentError& e) {
-    std::cerr << "shadecheck: " << e.what() << "\n";
-    return 2;
-  }
-  std::cout << fmt::format("shadecheck {} | {} ({}) | {} | {} | LP_NUM_THREADS={} | {}\n", SHADECHECK_VERSION,
-                           report.driver.backend, report.driver.context, report.driver.renderer, report.driver.version,
-                           report.lp_num_threads, report.cpu);
-  for (const std::string& e : report.input_errors) std::cout << "ERROR  " << e << "\n";
-  for (const CaseResult& r : report.results) std::cout << terminal_line(r) << "\n";
-  for (const MutantSummary& m : report.mutants) {
-    if (m.runs == 0) continue;
-    std::cout << fmt::format("{:<15} {} ({}): failed {} of {} runs\n", m.caught() ? "MUTANT CAUGHT" : "MUTANT MISSED",
-                             m.name, m.mistake, m.failed, m.runs);
-  }
-  std::cout << summary_line(report) << "\n";
-  if (!opt.out_dir.empty()) {
-    try {
-      write_results_json(report, opt.out_dir + "/results.json");
-      write_junit_xml(report, opt.out_dir + "/junit.xml");
-      write_results_csv(report, opt.out_dir + "/results.csv");
-      std::cout << "Results: " << opt.out_dir << "/results.json, junit.xml, results.csv\n";
-    } catch (const std::exception& e) {
-      std::cerr << "shadecheck: " << e.what() << "\n";
-      return 2;
-    }
-  }
-  if (baseline_file.empty() && flakes_file.empty()) return report.exit_code();
-  // Against the baseline: a failing run is rerun once, and a changed outcome is a flake
+struct HistoryArgs {
+  std::string path = shadecheck::default_history_path();
+  bool off = false;
+  std::string label;
+};
+
+// Against a baseline: a failing run is rerun once (a changed outcome is a flake, printed, never
+// hidden); prints the regressions and unexpected passes; returns the exit code.
+int judge_against_baseline(const shadecheck::RunOptions& opt, const shadecheck::RunReport& report,
+                           const std::map<std::string, std::string>& baseline, const std::vector<std::string>& flakes) {
+  using namespace shadecheck;
   std::vector<std::string> rerun_passed;
   for (const CaseResult& r : report.results) {
     if (!r.mutant.empty() || r.verdict == Verdict::pass || r.verdict == Verdict::warn ||
@@ -99,7 +74,8 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
       const RunReport rr = run_suite(again);
       for (const CaseResult& x : rr.results)
         if (x.id == r.id && (x.verdict == Verdict::pass || x.verdict == Verdict::warn)) rerun_passed.push_back(r.id);
-    } catch (const EnvironmentError&) {
+    } catch (const EnvironmentError& e) {
+      std::cout << "RERUN FAILED    " << r.id << ": " << e.what() << "\n";
     }
   }
   const BaselineOutcome b = compare_to_baseline(report, baseline, flakes, rerun_passed);
@@ -108,16 +84,67 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
   for (const std::string& f : b.unexpected_passes) std::cout << "UNEXPECTED PASS " << f << " (update the baseline)\n";
   std::cout << fmt::format("Baseline: {} regression(s), {} unexpected pass(es), {} flake(s)\n", b.regressions.size(),
                            b.unexpected_passes.size(), b.flakes.size());
-  if (!opt.out_dir.empty()) {
-    try {
-      write_failures_csv(report, opt.out_dir + "/failures.csv");
-    } catch (const std::exception& e) {
-      std::cerr << "shadecheck: " << e.what() << "\n";
-      return 2;
-    }
-  }
   if (!report.input_errors.empty()) return 2;
   return b.ok() ? 0 : 1;
+}
+
+int run_command(shadecheck::RunOptions opt, const std::string& target, const std::string& api, int gl_threads,
+                const std::string& baseline_file, const std::string& flakes_file, const HistoryArgs& hist) {
+  using namespace shadecheck;
+  std::map<std::string, std::string> baseline;
+  std::vector<std::string> flakes;
+  if (!baseline_file.empty()) baseline = load_baseline(baseline_file);
+  if (!flakes_file.empty()) flakes = load_flakes(flakes_file);
+  if (target == "rgba8") opt.targets = {Target::rgba8};
+  else if (target == "rgba32f") opt.targets = {Target::rgba32f};
+  // Where the GL library lives, for machines that keep it elsewhere (and for the tests of a
+  // missing library).
+  const char* lib = std::getenv(opt.backend == "egl" ? "SHADECHECK_EGL_LIBRARY" : "SHADECHECK_OSMESA_LIBRARY");
+  if (lib && *lib) opt.backend_options.library = lib;
+  opt.backend_options.api = api == "gles2"     ? ContextApi::gles2
+                           : api == "gles3"   ? ContextApi::gles3
+                           : api == "gl-core" ? ContextApi::gl_core
+                                              : ContextApi::gl_compat;
+
+  // Fixed thread count for llvmpipe, unless the environment sets one: runs are reproducible.
+  if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", std::to_string(gl_threads).c_str(), 1);
+  const RunReport report = run_suite(opt);
+  std::cout << fmt::format("shadecheck {} | {} ({}) | {} | {} | LP_NUM_THREADS={} | {}\n", SHADECHECK_VERSION,
+                           report.driver.backend, report.driver.context, report.driver.renderer, report.driver.version,
+                           report.lp_num_threads, report.cpu);
+  for (const std::string& e : report.input_errors) std::cout << "ERROR  " << e << "\n";
+  for (const CaseResult& r : report.results) std::cout << terminal_line(r) << "\n";
+  for (const MutantSummary& m : report.mutants) {
+    if (m.runs == 0) continue;
+    std::cout << fmt::format("{:<15} {} ({}): failed {} of {} runs\n", m.caught() ? "MUTANT CAUGHT" : "MUTANT MISSED",
+                             m.name, m.mistake, m.failed, m.runs);
+  }
+  std::cout << summary_line(report) << "\n";
+  const int code = baseline_file.empty() && flakes_file.empty() ? report.exit_code()
+                                                                 : judge_against_baseline(opt, report, baseline, flakes);
+  // Recorded with the exit code the command gives
+  RunInfo recorded;
+  std::vector<std::pair<std::string, std::vector<TrendPoint>>> trends;
+  if (!hist.off) {
+    History h(hist.path);
+    RunRecord rec = record_of(report, hist.label);
+    rec.info.exit_code = code;
+    recorded = rec.info;
+    recorded.run_id = h.record(rec);
+    recorded.source = fmt::format("{}#{}", hist.path, recorded.run_id);
+    std::cout << fmt::format("History: run {} recorded in {}\n", recorded.run_id, hist.path);
+    if (!opt.out_dir.empty())
+      for (const CaseResult& r : report.results) trends.emplace_back(r.id, h.trend(r.id, 30));
+  }
+  if (!opt.out_dir.empty()) {
+    write_results_json(report, opt.out_dir + "/results.json");
+    write_junit_xml(report, opt.out_dir + "/junit.xml");
+    write_results_csv(report, opt.out_dir + "/results.csv");
+    write_run_html(report, recorded, trends, opt.out_dir + "/report.html");
+    write_failures_csv(report, opt.out_dir + "/failures.csv");
+    std::cout << "Results: " << opt.out_dir << "/results.json, junit.xml, results.csv, report.html, failures.csv\n";
+  }
+  return code;
 }
 
 }  // namespace
@@ -185,11 +212,39 @@ int main(int argc, char** argv) {
   run->add_option("--baseline", baseline_file, "expected statuses (id,status lines): exit 1 on a regression or an unexpected pass");
   run->add_option("--flakes", flakes_file, "globs over run ids known to be flaky");
   run->add_option("--shard", shard, "K/N: run every Nth case, starting with the Kth (interleaved)")->capture_default_str();
+  HistoryArgs hist;
+  run->add_option("--history", hist.path, "the SQLite history the run is recorded in ($SHADECHECK_HISTORY)")
+      ->capture_default_str();
+  run->add_flag("--no-history", hist.off, "record nothing");
+  run->add_option("--label", hist.label, "the run's label in the history (default $CI_COMMIT_SHA or $GITHUB_SHA)");
   std::vector<std::string> merge_inputs;
   std::string merge_out;
   CLI::App* merge = app.add_subcommand("merge", "Join the results.json of shard runs into one");
   merge->add_option("--out", merge_out, "the merged results.json")->required();
   merge->add_option("inputs", merge_inputs, "results.json files of the shards")->required();
+
+  std::string history_case, history_db = shadecheck::default_history_path(), record_label;
+  std::vector<std::string> record_files;
+  int last = 20;
+  CLI::App* history = app.add_subcommand("history", "Runs recorded in the history, or one case's trend over them");
+  history->add_option("case", history_case, "a run id (case[target]) or a glob over ids and case names");
+  history->add_option("--history", history_db, "the SQLite history ($SHADECHECK_HISTORY)")->capture_default_str();
+  history->add_option("--last", last, "how many runs")->check(CLI::Range(1, 1000000))->capture_default_str();
+  history->add_option("--record", record_files, "record these results.json files (merged shards, say) as runs");
+  history->add_option("--label", record_label, "the label of the runs --record records");
+
+  std::string diff_a, diff_b, diff_db = shadecheck::default_history_path();
+  shadecheck::DiffOptions dopt;
+  bool diff_all = false, fail_on_drift = false;
+  CLI::App* diff = app.add_subcommand("diff", "What changed from run A to run B: regressions, fixes, drift");
+  diff->add_option("run_a", diff_a, "a results.json, or a run of the history: its id, latest, latest~K")->required();
+  diff->add_option("run_b", diff_b, "the same for the later run")->required();
+  diff->add_option("--history", diff_db, "the SQLite history ($SHADECHECK_HISTORY)")->capture_default_str();
+  diff->add_option("--factor", dopt.factor, "drift: max error or band use moved by more than this factor")
+      ->check(CLI::Range(1.0, 1e12))
+      ->capture_default_str();
+  diff->add_flag("--all", diff_all, "list unchanged runs too");
+  diff->add_flag("--fail-on-drift", fail_on_drift, "exit 1 on drift as on a regression");
 
   try {
     app.parse(argc, argv);
@@ -197,25 +252,20 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
+  using namespace shadecheck;
   if (merge->parsed()) {
-    try {
-      const nlohmann::json m = shadecheck::merge_results(merge_inputs);
+    return guarded([&] {
+      const nlohmann::json m = merge_results(merge_inputs);
       std::filesystem::create_directories(std::filesystem::path(merge_out).parent_path().empty()
                                               ? std::filesystem::path(".")
                                               : std::filesystem::path(merge_out).parent_path());
       std::ofstream out(merge_out);
       out << m.dump(2) << "\n";
-      if (!out) throw shadecheck::EnvironmentError("cannot write " + merge_out);
+      if (!out) throw EnvironmentError("cannot write " + merge_out);
       std::cout << fmt::format("Merged {} results from {} files into {}; exit code {}\n", m["results"].size(),
                                merge_inputs.size(), merge_out, m["exit_code"].get<int>());
       return m["exit_code"].get<int>();
-    } catch (const shadecheck::InputError& e) {
-      std::cerr << "shadecheck: " << e.what() << "\n";
-      return 2;
-    } catch (const shadecheck::EnvironmentError& e) {
-      std::cerr << "shadecheck: " << e.what() << "\n";
-      return 2;
-    }
+    });
   }
   if (run->parsed()) {
     if (opt.paths.empty()) opt.paths = {"cases"};
@@ -231,14 +281,82 @@ int main(int argc, char** argv) {
       opt.shards = n;
     }
     opt.write_images = !no_images;
-    return run_command(opt, target, api, gl_threads, baseline_file, flakes_file);
+    return guarded([&] { return run_command(opt, target, api, gl_threads, baseline_file, flakes_file, hist); });
+  }
+  if (history->parsed()) {
+    return guarded([&] {
+      if (!record_files.empty()) {
+        History h(history_db);
+        for (const std::string& f : record_files) {
+          RunRecord r = record_of_results_file(f);
+          r.info.label = record_label;
+          std::cout << fmt::format("History: run {} recorded from {} in {}\n", h.record(r), f, history_db);
+        }
+        if (history_case.empty()) return 0;
+      }
+      const History h(history_db, false);
+      if (history_case.empty()) {
+        const std::vector<RunInfo> runs = h.runs(last);
+        std::cout << fmt::format("{:>5}  {:<24}  {:<12}  {:<36}  {:>5} {:>5} {:>5}  {:>8}  {}\n", "run", "started (UTC)",
+                                 "label", "backend (context)", "pass", "fail", "other", "wall s", "exit");
+        for (const RunInfo& r : runs)
+          std::cout << fmt::format("{:>5}  {:<24}  {:<12}  {:<36}  {:>5} {:>5} {:>5}  {:>8.2f}  {}\n", r.run_id, r.started_utc,
+                                   r.label.substr(0, 12), r.backend + " (" + r.context + ")", r.passed, r.failed, r.other,
+                                   r.wall_seconds, r.exit_code);
+        std::cout << fmt::format("{} run(s) shown from {}\n", runs.size(), history_db);
+        return 0;
+      }
+      const std::vector<std::string> ids = h.ids_matching(history_case);
+      if (ids.empty()) throw InputError(history_db, 0, "no run of the history matches '" + history_case + "'");
+      for (const std::string& id : ids) {
+        const std::vector<TrendPoint> t = h.trend(id, last);
+        std::size_t changes = 0;
+        for (std::size_t i = 1; i < t.size(); ++i) changes += t[i].m.image_hash != t[i - 1].m.image_hash;
+        std::cout << fmt::format("{}  {}  (max error, {} runs; pixels changed {} time(s))\n", id, trend_blocks(t), t.size(),
+                                 changes);
+        for (std::size_t i = 0; i < t.size(); ++i) {
+          const TrendPoint& p = t[i];
+          const auto num = [](const std::optional<double>& v) { return v ? fmt::format("{:.4g}", *v) : std::string("-"); };
+          std::cout << fmt::format("  run {:>4}  {:<24}  {:<12}  {:<15} max error {:>10} {:<3}  band use {:>8}  pixels {}{}\n",
+                                   p.run.run_id, p.run.started_utc, p.run.label.substr(0, 12), p.m.status, num(p.m.max_error),
+                                   p.m.unit, num(p.m.band_use), p.m.image_hash.substr(0, 8),
+                                   i > 0 && t[i - 1].m.image_hash != p.m.image_hash ? " (changed)" : "");
+        }
+      }
+      return 0;
+    });
+  }
+  if (diff->parsed()) {
+    return guarded([&] {
+      if (dopt.factor <= 1.0) throw InputError("", 0, "--factor must be above 1");
+      const RunRecord a = load_run(diff_a, diff_db), b = load_run(diff_b, diff_db);
+      const auto describe = [](const RunInfo& r) {
+        return fmt::format("{} ({}{}, {} ({}), {} pass / {} fail)", r.source, r.started_utc.empty() ? "" : r.started_utc,
+                           r.label.empty() ? "" : " " + r.label, r.backend, r.context, r.passed, r.failed);
+      };
+      std::cout << "A: " << describe(a.info) << "\nB: " << describe(b.info) << "\n";
+      if (a.info.backend != b.info.backend || a.info.context != b.info.context || a.info.gl_renderer != b.info.gl_renderer ||
+          a.info.mesa_version != b.info.mesa_version)
+        std::cout << "NOTE            A and B ran on different drivers or contexts: changes may be the driver's\n";
+      const RunDiff d = diff_runs(a, b, dopt);
+      for (const DiffLine& l : d.lines) {
+        if (l.kind == Change::unchanged && !diff_all) continue;
+        std::string kind = change_name(l.kind);
+        for (char& c : kind) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+        std::cout << fmt::format("{:<15} {} {}\n", kind, l.id, l.detail);
+      }
+      std::cout << fmt::format(
+          "Diff: {} regression(s), {} missing, {} fix(es), {} drift (factor {:g}), {} changed, {} added, {} unchanged\n",
+          d.count(Change::regression), d.count(Change::missing), d.count(Change::fix), d.count(Change::drift), dopt.factor,
+          d.count(Change::changed), d.count(Change::added), d.count(Change::unchanged));
+      return d.regressed() || (fail_on_drift && d.count(Change::drift) > 0) ? 1 : 0;
+    });
   }
   if (grade->parsed()) {
-    using namespace shadecheck;
     if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
     gopt.images = !grade_no_images;
     const auto t0 = std::chrono::steady_clock::now();
-    try {
+    return guarded([&] {
       const Assignment a = load_assignment(assignment_file);
       const std::vector<SubmissionGrade> grades = shadecheck::grade(a, submissions, gopt);
       for (const SubmissionGrade& g : grades) {
@@ -254,28 +372,19 @@ int main(int argc, char** argv) {
       std::cout << fmt::format("Graded {} submission(s) in {:.2f} s; gradebook: {}/gradebook.csv\n", grades.size(),
                                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), gopt.out_dir);
       return 0;
-    } catch (const InputError& e) {
-      std::cerr << "shadecheck: " << e.what() << "\n";
-      return 2;
-    } catch (const EnvironmentError& e) {
-      std::cerr << "shadecheck: " << e.what() << "\n";
-      return 2;
-    }
+    });
   }
   if (accuracy->parsed()) {
     if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
-    return shadecheck::bench_accuracy(acc);
+    return bench_accuracy(acc);
   }
   if (cases->parsed()) {
     if (list_paths.empty()) list_paths = {"cases"};
-    try {
-      const shadecheck::Suite suite = shadecheck::load_suite(list_paths);
-      std::cout << (markdown ? shadecheck::effects_matrix_markdown(suite) : shadecheck::case_list(suite));
+    return guarded([&] {
+      const Suite suite = load_suite(list_paths);
+      std::cout << (markdown ? effects_matrix_markdown(suite) : case_list(suite));
       return 0;
-    } catch (const shadecheck::InputError& e) {
-      std::cerr << "shadecheck: " << e.what() << "\n";
-      return 2;
-    }
+    });
   }
   return 2;
 }

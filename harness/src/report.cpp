@@ -108,6 +108,21 @@ nlohmann::json pixel_json(const PixelError& p) {
 double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 }  // namespace
 
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      case '\'': o += "&#39;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
 nlohmann::json results_json(const RunReport& rep) {
   nlohmann::json j;
   j["schema"] = "shadecheck.results";
@@ -129,6 +144,7 @@ nlohmann::json results_json(const RunReport& rep) {
                      {"case", r.case_name},
                      {"case_file", r.case_file},
                      {"case_hash", r.case_hash},
+                     {"shader_hash", r.shader_hash},
                      {"vertex_shader", r.vertex_path},
                      {"fragment_shader", r.fragment_path},
                      {"target", target_name(r.target)},
@@ -159,6 +175,7 @@ nlohmann::json results_json(const RunReport& rep) {
                       {"max_band_width", m.max_band_width},
                       {"mean_band_width", m.mean_band_width},
                       {"max_excess", finite_or(m.max_excess, -1.0)},
+                      {"max_band_use", std::isfinite(m.max_band_use) ? nlohmann::json(m.max_band_use) : nlohmann::json()},
                       {"nonfinite", m.nonfinite},
                       {"coverage_missing", m.missing},
                       {"coverage_extra", m.extra},
@@ -208,22 +225,30 @@ std::string case_list(const Suite& suite) {
   return out;
 }
 
+nlohmann::json read_results_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot read the results file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, 0, std::string("not JSON: ") + e.what());
+  }
+  if (!j.is_object() || j.value("schema", "") != "shadecheck.results")
+    throw InputError(path, 0, "not a shadecheck results file (schema shadecheck.results)");
+  if (j.value("schema_version", 0) > kResultsSchemaVersion)
+    throw InputError(path, 0, fmt::format("results schema version {} is newer than this shadecheck reads ({})",
+                                          j.value("schema_version", 0), kResultsSchemaVersion));
+  return j;
+}
+
 nlohmann::json merge_results(const std::vector<std::string>& files) {
   nlohmann::json merged;
   nlohmann::json results = nlohmann::json::array(), errors = nlohmann::json::array(), shards = nlohmann::json::array();
   std::map<std::string, nlohmann::json> mutants;
   double wall = 0.0;
   for (const std::string& f : files) {
-    std::ifstream in(f);
-    if (!in) throw InputError(f, 0, "cannot read the results file");
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(f, 0, std::string("not JSON: ") + e.what());
-    }
-    if (j.value("schema", "") != "shadecheck.results")
-      throw InputError(f, 0, "not a shadecheck results file (schema shadecheck.results)");
+    const nlohmann::json j = read_results_file(f);
     if (merged.is_null()) {
       merged = j;
     } else if (j["producer"] != merged["producer"]) {

@@ -13,6 +13,9 @@ namespace shadecheck {
 
 inline constexpr int kResultsSchemaVersion = 1;
 
+// Escapes text for HTML (element content and quoted attributes): student text, case names.
+std::string html_escape(const std::string& s);
+
 std::string terminal_line(const CaseResult& r);
 std::string summary_line(const RunReport& report);
 nlohmann::json results_json(const RunReport& report);
@@ -31,6 +34,8 @@ void write_junit_xml(const RunReport& report, const std::string& path);
 // results.csv: one row per run: id, case, target, mutant, status, seconds, max_error, unit,
 // image_hash (the verdict names: pass, warn, fail, crash, timeout, not-applicable, ...).
 void write_results_csv(const RunReport& report, const std::string& path);
+// Reads a results.json; throws InputError naming a file that is not one (or of a newer schema).
+nlohmann::json read_results_file(const std::string& path);
 // Joins results.json files of shard runs into one report (results in case order, mutant runs
 // summed); throws InputError naming a file that is not a shadecheck results file.
 nlohmann::json merge_results(const std::vector<std::string>& files);
