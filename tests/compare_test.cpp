@@ -244,11 +244,20 @@ TEST(CompareBand, Rgba8QuantisesTheBand) {
 
   Pair p = banded(1e-7, 8e-7);
   for (std::size_t k = 0; k < p.act.rgba.size(); ++k) p.act.rgba[k] = std::round(p.act.rgba[k] * 255.0f) / 255.0f;
-  EXPECT_EQ(compare(p.ex, p.act, p.covered, Target::rgba8, Tolerance{}).verdict, Verdict::pass);
+  const CompareResult ok = compare(p.ex, p.act, p.covered, Target::rgba8, Tolerance{});
+  EXPECT_EQ(ok.verdict, Verdict::pass);
+  EXPECT_NEAR(ok.max_band_use, 1.0, 1e-9);  // 0.5 -> code 128, an edge of the band {127, 128}
   p.act.at(12, 12)[0] += 2.0f / 255.0f;  // 0.5 -> 128 + 2 = 130: outside
   const CompareResult r = compare(p.ex, p.act, p.covered, Target::rgba8, Tolerance{});
   EXPECT_EQ(r.verdict, Verdict::fail) << r.reason;
   EXPECT_NEAR(r.worst.excess, 2.0, 1e-4);
+  EXPECT_NEAR(r.max_band_use, 5.0, 1e-4);  // 2.5 codes from the centre 127.5, in half-codes
+  // 0.25 -> the band is code 64 alone, counted as half a code each way: 66 uses 4 (below the 5
+  // of R), 67 uses 6
+  p.act.at(12, 12)[1] = 66.0f / 255.0f;
+  EXPECT_NEAR(compare(p.ex, p.act, p.covered, Target::rgba8, Tolerance{}).max_band_use, 5.0, 1e-4);
+  p.act.at(12, 12)[1] = 67.0f / 255.0f;
+  EXPECT_NEAR(compare(p.ex, p.act, p.covered, Target::rgba8, Tolerance{}).max_band_use, 6.0, 1e-4);
 }
 
 TEST(Compare, SizeMismatchFails) {

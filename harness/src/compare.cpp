@@ -97,8 +97,10 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
       const double te = std::isfinite(a) ? std::max({tb.lo - q, q - tb.hi, 0.0}) * scale : HUGE_VAL;
       const double le = std::isfinite(a) ? std::max({lb.lo - q, q - lb.hi, 0.0}) * scale : HUGE_VAL;
       if (band_mode && std::isfinite(a)) {
-        const double half = std::max(0.5 * w, 1e-9);
-        r.max_band_use = std::max(r.max_band_use, std::abs(q - 0.5 * (tb.lo + tb.hi)) * scale / half);
+        // A band of one value counts as half a code (RGBA8) or half a binary32 ULP wide
+        const double mid = 0.5 * (tb.lo + tb.hi);
+        const double least = unorm ? 0.5 : std::ldexp(std::max(std::abs(mid), 0x1p-126), -24);
+        r.max_band_use = std::max(r.max_band_use, std::abs(q - mid) * scale / std::max(0.5 * w, least));
       }
       if (err > pw.error) pw = PixelError{x, y, c, e, a, err, tb.lo, tb.hi, 0.0};
       if (le > pf.excess) pf = PixelError{x, y, c, e, a, err, tb.lo, tb.hi, le};

@@ -98,9 +98,9 @@ void write_run_html(const RunReport& rep, const RunInfo& info,
        "tabular-nums}.pass,.undefined-only{color:#070}.warn{color:#a60}.bad{color:#a00;font-weight:bold}</style>\n";
   h += "<h1>" + html_escape(title) + (info.label.empty() ? "" : " (" + html_escape(info.label) + ")") + "</h1>\n";
   h += "<p>" + html_escape(summary_line(rep)) + "</p>\n";
-  h += "<p>" + html_escape(fmt::format("{} ({}) | {} | {} | Mesa {} | LP_NUM_THREADS={} | {}", rep.driver.backend,
+  h += "<p>" + html_escape(fmt::format("{} ({}) | {} | {} | LP_NUM_THREADS={} | {}", rep.driver.backend,
                                        rep.driver.context, rep.driver.renderer, rep.driver.version,
-                                       rep.driver.mesa_version, rep.lp_num_threads, rep.cpu)) +
+                                       rep.lp_num_threads, rep.cpu)) +
        "</p>\n";
   if (!info.source.empty()) h += "<p>History: " + html_escape(info.source) + "</p>\n";
   for (const std::string& e : rep.input_errors) h += "<p class=\"bad\">" + html_escape(e) + "</p>\n";

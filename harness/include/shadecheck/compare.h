@@ -61,8 +61,8 @@ struct CompareResult {
   double max_band_width = 0.0, mean_band_width = 0.0;  // tight band, in `unit`
   double max_excess = 0.0;  // band mode: farthest outside the tight band, in `unit`
   // How much of its tight band the worst channel uses: |actual - band centre| / half the band's
-  // width, so 0 at the centre, 1 at an edge, above 1 outside (a band of width 0 counts as 1e-9
-  // wide). The band margin is 1 - max_band_use. Threshold mode: max_error / fail (NaN where fail
+  // width, so 0 at the centre, 1 at an edge, above 1 outside (a band of one value counts as
+  // one RGBA8 code or one binary32 ULP wide). The band margin is 1 - max_band_use. Threshold mode: max_error / fail (NaN where fail
   // is 0). It is what `shadecheck diff` watches for drift besides max_error.
   double max_band_use = 0.0;
   double over_fail_percent = 0.0;
