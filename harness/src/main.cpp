@@ -297,11 +297,11 @@ int main(int argc, char** argv) {
       const History h(history_db, false);
       if (history_case.empty()) {
         const std::vector<RunInfo> runs = h.runs(last);
-        std::cout << fmt::format("{:>5}  {:<24}  {:<12}  {:<36}  {:>5} {:>5} {:>5}  {:>8}  {}\n", "run", "started (UTC)",
+        std::cout << fmt::format("{:>5}  {:<24}  {:<20}  {:<36}  {:>5} {:>5} {:>5}  {:>8}  {}\n", "run", "started (UTC)",
                                  "label", "backend (context)", "pass", "fail", "other", "wall s", "exit");
         for (const RunInfo& r : runs)
-          std::cout << fmt::format("{:>5}  {:<24}  {:<12}  {:<36}  {:>5} {:>5} {:>5}  {:>8.2f}  {}\n", r.run_id, r.started_utc,
-                                   r.label.substr(0, 12), r.backend + " (" + r.context + ")", r.passed, r.failed, r.other,
+          std::cout << fmt::format("{:>5}  {:<24}  {:<20}  {:<36}  {:>5} {:>5} {:>5}  {:>8.2f}  {}\n", r.run_id, r.started_utc,
+                                   r.label.substr(0, 20), r.backend + " (" + r.context + ")", r.passed, r.failed, r.other,
                                    r.wall_seconds, r.exit_code);
         std::cout << fmt::format("{} run(s) shown from {}\n", runs.size(), history_db);
         return 0;
@@ -317,8 +317,8 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < t.size(); ++i) {
           const TrendPoint& p = t[i];
           const auto num = [](const std::optional<double>& v) { return v ? fmt::format("{:.4g}", *v) : std::string("-"); };
-          std::cout << fmt::format("  run {:>4}  {:<24}  {:<12}  {:<15} max error {:>10} {:<3}  band use {:>8}  pixels {}{}\n",
-                                   p.run.run_id, p.run.started_utc, p.run.label.substr(0, 12), p.m.status, num(p.m.max_error),
+          std::cout << fmt::format("  run {:>4}  {:<24}  {:<20}  {:<15} max error {:>10} {:<3}  band use {:>8}  pixels {}{}\n",
+                                   p.run.run_id, p.run.started_utc, p.run.label.substr(0, 20), p.m.status, num(p.m.max_error),
                                    p.m.unit, num(p.m.band_use), p.m.image_hash.substr(0, 8),
                                    i > 0 && t[i - 1].m.image_hash != p.m.image_hash ? " (changed)" : "");
         }
