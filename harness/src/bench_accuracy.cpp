@@ -266,81 +266,73 @@ std::string svg_plot(const std::vector<Row>& rows) {
 
 int bench_accuracy(const AccuracyOptions& opt) {
   std::vector<Row> rows;
+  const Suite suite = load_suite({opt.cases});
+  // Reference modes, on library scenes with every kind of term
+  for (const char* name : {"sphere.phong_point_per_fragment", "sphere.eight_lights_per_fragment", "hard.alpha_1e4"}) {
+    const auto it = std::find_if(suite.cases.begin(), suite.cases.end(), [&](const CaseSpec& c) { return c.name == name; });
+    if (it != suite.cases.end()) reference_modes(*it, opt.samples, rows);
+  }
+  // The whole reference image: float mode and double with bands
+  {
+    const ref::Scene s = gl_scene(32, ref::Frequency::per_fragment);
+    const double mp = double(s.width) * s.height / 1e6;
+    auto t0 = Clock::now();
+    for (int i = 0; i < 5; ++i) (void)ref::render_float(s, 2);
+    const double tf = since(t0) / 5;
+    t0 = Clock::now();
+    const ref::Expected ex = ref::render(s);
+    const double tb = since(t0);
+    const ref::FastImage fi = ref::render_float(s, 2);
+    double mx = 0.0, sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < ex.coverage.size(); ++i) {
+      if (ex.coverage[i] != ref::Coverage::full || ex.undefined[i]) continue;
+      for (std::size_t c = 0; c < 3; ++c) {
+        const double e = std::abs(double(fi.rgba[4 * i + c]) - ex.value[4 * i + c]);
+        mx = std::max(mx, e), sum += e, ++n;
+      }
+    }
+    rows.push_back({"reference image", "float mode, SIMD + 2 threads (sphere 32x64)", 1e3 * tf / mp, mx, sum / double(n),
+                    "error against the double image"});
+    rows.push_back({"reference image", "double + tight and loose bands (sphere 32x64)", 1e3 * tb / mp, 0.0, 0.0,
+                    "the expected image the harness compares against"});
+  }
+  // GL side
+  std::unique_ptr<Backend> backend = open_backend(opt.backend, {});
+  {
+    Renderer r(*backend);
+    for (int stacks : {6, 12, 24, 48, 96}) {
+      for (ref::Frequency f : {ref::Frequency::per_vertex, ref::Frequency::per_fragment}) {
+        const ref::Scene s = gl_scene(stacks, f);
+        const GlRun g = gl_against_exact(r, s, Target::rgba32f, false);
+        const double mp = double(s.width) * s.height / 1e6;
+        rows.push_back({"GL", fmt::format("{} sphere {}x{}, RGBA32F, highp",
+                                          f == ref::Frequency::per_vertex ? "per-vertex" : "per-fragment", stacks, 2 * stacks),
+                        g.ms / mp, g.max_err, g.mean_err, "against the exact per-pixel model of the same mesh"});
+      }
+    }
+    const ref::Scene s = gl_scene(48, ref::Frequency::per_fragment);
+    const double mp = double(s.width) * s.height / 1e6;
+    const GlRun g8 = gl_against_exact(r, s, Target::rgba8, false);
+    rows.push_back({"GL", "per-fragment sphere 48x96, RGBA8, highp", g8.ms / mp, g8.max_err, g8.mean_err,
+                    "quantisation: at most half an LSB (0.00196) if rounded"});
+  }
+  backend.reset();
+  // highp against mediump, on GLES 3
   try {
-    const Suite suite = load_suite({opt.cases});
-    // Reference modes, on library scenes with every kind of term
-    for (const char* name : {"sphere.phong_point_per_fragment", "sphere.eight_lights_per_fragment", "hard.alpha_1e4"}) {
-      const auto it = std::find_if(suite.cases.begin(), suite.cases.end(), [&](const CaseSpec& c) { return c.name == name; });
-      if (it != suite.cases.end()) reference_modes(*it, opt.samples, rows);
+    BackendOptions bo;
+    bo.api = ContextApi::gles3;
+    std::unique_ptr<Backend> es = open_backend("egl", bo);
+    Renderer r(*es);
+    const ref::Scene s = gl_scene(48, ref::Frequency::per_fragment);
+    const double mp = double(s.width) * s.height / 1e6;
+    for (bool mediump : {false, true}) {
+      const GlRun g = gl_against_exact(r, s, Target::rgba32f, mediump);
+      rows.push_back({"GL", fmt::format("per-fragment sphere 48x96, RGBA32F, GLES 3 {}", mediump ? "mediump" : "highp"),
+                      g.ms / mp, g.max_err, g.mean_err, mediump ? "ESSL allows relative 2^-10 per operation" : ""});
     }
-    // The whole reference image: float mode and double with bands
-    {
-      const ref::Scene s = gl_scene(32, ref::Frequency::per_fragment);
-      const double mp = double(s.width) * s.height / 1e6;
-      auto t0 = Clock::now();
-      for (int i = 0; i < 5; ++i) (void)ref::render_float(s, 2);
-      const double tf = since(t0) / 5;
-      t0 = Clock::now();
-      const ref::Expected ex = ref::render(s);
-      const double tb = since(t0);
-      const ref::FastImage fi = ref::render_float(s, 2);
-      double mx = 0.0, sum = 0.0;
-      std::size_t n = 0;
-      for (std::size_t i = 0; i < ex.coverage.size(); ++i) {
-        if (ex.coverage[i] != ref::Coverage::full || ex.undefined[i]) continue;
-        for (std::size_t c = 0; c < 3; ++c) {
-          const double e = std::abs(double(fi.rgba[4 * i + c]) - ex.value[4 * i + c]);
-          mx = std::max(mx, e), sum += e, ++n;
-        }
-      }
-      rows.push_back({"reference image", "float mode, SIMD + 2 threads (sphere 32x64)", 1e3 * tf / mp, mx, sum / double(n),
-                      "error against the double image"});
-      rows.push_back({"reference image", "double + tight and loose bands (sphere 32x64)", 1e3 * tb / mp, 0.0, 0.0,
-                      "the expected image the harness compares against"});
-    }
-    // GL side
-    std::unique_ptr<Backend> backend = open_backend(opt.backend, {});
-    {
-      Renderer r(*backend);
-      for (int stacks : {6, 12, 24, 48, 96}) {
-        for (ref::Frequency f : {ref::Frequency::per_vertex, ref::Frequency::per_fragment}) {
-          const ref::Scene s = gl_scene(stacks, f);
-          const GlRun g = gl_against_exact(r, s, Target::rgba32f, false);
-          const double mp = double(s.width) * s.height / 1e6;
-          rows.push_back({"GL", fmt::format("{} sphere {}x{}, RGBA32F, highp",
-                                            f == ref::Frequency::per_vertex ? "per-vertex" : "per-fragment", stacks, 2 * stacks),
-                          g.ms / mp, g.max_err, g.mean_err, "against the exact per-pixel model of the same mesh"});
-        }
-      }
-      const ref::Scene s = gl_scene(48, ref::Frequency::per_fragment);
-      const double mp = double(s.width) * s.height / 1e6;
-      const GlRun g8 = gl_against_exact(r, s, Target::rgba8, false);
-      rows.push_back({"GL", "per-fragment sphere 48x96, RGBA8, highp", g8.ms / mp, g8.max_err, g8.mean_err,
-                      "quantisation: at most half an LSB (0.00196) if rounded"});
-    }
-    backend.reset();
-    // highp against mediump, on GLES 3
-    try {
-      BackendOptions bo;
-      bo.api = ContextApi::gles3;
-      std::unique_ptr<Backend> es = open_backend("egl", bo);
-      Renderer r(*es);
-      const ref::Scene s = gl_scene(48, ref::Frequency::per_fragment);
-      const double mp = double(s.width) * s.height / 1e6;
-      for (bool mediump : {false, true}) {
-        const GlRun g = gl_against_exact(r, s, Target::rgba32f, mediump);
-        rows.push_back({"GL", fmt::format("per-fragment sphere 48x96, RGBA32F, GLES 3 {}", mediump ? "mediump" : "highp"),
-                        g.ms / mp, g.max_err, g.mean_err, mediump ? "ESSL allows relative 2^-10 per operation" : ""});
-      }
-    } catch (const EnvironmentError& e) {
-      rows.push_back({"GL", "GLES 3 highp vs mediump", 0.0, 0.0, 0.0, std::string("not measured: ") + e.what()});
-    }
-  } catch (const InputError& e) {
-    std::cerr << "shadecheck: " << e.what() << "\n";
-    return 2;
   } catch (const EnvironmentError& e) {
-    std::cerr << "shadecheck: " << e.what() << "\n";
-    return 2;
+    rows.push_back({"GL", "GLES 3 highp vs mediump", 0.0, 0.0, 0.0, std::string("not measured: ") + e.what()});
   }
 
   // Print, and write the table and the plot

@@ -376,7 +376,7 @@ int main(int argc, char** argv) {
   }
   if (accuracy->parsed()) {
     if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
-    return bench_accuracy(acc);
+    return guarded([&] { return bench_accuracy(acc); });
   }
   if (cases->parsed()) {
     if (list_paths.empty()) list_paths = {"cases"};

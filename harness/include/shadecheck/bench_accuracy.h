@@ -13,8 +13,9 @@ struct AccuracyOptions {
   int samples = 200000;                 // kernel evaluations per reference mode
 };
 
-// Prints the tables and writes out_dir/accuracy.md, accuracy.csv and accuracy.svg. Returns the
-// exit code (2 on bad input or environment).
+// Prints the tables and writes out_dir/accuracy.md, accuracy.csv and accuracy.svg; returns the
+// exit code. Throws InputError (a bad case library) and EnvironmentError (no GL, an unwritable
+// folder); a GL part that cannot run (no EGL for GLES 3) is a row "not measured" instead.
 int bench_accuracy(const AccuracyOptions& opt);
 
 }  // namespace shadecheck
