@@ -319,6 +319,17 @@ TEST(Cli, BaselineDiffAndHistoryNameTheRegressionTheFixAndTheDrift) {
               std::string::npos)
         << d.out;
   }
+  // The same as JSON, for bots
+  const Outcome dj = shadecheck("diff latest~1 latest --json '" + dir.str() + "/diff.json' --history '" + db + "'");
+  EXPECT_EQ(dj.rc, 1) << dj.out;
+  const nlohmann::json j = nlohmann::json::parse(read(dir.str() + "/diff.json"));
+  EXPECT_EQ(j["schema"], "shadecheck.diff");
+  EXPECT_EQ(j["counts"]["regression"], 2);
+  EXPECT_EQ(j["counts"]["fix"], 2);
+  EXPECT_EQ(j["counts"]["drift"], 1);
+  EXPECT_EQ(j["b"]["label"], "third");
+  EXPECT_TRUE(j["regressed"].get<bool>());
+  EXPECT_EQ(j["lines"].size(), 6u);
   // With a factor the change does not reach, it is only "changed": the pixel hash moved
   const Outcome loose = shadecheck("diff latest~1 latest --factor 1000 --history '" + db + "'");
   EXPECT_TRUE(std::regex_search(loose.out, std::regex(R"(CHANGED +t\.c\[rgba32f\] pass: pixels differ)"))) << loose.out;
@@ -417,6 +428,13 @@ TEST(Cli, HistoryAndDiffRefuseWhatTheyCannotRead) {
   EXPECT_NE(badjson.out.find("r.json: not a shadecheck results file"), std::string::npos) << badjson.out;
   const Outcome factor = shadecheck("diff 1 1 --factor 0.5 --history '" + db + "'");
   EXPECT_EQ(factor.rc, 2) << factor.out;
+  // Pruning keeps the newest runs; keeping none is refused
+  ASSERT_EQ(shadecheck("run '" + kCases + "/seed' --no-images --target rgba8 --history '" + db + "'").rc, 0);
+  const Outcome pruned = shadecheck("history --keep 1 --history '" + db + "'");
+  EXPECT_EQ(pruned.rc, 0) << pruned.out;
+  EXPECT_NE(pruned.out.find("History: 1 run(s) deleted, the newest 1 kept"), std::string::npos) << pruned.out;
+  EXPECT_NE(shadecheck("history --history '" + db + "'").out.find("1 run(s) shown"), std::string::npos);
+  EXPECT_EQ(shadecheck("history --keep 0 --history '" + db + "'").rc, 2);
 }
 
 TEST(Cli, MissingCaseFileExits2) {

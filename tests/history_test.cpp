@@ -99,8 +99,18 @@ TEST(History, RecordsAndReadsBackARun) {
   EXPECT_EQ(h.ids_matching("b"), std::vector<std::string>{"b[rgba32f]"});  // by case name
   EXPECT_TRUE(h.ids_matching("z*").empty());
   // Reopened by another connection, the same runs
-  const History again(path, false);
+  History again(path, false);
   EXPECT_EQ(again.runs(10).size(), 2u);
+  // Pruned to the newest: the older run and its rows go
+  EXPECT_EQ(again.prune(1), 1);
+  EXPECT_EQ(again.runs(10).size(), 1u);
+  EXPECT_EQ(again.resolve("latest"), two);
+  EXPECT_THROW((void)again.load(one), shadecheck::InputError);
+  EXPECT_EQ(again.trend("b[rgba32f]", 10).size(), 0u);
+  EXPECT_EQ(again.trend("a[rgba32f]", 10).size(), 1u);
+  EXPECT_EQ(again.prune(1), 0);
+  // Ids keep counting after a prune: a run id is never reused
+  EXPECT_GT(again.record(run_of({})), two);
 }
 
 TEST(History, RefusesFilesThatAreNotItsOwn) {

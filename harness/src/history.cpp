@@ -539,6 +539,26 @@ std::vector<TrendPoint> History::trend(const std::string& id, int last) const {
   return out;
 }
 
+int History::prune(int keep) {
+  int deleted = 0;
+  {
+    Transaction t(db_, path_);
+    Stmt s(db_, path_, "SELECT count(*) FROM runs WHERE run_id NOT IN (SELECT run_id FROM runs ORDER BY run_id DESC LIMIT ?)");
+    s.bind(1, keep);
+    if (s.step()) deleted = static_cast<int>(s.integer(0));
+    for (const char* sql : {"DELETE FROM results WHERE run_id NOT IN (SELECT run_id FROM runs ORDER BY run_id DESC LIMIT ?)",
+                            "DELETE FROM input_errors WHERE run_id NOT IN (SELECT run_id FROM runs ORDER BY run_id DESC LIMIT ?)",
+                            "DELETE FROM runs WHERE run_id NOT IN (SELECT run_id FROM runs ORDER BY run_id DESC LIMIT ?)"}) {
+      Stmt d(db_, path_, sql);
+      d.bind(1, keep);
+      d.step();
+    }
+    t.commit();
+  }
+  if (deleted > 0) exec(db_, path_, "VACUUM");
+  return deleted;
+}
+
 RunRecord load_run(const std::string& ref, const std::string& history_path) {
   if (fs::is_regular_file(ref) && fs::path(ref).extension() == ".json") return record_of_results_file(ref);
   const History h(history_path, false);
@@ -637,6 +657,21 @@ RunDiff diff_runs(const RunRecord& a, const RunRecord& b, const DiffOptions& opt
   std::stable_sort(d.lines.begin(), d.lines.end(),
                    [](const DiffLine& x, const DiffLine& y) { return static_cast<int>(x.kind) < static_cast<int>(y.kind); });
   return d;
+}
+
+nlohmann::json diff_json(const RunRecord& a, const RunRecord& b, const DiffOptions& opt, const RunDiff& d) {
+  const auto run = [](const RunInfo& r) {
+    return nlohmann::json{{"source", r.source}, {"run_id", r.run_id}, {"started_utc", r.started_utc}, {"label", r.label},
+                          {"backend", r.backend}, {"context", r.context}, {"gl_renderer", r.gl_renderer},
+                          {"mesa_version", r.mesa_version}, {"passed", r.passed}, {"failed", r.failed}};
+  };
+  nlohmann::json counts = nlohmann::json::object(), lines = nlohmann::json::array();
+  for (Change c : {Change::regression, Change::missing, Change::fix, Change::drift, Change::changed, Change::added,
+                   Change::unchanged})
+    counts[change_name(c)] = d.count(c);
+  for (const DiffLine& l : d.lines) lines.push_back({{"id", l.id}, {"kind", change_name(l.kind)}, {"detail", l.detail}});
+  return {{"schema", "shadecheck.diff"}, {"schema_version", 1}, {"a", run(a.info)}, {"b", run(b.info)},
+          {"factor", opt.factor}, {"regressed", d.regressed()}, {"counts", counts}, {"lines", lines}};
 }
 
 }  // namespace shadecheck

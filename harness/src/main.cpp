@@ -4,8 +4,8 @@
 //   shadecheck grade --assignment FILE SUBMISSION... [--out DIR]
 //   shadecheck run ... --shard K/N;  shadecheck merge --out FILE RESULTS...
 //   shadecheck run ... [--baseline FILE] [--flakes FILE] [--history DB | --no-history] [--label TEXT]
-//   shadecheck history [CASE] [--history DB] [--last N] [--record RESULTS...]
-//   shadecheck diff RUN_A RUN_B [--history DB] [--factor F] [--all] [--fail-on-drift]
+//   shadecheck history [CASE] [--history DB] [--last N] [--record RESULTS...] [--keep N]
+//   shadecheck diff RUN_A RUN_B [--history DB] [--factor F] [--all] [--fail-on-drift] [--json FILE]
 //   shadecheck bench accuracy [--cases DIR] [--out DIR] [--backend osmesa|egl]
 // Exit codes: 0 all good, 1 some case failed (or a mutant was not caught), 2 bad input or environment.
 #include <chrono>
@@ -126,13 +126,15 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
   RunInfo recorded;
   std::vector<std::pair<std::string, std::vector<TrendPoint>>> trends;
   if (!hist.off) {
+    const auto t0 = std::chrono::steady_clock::now();
     History h(hist.path);
     RunRecord rec = record_of(report, hist.label);
     rec.info.exit_code = code;
     recorded = rec.info;
     recorded.run_id = h.record(rec);
     recorded.source = fmt::format("{}#{}", hist.path, recorded.run_id);
-    std::cout << fmt::format("History: run {} recorded in {}\n", recorded.run_id, hist.path);
+    std::cout << fmt::format("History: run {} recorded in {} ({:.0f} ms)\n", recorded.run_id, hist.path,
+                             1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (!opt.out_dir.empty())
       for (const CaseResult& r : report.results) trends.emplace_back(r.id, h.trend(r.id, 30));
   }
@@ -232,6 +234,9 @@ int main(int argc, char** argv) {
   history->add_option("--last", last, "how many runs")->check(CLI::Range(1, 1000000))->capture_default_str();
   history->add_option("--record", record_files, "record these results.json files (merged shards, say) as runs");
   history->add_option("--label", record_label, "the label of the runs --record records");
+  int keep = 0;
+  history->add_option("--keep", keep, "delete all but the newest N runs (then compact the file)")
+      ->check(CLI::Range(1, 100000000));
 
   std::string diff_a, diff_b, diff_db = shadecheck::default_history_path();
   shadecheck::DiffOptions dopt;
@@ -245,6 +250,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   diff->add_flag("--all", diff_all, "list unchanged runs too");
   diff->add_flag("--fail-on-drift", fail_on_drift, "exit 1 on drift as on a regression");
+  std::string diff_json_file;
+  diff->add_option("--json", diff_json_file, "also write the diff as JSON (schema shadecheck.diff) to this file");
 
   try {
     app.parse(argc, argv);
@@ -292,6 +299,12 @@ int main(int argc, char** argv) {
           r.info.label = record_label;
           std::cout << fmt::format("History: run {} recorded from {} in {}\n", h.record(r), f, history_db);
         }
+        if (history_case.empty() && keep == 0) return 0;
+      }
+      if (keep > 0) {
+        History h(history_db, false);
+        const int n = h.prune(keep);
+        std::cout << fmt::format("History: {} run(s) deleted, the newest {} kept in {}\n", n, keep, history_db);
         if (history_case.empty()) return 0;
       }
       const History h(history_db, false);
@@ -349,6 +362,11 @@ int main(int argc, char** argv) {
           "Diff: {} regression(s), {} missing, {} fix(es), {} drift (factor {:g}), {} changed, {} added, {} unchanged\n",
           d.count(Change::regression), d.count(Change::missing), d.count(Change::fix), d.count(Change::drift), dopt.factor,
           d.count(Change::changed), d.count(Change::added), d.count(Change::unchanged));
+      if (!diff_json_file.empty()) {
+        std::ofstream out(diff_json_file);
+        out << diff_json(a, b, dopt, d).dump(2) << "\n";
+        if (!out) throw EnvironmentError("cannot write " + diff_json_file);
+      }
       return d.regressed() || (fail_on_drift && d.count(Change::drift) > 0) ? 1 : 0;
     });
   }

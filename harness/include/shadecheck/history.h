@@ -85,6 +85,9 @@ class History {
   [[nodiscard]] std::vector<std::string> ids_matching(const std::string& pattern) const;
   // One id over the newest `last` runs that have it, oldest first.
   [[nodiscard]] std::vector<TrendPoint> trend(const std::string& id, int last) const;
+  // Deletes every run but the newest `keep` (and their results), then compacts the file;
+  // returns how many runs were deleted.
+  int prune(int keep);
 
  private:
   std::string path_;
@@ -119,6 +122,9 @@ struct RunDiff {
 // floor count as the floor (2^-24 abs, 0.01 LSB, 0.01 of the band) so that noise at zero is not a
 // factor of infinity. A mutant's run regresses when it stops failing (the mutant escapes there).
 RunDiff diff_runs(const RunRecord& a, const RunRecord& b, const DiffOptions& opt);
+// The diff as JSON (schema "shadecheck.diff" v1): the two runs, the factor, the counts per kind
+// and every line.
+nlohmann::json diff_json(const RunRecord& a, const RunRecord& b, const DiffOptions& opt, const RunDiff& d);
 
 // An SVG sparkline of max error over a trend (log scale, a dot per run, red where the run did
 // not pass), `width` x `height` pixels.
