@@ -480,7 +480,7 @@ std::int64_t History::resolve(const std::string& ref) const {
   const std::string digits = !ref.empty() && ref[0] == '#' ? ref.substr(1) : ref;
   if (digits.empty() || digits.size() > 18 ||
       !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); }))
-    throw InputError(ref, 0, "neither a results.json file nor a run of the history (a run id, latest, latest~K)");
+    throw InputError(ref, 0, "not a run of the history (a run id, latest, latest~K)");
   Stmt s(db_, path_, "SELECT run_id FROM runs WHERE run_id = ?");
   s.bind(1, static_cast<std::int64_t>(std::stoll(digits)));
   if (s.step()) return s.integer(0);
@@ -561,6 +561,15 @@ int History::prune(int keep) {
 
 RunRecord load_run(const std::string& ref, const std::string& history_path) {
   if (fs::is_regular_file(ref) && fs::path(ref).extension() == ".json") return record_of_results_file(ref);
+  if (fs::is_directory(ref)) {
+    if (fs::is_regular_file(fs::path(ref) / "results.json")) return record_of_results_file((fs::path(ref) / "results.json").string());
+    throw InputError(ref, 0, "a folder without a results.json (a run's --out folder has one)");
+  }
+  const bool digits = !ref.empty() && std::all_of(ref.begin() + (ref[0] == '#'), ref.end(), [](unsigned char c) {
+    return std::isdigit(c);
+  });
+  if (ref != "latest" && ref.rfind("latest~", 0) != 0 && !digits)
+    throw InputError(ref, 0, "neither a results.json file (or a folder with one) nor a run of the history (a run id, latest, latest~K)");
   const History h(history_path, false);
   return h.load(h.resolve(ref));
 }

@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
   shadecheck::DiffOptions dopt;
   bool diff_all = false, fail_on_drift = false;
   CLI::App* diff = app.add_subcommand("diff", "What changed from run A to run B: regressions, fixes, drift");
-  diff->add_option("run_a", diff_a, "a results.json, or a run of the history: its id, latest, latest~K")->required();
+  diff->add_option("run_a", diff_a, "a results.json (or a run's --out folder), or a run of the history: its id, latest, latest~K")->required();
   diff->add_option("run_b", diff_b, "the same for the later run")->required();
   diff->add_option("--history", diff_db, "the SQLite history ($SHADECHECK_HISTORY)")->capture_default_str();
   diff->add_option("--factor", dopt.factor, "drift: max error or band use moved by more than this factor")

@@ -94,8 +94,8 @@ class History {
   sqlite3* db_ = nullptr;
 };
 
-// Reads a run named on the command line: a results.json file where one exists at `ref`, else a
-// run of the history (see History::resolve).
+// Reads a run named on the command line: a results.json file, a folder holding one (a run's
+// --out), else a run of the history (see History::resolve).
 RunRecord load_run(const std::string& ref, const std::string& history_path);
 
 struct DiffOptions {
