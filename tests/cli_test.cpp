@@ -430,6 +430,15 @@ TEST(Cli, HistoryAndDiffRefuseWhatTheyCannotRead) {
   EXPECT_NE(badjson.out.find("r.json: not a shadecheck results file"), std::string::npos) << badjson.out;
   const Outcome factor = shadecheck("diff 1 1 --factor 0.5 --history '" + db + "'");
   EXPECT_EQ(factor.rc, 2) << factor.out;
+  // A history that cannot be written: exit 2, named, and the results are there all the same
+  const Outcome nohist = shadecheck("run '" + kCases + "/seed' --no-images --target rgba8 --out '" + dir.str() +
+                                    "/kept' --history '" + junk + "'");
+  EXPECT_EQ(nohist.rc, 2) << nohist.out;
+  EXPECT_NE(nohist.out.find("the run is not recorded in the history: " + junk + ": not an SQLite database"),
+            std::string::npos)
+      << nohist.out;
+  EXPECT_TRUE(fs::exists(dir.str() + "/kept/results.json"));
+  EXPECT_TRUE(fs::exists(dir.str() + "/kept/report.html"));
   // Pruning keeps the newest runs; keeping none is refused
   ASSERT_EQ(shadecheck("run '" + kCases + "/seed' --no-images --target rgba8 --history '" + db + "'").rc, 0);
   const Outcome pruned = shadecheck("history --keep 1 --history '" + db + "'");

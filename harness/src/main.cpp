@@ -122,29 +122,42 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
   std::cout << summary_line(report) << "\n";
   const int code = baseline_file.empty() && flakes_file.empty() ? report.exit_code()
                                                                  : judge_against_baseline(opt, report, baseline, flakes);
-  // Recorded with the exit code the command gives
-  RunInfo recorded;
-  std::vector<std::pair<std::string, std::vector<TrendPoint>>> trends;
-  if (!hist.off) {
-    const auto t0 = std::chrono::steady_clock::now();
-    History h(hist.path);
-    RunRecord rec = record_of(report, hist.label);
-    rec.info.exit_code = code;
-    recorded = rec.info;
-    recorded.run_id = h.record(rec);
-    recorded.source = fmt::format("{}#{}", hist.path, recorded.run_id);
-    std::cout << fmt::format("History: run {} recorded in {} ({:.0f} ms)\n", recorded.run_id, hist.path,
-                             1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (!opt.out_dir.empty())
-      for (const CaseResult& r : report.results) trends.emplace_back(r.id, h.trend(r.id, 30));
-  }
+  // The results first, so that nothing is lost if the history cannot be written
   if (!opt.out_dir.empty()) {
     write_results_json(report, opt.out_dir + "/results.json");
     write_junit_xml(report, opt.out_dir + "/junit.xml");
     write_results_csv(report, opt.out_dir + "/results.csv");
-    write_run_html(report, recorded, trends, opt.out_dir + "/report.html");
     write_failures_csv(report, opt.out_dir + "/failures.csv");
-    std::cout << "Results: " << opt.out_dir << "/results.json, junit.xml, results.csv, report.html, failures.csv\n";
+  }
+  // Recorded with the exit code the command gives
+  RunInfo recorded;
+  std::vector<std::pair<std::string, std::vector<TrendPoint>>> trends;
+  std::string history_error;
+  if (!hist.off) {
+    try {
+      const auto t0 = std::chrono::steady_clock::now();
+      History h(hist.path);
+      RunRecord rec = record_of(report, hist.label);
+      rec.info.exit_code = code;
+      recorded = rec.info;
+      recorded.run_id = h.record(rec);
+      recorded.source = fmt::format("{}#{}", hist.path, recorded.run_id);
+      std::cout << fmt::format("History: run {} recorded in {} ({:.0f} ms)\n", recorded.run_id, hist.path,
+                               1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (!opt.out_dir.empty())
+        for (const CaseResult& r : report.results) trends.emplace_back(r.id, h.trend(r.id, 30));
+    } catch (const std::exception& e) {
+      history_error = e.what();
+    }
+  }
+  if (!opt.out_dir.empty()) {
+    write_run_html(report, recorded, trends, opt.out_dir + "/report.html");
+    std::cout << "Results: " << opt.out_dir << "/results.json, junit.xml, results.csv, failures.csv, report.html\n";
+  }
+  if (!history_error.empty()) {
+    std::cerr << "shadecheck: the run is not recorded in the history: " << history_error
+              << " (--history FILE elsewhere, or --no-history)\n";
+    return 2;
   }
   return code;
 }
