@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "scenes.h"
 #include "shadecheck/reference/band.h"
 #include "shadecheck/reference/kernel_inputs.h"
 #include "shadecheck/reference/mesh.h"
@@ -149,23 +150,13 @@ TEST(Band, KernelContainsTheFloatKernel) {
 
 // On a rendered scene: the tight band holds the reference's value and sits inside the loose one.
 TEST(Band, RenderedBandsHoldTheValueAndNest) {
-  Scene s;
-  s.mesh = make_sphere(12, 24);
-  set_uniform_color(s.mesh, dvec4(0.6, 0.3, 0.9, 1.0));
-  s.material.base_from_vertex = true;
-  s.material.ks = dvec3(1.0);
-  s.material.shininess = 20.0;
-  s.frequency = Frequency::per_fragment;
-  s.global_ambient = dvec3(0.1);
+  Scene s = testing::lit_sphere(12, 24, dvec4(0.6, 0.3, 0.9, 1.0), 20.0, Frequency::per_fragment, dvec3(0.0, 0.0, 4.0),
+                                0.7, 96);
   Light l;
   l.kind = LightKind::point;
   l.position = dvec3(2.0, 3.0, 4.0);
   l.diffuse = l.specular = dvec3(1.0);
   s.lights = {l};
-  s.camera.eye = dvec3(0.0, 0.0, 4.0);
-  s.camera.view = glm::lookAt(s.camera.eye, dvec3(0.0), dvec3(0.0, 1.0, 0.0));
-  s.camera.projection = glm::perspective(0.7, 1.0, 1.0, 20.0);
-  s.width = s.height = 96;
   const Expected ex = render(s);
   std::size_t full = 0;
   double width_sum = 0.0;

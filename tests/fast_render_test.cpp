@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "scenes.h"
 #include "shadecheck/reference/fast_render.h"
 #include "shadecheck/reference/mesh.h"
 #include "shadecheck/reference/raster.h"
@@ -14,15 +15,8 @@ namespace shadecheck::ref {
 namespace {
 
 Scene sphere(Frequency f, bool two_sided, int lights) {
-  Scene s;
-  s.mesh = make_sphere(16, 32);
-  set_uniform_color(s.mesh, dvec4(0.6, 0.3, 0.9, 1.0));
-  s.material.base_from_vertex = true;
-  s.material.ks = dvec3(1.0);
-  s.material.shininess = 20.0;
-  s.frequency = f;
+  Scene s = testing::lit_sphere(16, 32, dvec4(0.6, 0.3, 0.9, 1.0), 20.0, f, dvec3(0.0, 1.0, 5.0), 0.6, 128);
   s.two_sided = two_sided;
-  s.global_ambient = dvec3(0.1);
   s.attenuation = {true, 1.0, 0.05, 0.01};
   for (int i = 0; i < lights; ++i) {
     Light l;
@@ -34,10 +28,6 @@ Scene sphere(Frequency f, bool two_sided, int lights) {
     s.lights.push_back(l);
   }
   s.model = glm::scale(glm::rotate(dmat4(1.0), 0.4, dvec3(0, 0, 1)), dvec3(1.2, 0.8, 1.0));
-  s.camera.eye = dvec3(0.0, 1.0, 5.0);
-  s.camera.view = glm::lookAt(s.camera.eye, dvec3(0.0), dvec3(0.0, 1.0, 0.0));
-  s.camera.projection = glm::perspective(0.6, 1.0, 1.0, 20.0);
-  s.width = s.height = 128;
   return s;
 }
 

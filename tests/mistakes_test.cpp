@@ -5,6 +5,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "scenes.h"
 #include "shadecheck/reference/mesh.h"
 #include "shadecheck/reference/mistakes.h"
 
@@ -12,15 +13,8 @@ namespace shadecheck::ref {
 namespace {
 
 Scene scene(SpecularModel spec, Frequency f) {
-  Scene s;
-  s.mesh = make_sphere(16, 32);
-  set_uniform_color(s.mesh, dvec4(0.7, 0.5, 0.3, 1.0));
-  s.material.base_from_vertex = true;
-  s.material.ks = dvec3(1.0);
-  s.material.shininess = 12.0;
+  Scene s = testing::lit_sphere(16, 32, dvec4(0.7, 0.5, 0.3, 1.0), 12.0, f, dvec3(0.0, 0.5, 4.0), 0.7, 96);
   s.specular_model = spec;
-  s.frequency = f;
-  s.global_ambient = dvec3(0.1);
   s.attenuation = {true, 1.0, 0.1, 0.05};
   Light l;
   l.kind = LightKind::point;
@@ -29,10 +23,6 @@ Scene scene(SpecularModel spec, Frequency f) {
   l.diffuse = l.specular = dvec3(0.9);
   s.lights = {l};
   s.model = glm::scale(dmat4(1.0), dvec3(1.3, 0.8, 1.0));
-  s.camera.eye = dvec3(0.0, 0.5, 4.0);
-  s.camera.view = glm::lookAt(s.camera.eye, dvec3(0.0), dvec3(0.0, 1.0, 0.0));
-  s.camera.projection = glm::perspective(0.7, 1.0, 1.0, 20.0);
-  s.width = s.height = 96;
   return s;
 }
 
