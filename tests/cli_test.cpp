@@ -303,8 +303,10 @@ TEST(Cli, BaselineDiffAndHistoryNameTheRegressionTheFixAndTheDrift) {
   EXPECT_NE(next.out.find("Baseline: 2 regression(s), 2 unexpected pass(es), 0 flake(s)"), std::string::npos) << next.out;
   EXPECT_EQ(next.out.find("REGRESSION      t.c"), std::string::npos) << next.out;
 
-  // diff: from the history (latest~1 = run 2) and from the two runs' --out folders alike
-  for (const std::string& args : {std::string("latest~1 latest"), "'" + dir.str() + "/run2' '" + dir.str() + "/run3'"}) {
+  // diff: from the history (latest~1 = run 2; the latest against the run before it on the same
+  // driver; the first run by its label) and from the two runs' --out folders alike
+  for (const std::string& args : {std::string("latest~1 latest"), std::string("latest"), std::string("first label:third"),
+                                  "'" + dir.str() + "/run2' '" + dir.str() + "/run3'"}) {
     const Outcome d = shadecheck("diff " + args + " --history '" + db + "'");
     EXPECT_EQ(d.rc, 1) << d.out;  // a regression
     for (const char* t : {"rgba32f", "rgba8"}) {
@@ -418,7 +420,15 @@ TEST(Cli, HistoryAndDiffRefuseWhatTheyCannotRead) {
   EXPECT_NE(few.out.find("fewer than 4 runs"), std::string::npos) << few.out;
   const Outcome word = shadecheck("diff yesterday latest --history '" + db + "'");
   EXPECT_EQ(word.rc, 2);
-  EXPECT_NE(word.out.find("yesterday: neither a results.json file (or a folder with one) nor a run of the history"), std::string::npos) << word.out;
+  EXPECT_NE(word.out.find(db + ": no run labelled 'yesterday'"), std::string::npos) << word.out;
+  const Outcome nohistory = shadecheck("diff yesterday latest --history '" + dir.str() + "/none.db'");
+  EXPECT_EQ(nohistory.rc, 2);
+  EXPECT_NE(nohistory.out.find("yesterday: neither a results.json file (or a folder with one) nor a run of a history"),
+            std::string::npos)
+      << nohistory.out;
+  const Outcome alone = shadecheck("diff latest --history '" + db + "'");
+  EXPECT_EQ(alone.rc, 2);
+  EXPECT_NE(alone.out.find("no run before run 1 on the same backend, context and renderer"), std::string::npos) << alone.out;
   const Outcome emptydir = shadecheck("diff '" + dir.str() + "' latest --history '" + db + "'");
   EXPECT_EQ(emptydir.rc, 2);
   EXPECT_NE(emptydir.out.find(dir.str() + ": a folder without a results.json"), std::string::npos) << emptydir.out;

@@ -72,6 +72,18 @@ TEST(History, RecordsAndReadsBackARun) {
   EXPECT_THROW((void)h.resolve("latest~2"), shadecheck::InputError);
   EXPECT_THROW((void)h.resolve("99"), shadecheck::InputError);
   EXPECT_THROW((void)h.resolve("latest~x"), shadecheck::InputError);
+  EXPECT_EQ(h.resolve("first"), one);  // by label
+  EXPECT_EQ(h.resolve("label:second"), two);
+  EXPECT_THROW((void)h.resolve("third"), shadecheck::InputError);
+  // The run before on the same driver skips runs on others
+  RunRecord elsewhere = run_of({}, "egl");
+  elsewhere.info.backend = "egl";
+  const std::int64_t egl = h.record(elsewhere);
+  RunRecord later = run_of({metrics("a[rgba32f]", "pass", 2e-7, 0.2, "h3")}, "later");
+  const std::int64_t four = h.record(later);
+  EXPECT_EQ(h.previous_like(four), two);
+  EXPECT_THROW((void)h.previous_like(egl), shadecheck::InputError);
+  EXPECT_THROW((void)h.previous_like(one), shadecheck::InputError);
 
   const RunRecord back = h.load(one);
   EXPECT_EQ(back.info.label, "first");
@@ -87,11 +99,11 @@ TEST(History, RecordsAndReadsBackARun) {
   EXPECT_EQ(h.load(two).info.input_errors, second.info.input_errors);
 
   const auto runs = h.runs(10);
-  ASSERT_EQ(runs.size(), 2u);
+  ASSERT_EQ(runs.size(), 4u);
   EXPECT_EQ(runs[0].run_id, one);  // oldest first
-  EXPECT_EQ(h.runs(1).at(0).run_id, two);
+  EXPECT_EQ(h.runs(1).at(0).run_id, four);
   const auto trend = h.trend("a[rgba32f]", 10);
-  ASSERT_EQ(trend.size(), 2u);
+  ASSERT_EQ(trend.size(), 3u);
   EXPECT_DOUBLE_EQ(*trend[0].m.max_error, 1e-7);
   EXPECT_EQ(trend[1].run.label, "second");
   EXPECT_EQ(h.ids_matching("a[rgba32f]"), std::vector<std::string>{"a[rgba32f]"});  // brackets are not a glob here
@@ -100,17 +112,17 @@ TEST(History, RecordsAndReadsBackARun) {
   EXPECT_TRUE(h.ids_matching("z*").empty());
   // Reopened by another connection, the same runs
   History again(path, false);
-  EXPECT_EQ(again.runs(10).size(), 2u);
-  // Pruned to the newest: the older run and its rows go
-  EXPECT_EQ(again.prune(1), 1);
+  EXPECT_EQ(again.runs(10).size(), 4u);
+  // Pruned to the newest: the older runs and their rows go
+  EXPECT_EQ(again.prune(1), 3);
   EXPECT_EQ(again.runs(10).size(), 1u);
-  EXPECT_EQ(again.resolve("latest"), two);
+  EXPECT_EQ(again.resolve("latest"), four);
   EXPECT_THROW((void)again.load(one), shadecheck::InputError);
   EXPECT_EQ(again.trend("b[rgba32f]", 10).size(), 0u);
   EXPECT_EQ(again.trend("a[rgba32f]", 10).size(), 1u);
   EXPECT_EQ(again.prune(1), 0);
   // Ids keep counting after a prune: a run id is never reused
-  EXPECT_GT(again.record(run_of({})), two);
+  EXPECT_GT(again.record(run_of({})), four);
 }
 
 TEST(History, RefusesFilesThatAreNotItsOwn) {

@@ -479,8 +479,14 @@ std::int64_t History::resolve(const std::string& ref) const {
   }
   const std::string digits = !ref.empty() && ref[0] == '#' ? ref.substr(1) : ref;
   if (digits.empty() || digits.size() > 18 ||
-      !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); }))
-    throw InputError(ref, 0, "not a run of the history (a run id, latest, latest~K)");
+      !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); })) {
+    // A label: its newest run
+    const std::string label = ref.rfind("label:", 0) == 0 ? ref.substr(6) : ref;
+    Stmt s(db_, path_, "SELECT run_id FROM runs WHERE label = ? ORDER BY run_id DESC LIMIT 1");
+    s.bind(1, label);
+    if (s.step()) return s.integer(0);
+    throw InputError(path_, 0, "no run labelled '" + label + "' (a run is a run id, latest, latest~K or a label)");
+  }
   Stmt s(db_, path_, "SELECT run_id FROM runs WHERE run_id = ?");
   s.bind(1, static_cast<std::int64_t>(std::stoll(digits)));
   if (s.step()) return s.integer(0);
@@ -565,13 +571,20 @@ RunRecord load_run(const std::string& ref, const std::string& history_path) {
     if (fs::is_regular_file(fs::path(ref) / "results.json")) return record_of_results_file((fs::path(ref) / "results.json").string());
     throw InputError(ref, 0, "a folder without a results.json (a run's --out folder has one)");
   }
-  const bool digits = !ref.empty() && std::all_of(ref.begin() + (ref[0] == '#'), ref.end(), [](unsigned char c) {
-    return std::isdigit(c);
-  });
-  if (ref != "latest" && ref.rfind("latest~", 0) != 0 && !digits)
-    throw InputError(ref, 0, "neither a results.json file (or a folder with one) nor a run of the history (a run id, latest, latest~K)");
+  if (!fs::exists(history_path))
+    throw InputError(ref, 0, "neither a results.json file (or a folder with one) nor a run of a history (there is none at " +
+                                 history_path + ")");
   const History h(history_path, false);
   return h.load(h.resolve(ref));
+}
+
+std::int64_t History::previous_like(std::int64_t run_id) const {
+  Stmt s(db_, path_,
+         "SELECT p.run_id FROM runs p JOIN runs r ON r.run_id = ? WHERE p.run_id < r.run_id AND p.backend = r.backend "
+         "AND p.context = r.context AND p.gl_renderer = r.gl_renderer ORDER BY p.run_id DESC LIMIT 1");
+  s.bind(1, run_id);
+  if (s.step()) return s.integer(0);
+  throw InputError(path_, 0, fmt::format("no run before run {} on the same backend, context and renderer", run_id));
 }
 
 const char* change_name(Change c) {

@@ -5,7 +5,7 @@
 //   shadecheck run ... --shard K/N;  shadecheck merge --out FILE RESULTS...
 //   shadecheck run ... [--baseline FILE] [--flakes FILE] [--history DB | --no-history] [--label TEXT]
 //   shadecheck history [CASE] [--history DB] [--last N] [--record RESULTS...] [--keep N]
-//   shadecheck diff RUN_A RUN_B [--history DB] [--factor F] [--all] [--fail-on-drift] [--json FILE]
+//   shadecheck diff RUN_A [RUN_B] [--history DB] [--factor F] [--all] [--fail-on-drift] [--json FILE]
 //   shadecheck bench accuracy [--cases DIR] [--out DIR] [--backend osmesa|egl]
 // Exit codes: 0 all good, 1 some case failed (or a mutant was not caught), 2 bad input or environment.
 #include <chrono>
@@ -255,8 +255,12 @@ int main(int argc, char** argv) {
   shadecheck::DiffOptions dopt;
   bool diff_all = false, fail_on_drift = false;
   CLI::App* diff = app.add_subcommand("diff", "What changed from run A to run B: regressions, fixes, drift");
-  diff->add_option("run_a", diff_a, "a results.json (or a run's --out folder), or a run of the history: its id, latest, latest~K")->required();
-  diff->add_option("run_b", diff_b, "the same for the later run")->required();
+  diff->add_option("run_a", diff_a,
+                   "a results.json (or a run's --out folder), or a run of the history: its id, latest, latest~K, a label")
+      ->required();
+  diff->add_option("run_b", diff_b,
+                   "the same for the later run; without it, RUN_A (of the history) against the run before it on the same "
+                   "backend, context and renderer");
   diff->add_option("--history", diff_db, "the SQLite history ($SHADECHECK_HISTORY)")->capture_default_str();
   diff->add_option("--factor", dopt.factor, "drift: max error or band use moved by more than this factor")
       ->check(CLI::Range(1.0, 1e12))
@@ -355,7 +359,17 @@ int main(int argc, char** argv) {
   if (diff->parsed()) {
     return guarded([&] {
       if (dopt.factor <= 1.0) throw InputError("", 0, "--factor must be above 1");
-      const RunRecord a = load_run(diff_a, diff_db), b = load_run(diff_b, diff_db);
+      RunRecord a, b;
+      if (diff_b.empty()) {
+        if (!std::filesystem::exists(diff_db)) throw InputError(diff_db, 0, "no history here yet: with one run, diff needs one");
+        const History h(diff_db, false);
+        const std::int64_t later = h.resolve(diff_a);
+        b = h.load(later);
+        a = h.load(h.previous_like(later));
+      } else {
+        a = load_run(diff_a, diff_db);
+        b = load_run(diff_b, diff_db);
+      }
       const auto describe = [](const RunInfo& r) {
         return fmt::format("{} ({}{}, {} ({}), {} pass / {} fail)", r.source, r.started_utc.empty() ? "" : r.started_utc,
                            r.label.empty() ? "" : " " + r.label, r.backend, r.context, r.passed, r.failed);

@@ -76,9 +76,12 @@ class History {
   std::int64_t record(const RunRecord& run);
   // The newest `last` runs, oldest first, with their pass/fail counts.
   [[nodiscard]] std::vector<RunInfo> runs(int last) const;
-  // "latest", "latest~K" (K runs before the latest), or a run id; throws InputError naming the
-  // database where there is no such run.
+  // "latest", "latest~K" (K runs before the latest), a run id, or a label ("label:X" or X: the
+  // newest run so labelled); throws InputError naming the database where there is no such run.
   [[nodiscard]] std::int64_t resolve(const std::string& ref) const;
+  // The newest run before `run_id` on the same backend, context and renderer (what "the last
+  // run" means when runs on several drivers share the history); throws InputError if none.
+  [[nodiscard]] std::int64_t previous_like(std::int64_t run_id) const;
   [[nodiscard]] RunRecord load(std::int64_t run_id) const;
   // The run ids ("case[target]", "case@mutant[target]") whose id equals `pattern` or whose id or
   // case name matches it as a glob, in order.
