@@ -83,6 +83,11 @@ TEST(History, RecordsAndReadsBackARun) {
   const std::int64_t four = h.record(later);
   EXPECT_EQ(h.previous_like(four), two);
   EXPECT_THROW((void)h.previous_like(egl), shadecheck::InputError);
+  RunRecord shard = run_of({}, "shard");  // the same driver, another selection
+  shard.info.selection = "cases --shard 2/3";
+  const std::int64_t five = h.record(shard);
+  EXPECT_THROW((void)h.previous_like(five), shadecheck::InputError);
+  EXPECT_EQ(h.load(five).info.selection, "cases --shard 2/3");
   EXPECT_THROW((void)h.previous_like(one), shadecheck::InputError);
 
   const RunRecord back = h.load(one);
@@ -99,9 +104,9 @@ TEST(History, RecordsAndReadsBackARun) {
   EXPECT_EQ(h.load(two).info.input_errors, second.info.input_errors);
 
   const auto runs = h.runs(10);
-  ASSERT_EQ(runs.size(), 4u);
+  ASSERT_EQ(runs.size(), 5u);
   EXPECT_EQ(runs[0].run_id, one);  // oldest first
-  EXPECT_EQ(h.runs(1).at(0).run_id, four);
+  EXPECT_EQ(h.runs(1).at(0).run_id, five);
   const auto trend = h.trend("a[rgba32f]", 10);
   ASSERT_EQ(trend.size(), 3u);
   EXPECT_DOUBLE_EQ(*trend[0].m.max_error, 1e-7);
@@ -112,17 +117,17 @@ TEST(History, RecordsAndReadsBackARun) {
   EXPECT_TRUE(h.ids_matching("z*").empty());
   // Reopened by another connection, the same runs
   History again(path, false);
-  EXPECT_EQ(again.runs(10).size(), 4u);
+  EXPECT_EQ(again.runs(10).size(), 5u);
   // Pruned to the newest: the older runs and their rows go
-  EXPECT_EQ(again.prune(1), 3);
-  EXPECT_EQ(again.runs(10).size(), 1u);
-  EXPECT_EQ(again.resolve("latest"), four);
+  EXPECT_EQ(again.prune(2), 3);
+  EXPECT_EQ(again.runs(10).size(), 2u);
+  EXPECT_EQ(again.resolve("latest~1"), four);
   EXPECT_THROW((void)again.load(one), shadecheck::InputError);
   EXPECT_EQ(again.trend("b[rgba32f]", 10).size(), 0u);
   EXPECT_EQ(again.trend("a[rgba32f]", 10).size(), 1u);
-  EXPECT_EQ(again.prune(1), 0);
+  EXPECT_EQ(again.prune(2), 0);
   // Ids keep counting after a prune: a run id is never reused
-  EXPECT_GT(again.record(run_of({})), four);
+  EXPECT_GT(again.record(run_of({})), five);
 }
 
 TEST(History, RefusesFilesThatAreNotItsOwn) {

@@ -36,7 +36,8 @@ CREATE TABLE runs(
   shadecheck_version TEXT, backend TEXT, context TEXT, gl_renderer TEXT, gl_version TEXT,
   mesa_version TEXT, cpu TEXT, lp_num_threads TEXT,
   wall_seconds REAL, exit_code INTEGER,
-  passed INTEGER NOT NULL, failed INTEGER NOT NULL, other INTEGER NOT NULL);
+  passed INTEGER NOT NULL, failed INTEGER NOT NULL, other INTEGER NOT NULL,
+  selection TEXT NOT NULL DEFAULT '');
 CREATE TABLE results(
   run_id INTEGER NOT NULL REFERENCES runs(run_id),
   id TEXT NOT NULL, case_name TEXT NOT NULL, target TEXT NOT NULL, mutant TEXT NOT NULL DEFAULT '',
@@ -170,7 +171,7 @@ void count_statuses(RunRecord& r) {
 
 constexpr const char* kRunColumns =
     "run_id, started_utc, label, source, shadecheck_version, backend, context, gl_renderer, gl_version, mesa_version, "
-    "cpu, lp_num_threads, wall_seconds, exit_code, passed, failed, other";
+    "cpu, lp_num_threads, wall_seconds, exit_code, passed, failed, other, selection";
 
 RunInfo run_info(const Stmt& s, int c0 = 0) {
   RunInfo i;
@@ -191,6 +192,7 @@ RunInfo run_info(const Stmt& s, int c0 = 0) {
   i.passed = static_cast<int>(s.integer(c0 + 14));
   i.failed = static_cast<int>(s.integer(c0 + 15));
   i.other = static_cast<int>(s.integer(c0 + 16));
+  i.selection = s.text(c0 + 17);
   return i;
 }
 
@@ -227,9 +229,10 @@ std::string default_history_path() {
 
 bool passing_status(const std::string& s) { return s == "pass" || s == "warn" || s == "undefined-only"; }
 
-RunRecord record_of(const RunReport& rep, const std::string& label) {
+RunRecord record_of(const RunReport& rep, const std::string& label, const std::string& selection) {
   RunRecord r;
   RunInfo& i = r.info;
+  i.selection = selection;
   i.started_utc = utc_now_minus(rep.wall_seconds);
   i.label = label;
   if (i.label.empty())
@@ -389,8 +392,8 @@ std::int64_t History::record(const RunRecord& run) {
   {
     Stmt s(db_, path_,
            "INSERT INTO runs(started_utc, label, source, shadecheck_version, backend, context, gl_renderer, gl_version, "
-           "mesa_version, cpu, lp_num_threads, wall_seconds, exit_code, passed, failed, other) "
-           "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+           "mesa_version, cpu, lp_num_threads, wall_seconds, exit_code, passed, failed, other, selection) "
+           "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
     s.bind(1, i.started_utc.empty() ? utc_now_minus(i.wall_seconds) : i.started_utc)
         .bind(2, i.label)
         .bind(3, i.source)
@@ -406,7 +409,8 @@ std::int64_t History::record(const RunRecord& run) {
         .bind(13, i.exit_code)
         .bind(14, i.passed)
         .bind(15, i.failed)
-        .bind(16, i.other);
+        .bind(16, i.other)
+        .bind(17, i.selection);
     s.step();
   }
   const std::int64_t id = sqlite3_last_insert_rowid(db_);
@@ -581,10 +585,13 @@ RunRecord load_run(const std::string& ref, const std::string& history_path) {
 std::int64_t History::previous_like(std::int64_t run_id) const {
   Stmt s(db_, path_,
          "SELECT p.run_id FROM runs p JOIN runs r ON r.run_id = ? WHERE p.run_id < r.run_id AND p.backend = r.backend "
-         "AND p.context = r.context AND p.gl_renderer = r.gl_renderer ORDER BY p.run_id DESC LIMIT 1");
+         "AND p.context = r.context AND p.gl_renderer = r.gl_renderer AND p.selection = r.selection "
+         "ORDER BY p.run_id DESC LIMIT 1");
   s.bind(1, run_id);
   if (s.step()) return s.integer(0);
-  throw InputError(path_, 0, fmt::format("no run before run {} on the same backend, context and renderer", run_id));
+  throw InputError(path_, 0,
+                   fmt::format("no run before run {} on the same backend, context and renderer with the same selection",
+                               run_id));
 }
 
 const char* change_name(Change c) {

@@ -137,7 +137,10 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
     try {
       const auto t0 = std::chrono::steady_clock::now();
       History h(hist.path);
-      RunRecord rec = record_of(report, hist.label);
+      std::string selection;
+      for (const std::string& p : opt.paths) selection += p + " ";
+      selection += fmt::format("--filter {} --target {} --shard {}/{}", opt.filter, target, opt.shard, opt.shards);
+      RunRecord rec = record_of(report, hist.label, selection);
       rec.info.exit_code = code;
       recorded = rec.info;
       recorded.run_id = h.record(rec);
@@ -371,8 +374,9 @@ int main(int argc, char** argv) {
         b = load_run(diff_b, diff_db);
       }
       const auto describe = [](const RunInfo& r) {
-        return fmt::format("{} ({}{}, {} ({}), {} pass / {} fail)", r.source, r.started_utc.empty() ? "" : r.started_utc,
-                           r.label.empty() ? "" : " " + r.label, r.backend, r.context, r.passed, r.failed);
+        return fmt::format("{} ({}{}, {} ({}), {} pass / {} fail{})", r.source, r.started_utc.empty() ? "" : r.started_utc,
+                           r.label.empty() ? "" : " " + r.label, r.backend, r.context, r.passed, r.failed,
+                           r.selection.empty() ? "" : "; " + r.selection);
       };
       std::cout << "A: " << describe(a.info) << "\nB: " << describe(b.info) << "\n";
       if (a.info.backend != b.info.backend || a.info.context != b.info.context || a.info.gl_renderer != b.info.gl_renderer ||

@@ -30,6 +30,7 @@ struct RunInfo {
   std::string label;         // --label, else $CI_COMMIT_SHA / $GITHUB_SHA, else empty
   std::string source;        // "history.db#12" or the results file it was read from
   std::string shadecheck_version, backend, context, gl_renderer, gl_version, mesa_version, cpu, lp_num_threads;
+  std::string selection;     // what was run: "cases --filter * --target all --shard 1/1"
   double wall_seconds = 0.0;
   int exit_code = 0;
   std::vector<std::string> input_errors;
@@ -52,7 +53,7 @@ struct RunRecord {
 // the error statuses, missing) does not.
 bool passing_status(const std::string& status);
 
-RunRecord record_of(const RunReport& rep, const std::string& label);
+RunRecord record_of(const RunReport& rep, const std::string& label, const std::string& selection = "");
 // A results.json (a run's, or merged shards'); throws InputError naming the file.
 RunRecord record_of_results_file(const std::string& path);
 
@@ -79,8 +80,9 @@ class History {
   // "latest", "latest~K" (K runs before the latest), a run id, or a label ("label:X" or X: the
   // newest run so labelled); throws InputError naming the database where there is no such run.
   [[nodiscard]] std::int64_t resolve(const std::string& ref) const;
-  // The newest run before `run_id` on the same backend, context and renderer (what "the last
-  // run" means when runs on several drivers share the history); throws InputError if none.
+  // The newest run before `run_id` on the same backend, context and renderer, of the same
+  // selection (paths, filter, targets, shard): what "the last run" means when runs on several
+  // drivers or shards share the history; throws InputError if none.
   [[nodiscard]] std::int64_t previous_like(std::int64_t run_id) const;
   [[nodiscard]] RunRecord load(std::int64_t run_id) const;
   // The run ids ("case[target]", "case@mutant[target]") whose id equals `pattern` or whose id or
