@@ -115,19 +115,23 @@ TEST(History, RecordsAndReadsBackARun) {
   EXPECT_EQ(h.ids_matching("*"), (std::vector<std::string>{"a[rgba32f]", "b[rgba32f]", "c[rgba32f]"}));
   EXPECT_EQ(h.ids_matching("b"), std::vector<std::string>{"b[rgba32f]"});  // by case name
   EXPECT_TRUE(h.ids_matching("z*").empty());
+  h.record(run_of({metrics("a@mutants.m[rgba32f]", "fail", 0.3, 9.0, "hm")}));
+  EXPECT_EQ(h.ids_matching("a"), std::vector<std::string>{"a[rgba32f]"});  // not its mutants'
+  EXPECT_EQ(h.ids_matching("a@*"), std::vector<std::string>{"a@mutants.m[rgba32f]"});
   // Reopened by another connection, the same runs
   History again(path, false);
-  EXPECT_EQ(again.runs(10).size(), 5u);
+  EXPECT_EQ(again.runs(10).size(), 6u);
   // Pruned to the newest: the older runs and their rows go
-  EXPECT_EQ(again.prune(2), 3);
-  EXPECT_EQ(again.runs(10).size(), 2u);
-  EXPECT_EQ(again.resolve("latest~1"), four);
+  EXPECT_EQ(again.prune(3), 3);
+  EXPECT_EQ(again.runs(10).size(), 3u);
+  EXPECT_EQ(again.resolve("latest~2"), four);
   EXPECT_THROW((void)again.load(one), shadecheck::InputError);
   EXPECT_EQ(again.trend("b[rgba32f]", 10).size(), 0u);
   EXPECT_EQ(again.trend("a[rgba32f]", 10).size(), 1u);
-  EXPECT_EQ(again.prune(2), 0);
+  EXPECT_EQ(again.prune(3), 0);
   // Ids keep counting after a prune: a run id is never reused
-  EXPECT_GT(again.record(run_of({})), five);
+  const std::int64_t latest = again.resolve("latest");
+  EXPECT_GT(again.record(run_of({})), latest);
 }
 
 TEST(History, RefusesFilesThatAreNotItsOwn) {

@@ -522,11 +522,12 @@ RunRecord History::load(std::int64_t run_id) const {
 }
 
 std::vector<std::string> History::ids_matching(const std::string& pattern) const {
-  Stmt s(db_, path_, "SELECT DISTINCT id, case_name FROM results ORDER BY id");
+  Stmt s(db_, path_, "SELECT DISTINCT id, case_name, mutant FROM results ORDER BY id");
   std::vector<std::string> out;
   while (s.step()) {
     const std::string id = s.text(0), name = s.text(1);
-    if (id == pattern || glob_match(pattern, id) || glob_match(pattern, name)) out.push_back(id);
+    const bool mutant = !s.text(2).empty();  // a case's name brings its own runs, not its mutants'
+    if (id == pattern || glob_match(pattern, id) || (!mutant && glob_match(pattern, name))) out.push_back(id);
   }
   return out;
 }

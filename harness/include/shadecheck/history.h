@@ -85,8 +85,8 @@ class History {
   // drivers or shards share the history; throws InputError if none.
   [[nodiscard]] std::int64_t previous_like(std::int64_t run_id) const;
   [[nodiscard]] RunRecord load(std::int64_t run_id) const;
-  // The run ids ("case[target]", "case@mutant[target]") whose id equals `pattern` or whose id or
-  // case name matches it as a glob, in order.
+  // The run ids ("case[target]", "case@mutant[target]") whose id equals `pattern` or matches it
+  // as a glob, or (the case's own runs) whose case name matches it, in order.
   [[nodiscard]] std::vector<std::string> ids_matching(const std::string& pattern) const;
   // One id over the newest `last` runs that have it, oldest first.
   [[nodiscard]] std::vector<TrendPoint> trend(const std::string& id, int last) const;
