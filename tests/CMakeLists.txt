@@ -11,7 +11,7 @@ target_link_libraries(reference_tests PRIVATE shadecheck::reference shadecheck::
 gtest_discover_tests(reference_tests)
 
 # Harness tests: comparator, case files, profiles, and real OSMesa contexts.
-add_executable(harness_tests compare_test.cpp case_file_test.cpp renderer_test.cpp gl_coverage_test.cpp hard_cases_test.cpp submission_test.cpp api_test.cpp history_test.cpp)
+add_executable(harness_tests compare_test.cpp case_file_test.cpp renderer_test.cpp gl_coverage_test.cpp hard_cases_test.cpp submission_test.cpp api_test.cpp history_test.cpp baseline_test.cpp)
 target_link_libraries(harness_tests PRIVATE shadecheck::harness SQLite::SQLite3 GTest::gtest_main shadecheck_warnings)
 target_compile_definitions(harness_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 gtest_discover_tests(harness_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")

@@ -362,12 +362,19 @@ TEST(Cli, BaselineDiffAndHistoryNameTheRegressionTheFixAndTheDrift) {
   // A run the baseline expects that is gone is missing; a known flake is not a regression
   const std::string base2 = dir.write("baseline2.csv", "t.gone[rgba8],fail\n");
   const std::string flakes = dir.write("flakes.txt", "# known flaky\nt.a*\n");
-  const Outcome missing =
-      shadecheck("run " + cases + " --target rgba8 --baseline '" + base2 + "' --flakes '" + flakes + "'");
+  const Outcome missing = shadecheck("run " + cases + " --target rgba8 --baseline '" + base2 + "' --flakes '" + flakes +
+                                     "' --out '" + dir.str() + "/run4'");
   EXPECT_EQ(missing.rc, 1) << missing.out;
   EXPECT_NE(missing.out.find("REGRESSION      t.gone[rgba8]: expected fail, now missing"), std::string::npos) << missing.out;
   EXPECT_NE(missing.out.find("FLAKE           t.a[rgba8]: fail (a known flake)"), std::string::npos) << missing.out;
   EXPECT_EQ(missing.out.find("REGRESSION      t.a"), std::string::npos) << missing.out;
+  // The flake is kept, not hidden: in results.json and in the history
+  const nlohmann::json r4 = nlohmann::json::parse(read(dir.str() + "/run4/results.json"));
+  EXPECT_EQ(r4["baseline"]["flakes"], nlohmann::json::array({"t.a[rgba8]: fail (a known flake)"}));
+  EXPECT_EQ(r4["baseline"]["regressions"], nlohmann::json::array({"t.gone[rgba8]: expected fail, now missing"}));
+  EXPECT_EQ(r4["baseline"]["exit_code"], 1);
+  EXPECT_TRUE(std::regex_search(shadecheck("history 't.a[rgba8]' --history '" + db + "'").out,
+                                std::regex(R"(run +4 .* fail .*\(flake\))")));
   // diff of that run (rgba8 only) against run 3: the rgba32f runs are missing
   const Outcome gone = shadecheck("diff latest~1 latest --history '" + db + "'");
   EXPECT_EQ(gone.rc, 1) << gone.out;

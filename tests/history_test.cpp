@@ -62,6 +62,7 @@ TEST(History, RecordsAndReadsBackARun) {
                                             metrics("c[rgba32f]", "compile-error", std::nullopt, std::nullopt, "")},
                                            "first"));
   RunRecord second = run_of({metrics("a[rgba32f]", "pass", 2e-7, 0.2, "h3")}, "second");
+  second.results[0].flake = true;
   second.info.input_errors = {"cases/x.toml:3: unknown key 'lihgt'"};
   const std::int64_t two = h.record(second);
   EXPECT_EQ(two, one + 1);
@@ -102,6 +103,8 @@ TEST(History, RecordsAndReadsBackARun) {
   EXPECT_EQ(back.results[1].image_hash, "h2");
   EXPECT_FALSE(back.results[2].max_error.has_value());
   EXPECT_EQ(h.load(two).info.input_errors, second.info.input_errors);
+  EXPECT_TRUE(h.load(two).results[0].flake);
+  EXPECT_FALSE(back.results[0].flake);
 
   const auto runs = h.runs(10);
   ASSERT_EQ(runs.size(), 5u);

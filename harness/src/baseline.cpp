@@ -61,12 +61,18 @@ BaselineOutcome compare_to_baseline(const RunReport& rep, const std::map<std::st
     const std::string expected = it == baseline.end() ? "pass" : it->second;
     const bool flaky = std::any_of(flakes.begin(), flakes.end(), [&](const std::string& p) { return glob_match(p, r.id); });
     const bool reran = std::find(rerun_passed.begin(), rerun_passed.end(), r.id) != rerun_passed.end();
-    if (reran) o.flakes.push_back(r.id + ": failed, then passed on the rerun");
+    if (reran) {
+      // A changed outcome: a flake, reported, and no regression
+      o.flakes.push_back(r.id + ": " + now + ", then passed on the rerun");
+      o.flake_ids.push_back(r.id);
+      continue;
+    }
     if (passing(now) == passing(expected) && (passing(now) || now == expected)) continue;
     if (passing(now)) {
-      if (!reran) o.unexpected_passes.push_back(r.id + ": expected " + expected + ", now " + now);
+      o.unexpected_passes.push_back(r.id + ": expected " + expected + ", now " + now);
     } else if (flaky) {
       o.flakes.push_back(r.id + ": " + now + " (a known flake)");
+      o.flake_ids.push_back(r.id);
     } else {
       o.regressions.push_back(r.id + ": expected " + expected + ", now " + now);
     }

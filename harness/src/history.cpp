@@ -43,7 +43,7 @@ CREATE TABLE results(
   id TEXT NOT NULL, case_name TEXT NOT NULL, target TEXT NOT NULL, mutant TEXT NOT NULL DEFAULT '',
   status TEXT NOT NULL, reason TEXT, seconds REAL, unit TEXT,
   max_error REAL, band_use REAL, mean_error REAL, max_band_width REAL,
-  image_hash TEXT, case_hash TEXT, shader_hash TEXT,
+  image_hash TEXT, case_hash TEXT, shader_hash TEXT, flake INTEGER NOT NULL DEFAULT 0,
   PRIMARY KEY(run_id, id));
 CREATE INDEX results_by_id ON results(id, run_id);
 CREATE TABLE input_errors(run_id INTEGER NOT NULL REFERENCES runs(run_id), message TEXT NOT NULL);
@@ -198,7 +198,7 @@ RunInfo run_info(const Stmt& s, int c0 = 0) {
 
 constexpr const char* kResultColumns =
     "id, case_name, target, mutant, status, reason, seconds, unit, max_error, band_use, mean_error, max_band_width, "
-    "image_hash, case_hash, shader_hash";
+    "image_hash, case_hash, shader_hash, flake";
 
 CaseMetrics case_metrics(const Stmt& s, int c0 = 0) {
   CaseMetrics m;
@@ -217,6 +217,7 @@ CaseMetrics case_metrics(const Stmt& s, int c0 = 0) {
   m.image_hash = s.text(c0 + 12);
   m.case_hash = s.text(c0 + 13);
   m.shader_hash = s.text(c0 + 14);
+  m.flake = s.integer(c0 + 15) != 0;
   return m;
 }
 
@@ -297,7 +298,10 @@ RunRecord record_of_results_file(const std::string& path) {
       const double v = m[k].get<double>();
       return v >= 0.0 ? std::optional<double>(v) : std::nullopt;  // -1: not finite
     };
-    std::map<std::string, bool> seen;
+    std::map<std::string, bool> seen, flaky;
+    if (j.contains("baseline"))
+      for (const std::string& f : j["baseline"].value("flakes", std::vector<std::string>{}))
+        flaky[f.substr(0, f.find(": "))] = true;
     std::size_t n = 0;
     for (const nlohmann::json& c : j.at("results")) {
       ++n;
@@ -311,6 +315,7 @@ RunRecord record_of_results_file(const std::string& path) {
       m.target = c.value("target", "");
       if (c.contains("mutant")) m.mutant = c["mutant"].value("name", "");
       m.status = c["verdict"].get<std::string>();
+      m.flake = flaky.count(m.id) > 0;
       m.reason = c.value("reason", "");
       m.image_hash = c.value("image_hash", "");
       m.case_hash = c.value("case_hash", "");
@@ -417,7 +422,7 @@ std::int64_t History::record(const RunRecord& run) {
   {
     Stmt s(db_, path_,
            "INSERT INTO results(run_id, id, case_name, target, mutant, status, reason, seconds, unit, max_error, band_use, "
-           "mean_error, max_band_width, image_hash, case_hash, shader_hash) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+           "mean_error, max_band_width, image_hash, case_hash, shader_hash, flake) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
     for (const CaseMetrics& m : counted.results) {
       s.bind(1, id)
           .bind(2, m.id)
@@ -434,7 +439,8 @@ std::int64_t History::record(const RunRecord& run) {
           .bind(13, m.max_band_width)
           .bind(14, m.image_hash)
           .bind(15, m.case_hash)
-          .bind(16, m.shader_hash);
+          .bind(16, m.shader_hash)
+          .bind(17, m.flake ? 1 : 0);
       s.step();
       s.reset();
     }
@@ -542,7 +548,7 @@ std::vector<TrendPoint> History::trend(const std::string& id, int last) const {
   while (s.step()) {
     TrendPoint p;
     p.m = case_metrics(s);
-    p.run = run_info(s, 15);
+    p.run = run_info(s, 16);
     p.run.source = fmt::format("{}#{}", path_, p.run.run_id);
     out.push_back(std::move(p));
   }
@@ -674,6 +680,7 @@ RunDiff diff_runs(const RunRecord& a, const RunRecord& b, const DiffOptions& opt
       l.detail = fmt::format("{}: pixels differ (hash {} -> {}), max error {} -> {} {}", nb.status, na.image_hash,
                              nb.image_hash, value(na.max_error), value(nb.max_error), nb.unit);
     }
+    if (nb.flake && l.kind != Change::unchanged) l.detail += " (a flake in B: it passed on its rerun or is a known flake)";
     if (l.kind != Change::unchanged) {
       const bool case_changed = na.case_hash != nb.case_hash, shaders_changed = na.shader_hash != nb.shader_hash;
       if (case_changed || shaders_changed)

@@ -56,7 +56,8 @@ struct HistoryArgs {
 // Against a baseline: a failing run is rerun once (a changed outcome is a flake, printed, never
 // hidden); prints the regressions and unexpected passes; returns the exit code.
 int judge_against_baseline(const shadecheck::RunOptions& opt, const shadecheck::RunReport& report,
-                           const std::map<std::string, std::string>& baseline, const std::vector<std::string>& flakes) {
+                           const std::map<std::string, std::string>& baseline, const std::vector<std::string>& flakes,
+                           shadecheck::BaselineOutcome& b) {
   using namespace shadecheck;
   std::vector<std::string> rerun_passed;
   for (const CaseResult& r : report.results) {
@@ -78,7 +79,7 @@ int judge_against_baseline(const shadecheck::RunOptions& opt, const shadecheck::
       std::cout << "RERUN FAILED    " << r.id << ": " << e.what() << "\n";
     }
   }
-  const BaselineOutcome b = compare_to_baseline(report, baseline, flakes, rerun_passed);
+  b = compare_to_baseline(report, baseline, flakes, rerun_passed);
   for (const std::string& f : b.flakes) std::cout << "FLAKE           " << f << "\n";
   for (const std::string& f : b.regressions) std::cout << "REGRESSION      " << f << "\n";
   for (const std::string& f : b.unexpected_passes) std::cout << "UNEXPECTED PASS " << f << " (update the baseline)\n";
@@ -120,11 +121,17 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
                              m.name, m.mistake, m.failed, m.runs);
   }
   std::cout << summary_line(report) << "\n";
-  const int code = baseline_file.empty() && flakes_file.empty() ? report.exit_code()
-                                                                 : judge_against_baseline(opt, report, baseline, flakes);
+  const bool judged = !baseline_file.empty() || !flakes_file.empty();
+  BaselineOutcome outcome;
+  const int code = judged ? judge_against_baseline(opt, report, baseline, flakes, outcome) : report.exit_code();
   // The results first, so that nothing is lost if the history cannot be written
   if (!opt.out_dir.empty()) {
-    write_results_json(report, opt.out_dir + "/results.json");
+    nlohmann::json extra = nlohmann::json::object();
+    if (judged)
+      extra["baseline"] = {{"baseline_file", baseline_file},   {"flakes_file", flakes_file},
+                           {"regressions", outcome.regressions}, {"unexpected_passes", outcome.unexpected_passes},
+                           {"flakes", outcome.flakes},           {"exit_code", code}};
+    write_results_json(report, opt.out_dir + "/results.json", extra);
     write_junit_xml(report, opt.out_dir + "/junit.xml");
     write_results_csv(report, opt.out_dir + "/results.csv");
     write_failures_csv(report, opt.out_dir + "/failures.csv");
@@ -141,6 +148,8 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
       for (const std::string& p : opt.paths) selection += p + " ";
       selection += fmt::format("--filter {} --target {} --shard {}/{}", opt.filter, target, opt.shard, opt.shards);
       RunRecord rec = record_of(report, hist.label, selection);
+      for (CaseMetrics& m : rec.results)
+        m.flake = std::find(outcome.flake_ids.begin(), outcome.flake_ids.end(), m.id) != outcome.flake_ids.end();
       rec.info.exit_code = code;
       recorded = rec.info;
       recorded.run_id = h.record(rec);
@@ -350,10 +359,11 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < t.size(); ++i) {
           const TrendPoint& p = t[i];
           const auto num = [](const std::optional<double>& v) { return v ? fmt::format("{:.4g}", *v) : std::string("-"); };
-          std::cout << fmt::format("  run {:>4}  {:<24}  {:<20}  {:<15} max error {:>10} {:<3}  band use {:>8}  pixels {}{}\n",
+          std::cout << fmt::format("  run {:>4}  {:<24}  {:<20}  {:<15} max error {:>10} {:<3}  band use {:>8}  pixels {}{}{}\n",
                                    p.run.run_id, p.run.started_utc, p.run.label.substr(0, 20), p.m.status, num(p.m.max_error),
                                    p.m.unit, num(p.m.band_use), p.m.image_hash.substr(0, 8),
-                                   i > 0 && t[i - 1].m.image_hash != p.m.image_hash ? " (changed)" : "");
+                                   i > 0 && t[i - 1].m.image_hash != p.m.image_hash ? " (changed)" : "",
+                                   p.m.flake ? " (flake)" : "");
         }
       }
       return 0;

@@ -192,10 +192,12 @@ nlohmann::json results_json(const RunReport& rep) {
   return j;
 }
 
-void write_results_json(const RunReport& rep, const std::string& path) {
+void write_results_json(const RunReport& rep, const std::string& path, const nlohmann::json& extra) {
   fs::create_directories(fs::path(path).parent_path());
+  nlohmann::json j = results_json(rep);
+  for (const auto& [k, v] : extra.items()) j[k] = v;
   std::ofstream out(path);
-  out << results_json(rep).dump(2) << "\n";
+  out << j.dump(2) << "\n";
   if (!out) throw EnvironmentError("cannot write " + path);
 }
 

@@ -19,7 +19,8 @@ std::vector<std::string> load_flakes(const std::string& path);
 struct BaselineOutcome {
   std::vector<std::string> regressions;       // "id: expected pass, now fail"
   std::vector<std::string> unexpected_passes; // "id: expected fail, now pass"
-  std::vector<std::string> flakes;            // "id: fail, then pass on the rerun" / known flake
+  std::vector<std::string> flakes;            // "id: fail, then passed on the rerun" / known flake
+  std::vector<std::string> flake_ids;         // the ids of those
   [[nodiscard]] bool ok() const { return regressions.empty() && unexpected_passes.empty(); }
 };
 

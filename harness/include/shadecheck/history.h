@@ -42,6 +42,7 @@ struct CaseMetrics {
   std::string id, case_name, target, mutant, status, unit, image_hash, case_hash, shader_hash, reason;
   double seconds = 0.0;
   std::optional<double> max_error, band_use, mean_error, max_band_width;  // runs that were compared
+  bool flake = false;  // against a baseline: failed, then passed on the rerun (or a known flake)
 };
 
 struct RunRecord {

@@ -19,7 +19,9 @@ std::string html_escape(const std::string& s);
 std::string terminal_line(const CaseResult& r);
 std::string summary_line(const RunReport& report);
 nlohmann::json results_json(const RunReport& report);
-void write_results_json(const RunReport& report, const std::string& path);
+// `extra`: more top-level keys (a run against a baseline adds "baseline").
+void write_results_json(const RunReport& report, const std::string& path,
+                        const nlohmann::json& extra = nlohmann::json::object());
 // JUnit XML (the schema Jenkins, GitLab and GitHub test reporters read): a test suite "cases" with
 // one test case per case run (failure: fail, crash, timeout; error: compile, interface or case
 // errors; skipped: not applicable; warn passes with the reason in system-out) and a suite
