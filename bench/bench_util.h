@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 namespace shadecheck::bench {
@@ -17,6 +19,22 @@ template <typename F> double median_time(int reps, F&& f) {
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
+}
+
+// The command line every benchmark takes: [CASE PATH...] [--reps N] (paths default to "cases").
+struct Args {
+  std::vector<std::string> paths;
+  int reps = 0;
+};
+inline Args parse_args(int argc, char** argv, int default_reps) {
+  Args a{{}, default_reps};
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    if (s == "--reps" && i + 1 < argc) a.reps = std::max(1, std::atoi(argv[++i]));
+    else a.paths.push_back(s);
+  }
+  if (a.paths.empty()) a.paths.push_back("cases");
+  return a;
 }
 
 }  // namespace shadecheck::bench

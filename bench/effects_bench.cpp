@@ -66,14 +66,7 @@ double megapixel(ref::KernelFn<double> k, const ref::LightingT<double>& L, const
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> paths;
-  int reps = 5;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
-    else paths.push_back(a);
-  }
-  if (paths.empty()) paths.push_back("cases");
+  const auto [paths, reps] = shadecheck::bench::parse_args(argc, argv, 5);
   Suite suite;
   try {
     suite = load_suite(paths);

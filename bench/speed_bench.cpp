@@ -20,6 +20,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 
+#include "bench_util.h"
 #include "shadecheck/backend.h"
 #include "shadecheck/case_file.h"
 #include "shadecheck/compare.h"
@@ -65,14 +66,7 @@ Image read_exr(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> paths;
-  int reps = 9;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
-    else paths.push_back(a);
-  }
-  if (paths.empty()) paths.push_back("cases");
+  const auto [paths, reps] = shadecheck::bench::parse_args(argc, argv, 9);
   if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
   try {
     const Suite suite = load_suite(paths);

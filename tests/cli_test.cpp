@@ -15,30 +15,17 @@
 #include <regex>
 #include <sstream>
 
+#include "cli_util.h"
 #include "test_util.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using shadecheck::testing::Outcome;
+using shadecheck::testing::read;
+using shadecheck::testing::shadecheck;
 using shadecheck::testing::TempDir;
 
-struct Outcome {
-  int rc = -1;
-  std::string out;
-};
-
-Outcome shadecheck(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " '" SHADECHECK_BINARY "' " + args + " 2>&1";
-  Outcome r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 const std::string kCases = SHADECHECK_SOURCE_DIR "/cases";
 
@@ -46,12 +33,6 @@ std::string fmt_count(const std::string& before, std::size_t n, const std::strin
   return before + std::to_string(n) + after;
 }
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 TEST(Cli, SeedCasesPassAndLeaveResultsAndImages) {
   TempDir out;

@@ -13,36 +13,18 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "cli_util.h"
 #include "test_util.h"
 
 namespace {
 
+using shadecheck::testing::Outcome;
+using shadecheck::testing::read;
+using shadecheck::testing::shadecheck;
 using shadecheck::testing::TempDir;
 namespace fs = std::filesystem;
 
 const std::string kData = std::string(SHADECHECK_SOURCE_DIR) + "/tests/data/grading";
-
-struct Outcome {
-  int rc = -1;
-  std::string out;
-};
-Outcome run(const std::string& args) {
-  const std::string cmd = "'" SHADECHECK_BINARY "' " + args + " 2>&1";
-  Outcome r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // submission -> (score, status) from the gradebook
 std::map<std::string, std::pair<double, std::string>> gradebook(const std::string& path) {
@@ -62,7 +44,7 @@ std::map<std::string, std::pair<double, std::string>> gradebook(const std::strin
 TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
   TempDir dir;
   const std::string out = dir.str() + "/grades";
-  const Outcome r = run("grade --assignment '" + kData + "/assignment.toml' '" + kData + "/submissions' --out '" + out + "'");
+  const Outcome r = shadecheck("grade --assignment '" + kData + "/assignment.toml' '" + kData + "/submissions' --out '" + out + "'");
   ASSERT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("Graded 24 submission(s) in "), std::string::npos) << r.out;
   const auto book = gradebook(out + "/gradebook.csv");
@@ -133,7 +115,7 @@ TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
 TEST(Grade, IcgSubmissionsInEyeSpace) {
   TempDir dir;
   const std::string out = dir.str() + "/g";
-  const Outcome r = run("grade --assignment '" + kData + "/icg/assignment.toml' '" + kData + "/icg/submissions' --no-images --out '" +
+  const Outcome r = shadecheck("grade --assignment '" + kData + "/icg/assignment.toml' '" + kData + "/icg/submissions' --no-images --out '" +
                         out + "'");
   ASSERT_EQ(r.rc, 0) << r.out;
   const auto book = gradebook(out + "/gradebook.csv");
@@ -152,13 +134,13 @@ TEST(Grade, IcgSubmissionsInEyeSpace) {
 // A course's own names, in a profile file the assignment names
 TEST(Grade, UserProfileFromAFile) {
   TempDir dir;
-  const Outcome r = run("grade --assignment '" + kData + "/assignment_course.toml' '" + kData +
+  const Outcome r = shadecheck("grade --assignment '" + kData + "/assignment_course.toml' '" + kData +
                         "/course_submissions' --no-images --out '" + dir.str() + "/g'");
   ASSERT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("good_course_names                    14 / 14"), std::string::npos) << r.out;
   const std::string bad = dir.write("p.toml", "[profile]\nname = \"x\"\n[names]\nuFoo = \"light_direktion\"\n");
   const std::string a = dir.write("a.toml", "[assignment]\nprofile_file = \"p.toml\"\n[[case]]\nname = \"a\"\n");
-  const Outcome b = run("grade --assignment '" + a + "' '" + kData + "/course_submissions'");
+  const Outcome b = shadecheck("grade --assignment '" + a + "' '" + kData + "/course_submissions'");
   EXPECT_EQ(b.rc, 2) << b.out;
   EXPECT_NE(b.out.find("p.toml:4: unknown quantity 'light_direktion' (known: position, normal"), std::string::npos) << b.out;
 }
@@ -169,7 +151,7 @@ TEST(Grade, StudentTextIsEscapedInTheReport) {
   frag = "// </pre><script>alert('x')</script> & more\n" + frag;
   dir.write("sub/evil/shader.frag", frag);
   dir.write("sub/evil/shader.vert", read(kData + "/submissions/good_reference/shader.vert"));
-  const Outcome r = run("grade --assignment '" + kData + "/assignment.toml' '" + dir.str() + "/sub' --no-images --out '" +
+  const Outcome r = shadecheck("grade --assignment '" + kData + "/assignment.toml' '" + dir.str() + "/sub' --no-images --out '" +
                         dir.str() + "/g'");
   ASSERT_EQ(r.rc, 0) << r.out;
   const std::string html = read(dir.str() + "/g/evil/report.html");
@@ -185,7 +167,7 @@ TEST(Grade, ATimeoutIsContainedAndTheRestGoesOn) {
   a.replace(a.find("timeout = 2.0"), 13, "timeout = 0.02");
   a.replace(a.find("../../../cases"), 14, std::string(SHADECHECK_SOURCE_DIR) + "/cases");
   const std::string file = dir.write("short.toml", a);
-  const Outcome r = run("grade --assignment '" + file + "' '" + kData + "/submissions/good_reference' --no-images --out '" +
+  const Outcome r = shadecheck("grade --assignment '" + file + "' '" + kData + "/submissions/good_reference' --no-images --out '" +
                         dir.str() + "/g'");
   ASSERT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("timeout        "), std::string::npos) << r.out;
@@ -197,12 +179,12 @@ TEST(Grade, ATimeoutIsContainedAndTheRestGoesOn) {
 TEST(Grade, ABadAssignmentExits2NamingTheLine) {
   TempDir dir;
   const std::string file = dir.write("bad.toml", "[assignment]\nprofile = \"webgl-guide\"\ntimout = 3\n\n[[case]]\nname = \"x\"\n");
-  const Outcome r = run("grade --assignment '" + file + "' '" + kData + "/submissions/good_reference'");
+  const Outcome r = shadecheck("grade --assignment '" + file + "' '" + kData + "/submissions/good_reference'");
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_NE(r.out.find("bad.toml:3: unknown key 'timout' in [assignment]"), std::string::npos) << r.out;
   const std::string missing = dir.write("missing.toml", "[assignment]\ncases_dir = \"" + std::string(SHADECHECK_SOURCE_DIR) +
                                                            "/cases\"\n\n[[case]]\nname = \"no.such_case\"\n");
-  const Outcome m = run("grade --assignment '" + missing + "' '" + kData + "/submissions/good_reference'");
+  const Outcome m = shadecheck("grade --assignment '" + missing + "' '" + kData + "/submissions/good_reference'");
   EXPECT_EQ(m.rc, 2) << m.out;
   EXPECT_NE(m.out.find("case 'no.such_case' is not in the library"), std::string::npos) << m.out;
 }

@@ -579,8 +579,9 @@ int History::prune(int keep) {
 RunRecord load_run(const std::string& ref, const std::string& history_path) {
   if (fs::is_regular_file(ref) && fs::path(ref).extension() == ".json") return record_of_results_file(ref);
   if (fs::is_directory(ref)) {
-    if (fs::is_regular_file(fs::path(ref) / "results.json")) return record_of_results_file((fs::path(ref) / "results.json").string());
-    throw InputError(ref, 0, "a folder without a results.json (a run's --out folder has one)");
+    const fs::path inside = fs::path(ref) / "results.json";
+    if (!fs::is_regular_file(inside)) throw InputError(ref, 0, "a folder without a results.json (a run's --out folder has one)");
+    return record_of_results_file(inside.string());
   }
   if (!fs::exists(history_path))
     throw InputError(ref, 0, "neither a results.json file (or a folder with one) nor a run of a history (there is none at " +

@@ -89,7 +89,7 @@ std::string trend_blocks(const std::vector<TrendPoint>& t) {
 }
 
 void write_run_html(const RunReport& rep, const RunInfo& info,
-                    const std::vector<std::pair<std::string, std::vector<TrendPoint>>>& trends, const std::string& path) {
+                    const std::map<std::string, std::vector<TrendPoint>>& trends, const std::string& path) {
   const std::string title =
       info.run_id > 0 ? fmt::format("shadecheck run {}", info.run_id) : std::string("shadecheck run (not recorded)");
   std::string h = "<!doctype html><meta charset=\"utf-8\"><title>" + html_escape(title) + "</title>\n";
@@ -106,11 +106,6 @@ void write_run_html(const RunReport& rep, const RunInfo& info,
   for (const std::string& e : rep.input_errors) h += "<p class=\"bad\">" + html_escape(e) + "</p>\n";
   h += "<table><tr><th>run</th><th>verdict</th><th>max error</th><th>band use</th><th>seconds</th>"
        "<th>max error over the last runs</th><th>images</th></tr>\n";
-  const auto trend_of = [&](const std::string& id) -> const std::vector<TrendPoint>* {
-    for (const auto& [k, t] : trends)
-      if (k == id) return &t;
-    return nullptr;
-  };
   for (const CaseResult& r : rep.results) {
     const std::string v = verdict_name(r.verdict);
     const bool ok = passing_status(v);
@@ -124,8 +119,8 @@ void write_run_html(const RunReport& rep, const RunInfo& info,
     else
       h += "<td></td><td></td>";
     h += fmt::format("<td class=\"n\">{:.3f}</td><td>", r.time.total());
-    if (const auto* t = trend_of(r.id); t && !t->empty())
-      h += trend_svg(*t, 160, 28) + fmt::format(" <small>{} runs</small>", t->size());
+    if (const auto t = trends.find(r.id); t != trends.end() && !t->second.empty())
+      h += trend_svg(t->second, 160, 28) + fmt::format(" <small>{} runs</small>", t->second.size());
     h += "</td><td>";
     for (const std::string& f : r.images)
       if (fs::path(f).extension() == ".png")

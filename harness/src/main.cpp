@@ -138,7 +138,7 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
   }
   // Recorded with the exit code the command gives
   RunInfo recorded;
-  std::vector<std::pair<std::string, std::vector<TrendPoint>>> trends;
+  std::map<std::string, std::vector<TrendPoint>> trends;
   std::string history_error;
   if (!hist.off) {
     try {
@@ -157,7 +157,7 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
       std::cout << fmt::format("History: run {} recorded in {} ({:.0f} ms)\n", recorded.run_id, hist.path,
                                1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       if (!opt.out_dir.empty())
-        for (const CaseResult& r : report.results) trends.emplace_back(r.id, h.trend(r.id, 30));
+        for (const CaseResult& r : report.results) trends[r.id] = h.trend(r.id, 30);
     } catch (const std::exception& e) {
       history_error = e.what();
     }

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -141,7 +142,7 @@ std::string trend_blocks(const std::vector<TrendPoint>& trend);
 // report.html of a run: the summary, and per run a row with its verdict, metrics, images, and its
 // trend from the history (where `trends` holds one for its id).
 void write_run_html(const RunReport& rep, const RunInfo& info,
-                    const std::vector<std::pair<std::string, std::vector<TrendPoint>>>& trends,
+                    const std::map<std::string, std::vector<TrendPoint>>& trends,
                     const std::string& path);
 
 }  // namespace shadecheck
