@@ -9,6 +9,8 @@ add_library(shadecheck_harness
   src/renderer.cpp
   src/compare.cpp
   src/case_file.cpp
+  src/safety.cpp
+  src/process.cpp
   src/runner.cpp
   src/report.cpp
   src/bench_accuracy.cpp

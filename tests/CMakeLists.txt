@@ -11,13 +11,13 @@ target_link_libraries(reference_tests PRIVATE shadecheck::reference shadecheck::
 gtest_discover_tests(reference_tests)
 
 # Harness tests: comparator, case files, profiles, and real OSMesa contexts.
-add_executable(harness_tests compare_test.cpp case_file_test.cpp renderer_test.cpp gl_coverage_test.cpp hard_cases_test.cpp submission_test.cpp api_test.cpp history_test.cpp baseline_test.cpp)
+add_executable(harness_tests hostile_input_test.cpp compare_test.cpp case_file_test.cpp renderer_test.cpp gl_coverage_test.cpp hard_cases_test.cpp submission_test.cpp api_test.cpp history_test.cpp baseline_test.cpp)
 target_link_libraries(harness_tests PRIVATE shadecheck::harness SQLite::SQLite3 GTest::gtest_main shadecheck_warnings)
 target_compile_definitions(harness_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 gtest_discover_tests(harness_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
 
 # End to end: the shadecheck binary in a child process, as a user runs it.
-add_executable(cli_tests cli_test.cpp grade_test.cpp)
+add_executable(cli_tests cli_test.cpp grade_test.cpp hostile_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json pugixml::pugixml shadecheck_warnings)
 target_compile_definitions(cli_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 add_dependencies(cli_tests shadecheck)

@@ -11,6 +11,10 @@ namespace shadecheck {
 
 namespace {
 std::vector<std::pair<int, std::string>> lines_of(const std::string& path) {
+  std::error_code ec;
+  // A folder, a device or a fifo is no baseline (an empty read of one would silently expect "pass")
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "not a regular file");
+  if (std::filesystem::file_size(path, ec) > (64u << 20)) throw InputError(path, 0, "a file over 64 MiB");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot read the file");
   std::vector<std::pair<int, std::string>> out;

@@ -2,11 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -16,6 +21,7 @@
 #include "shadecheck/golden.h"
 #include "shadecheck/profile.h"
 #include "shadecheck/reference/mesh.h"
+#include "shadecheck/safety.h"
 
 namespace shadecheck {
 
@@ -43,6 +49,29 @@ bool glob_match(const std::string& p, const std::string& t) {
   }
   while (pi < p.size() && p[pi] == '*') ++pi;
   return pi == p.size();
+}
+
+std::size_t memory_budget_bytes() {
+  if (const char* mb = std::getenv("SHADECHECK_MEMORY_MB"); mb && *mb) {
+    char* end = nullptr;
+    const double v = std::strtod(mb, &end);
+    if (end && *end == '\0' && v > 0.0 && v < 1e9) return static_cast<std::size_t>(v * 1024.0 * 1024.0);
+  }
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  double budget = pages > 0 && page > 0 ? 0.5 * double(pages) * double(page) : 4.0 * 1024 * 1024 * 1024;
+  rlimit rl{};
+  if (getrlimit(RLIMIT_AS, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY) budget = std::min(budget, 0.5 * double(rl.rlim_cur));
+  return static_cast<std::size_t>(budget);
+}
+
+std::string memory_problem(int width, int height) {
+  const double need = double(kReferenceBytesPerPixel) * double(width) * double(height);
+  const double budget = double(memory_budget_bytes());
+  if (need <= budget) return {};
+  return fmt::format("[image] {} x {} needs about {:.1f} GB for the reference and the comparison ({} bytes a pixel), over "
+                     "the memory budget of {:.1f} GB (half of this machine's memory or address-space limit; "
+                     "SHADECHECK_MEMORY_MB sets it)",
+                     width, height, need / 1e9, kReferenceBytesPerPixel, budget / 1e9);
 }
 
 Tolerance default_tolerance(Target t) {
@@ -205,31 +234,30 @@ class Reader {
   std::string file_;
 };
 
-// A Wavefront OBJ file through tinyobjloader: triangulated, one vertex per distinct
+// A Wavefront OBJ mesh through tinyobjloader: triangulated, one vertex per distinct
 // (position, normal) pair. Without normals in the file, smooth normals are computed (the
-// area-weighted sum of the faces around each position).
-ref::Mesh load_obj(const std::string& path, const Reader& r, const toml::node* where) {
-  tinyobj::ObjReaderConfig cfg;
-  cfg.triangulate = true;
-  cfg.vertex_color = false;
-  tinyobj::ObjReader obj;
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) r.fail(where, fmt::format("cannot read mesh '{}': no such file", path));
-  if (!obj.ParseFromFile(path, cfg)) {
-    std::string msg = obj.Error();
-    while (!msg.empty() && msg.back() == '\n') msg.pop_back();
-    r.fail(where, fmt::format("mesh '{}' is not a valid OBJ file: {}", path, msg));
-  }
+// area-weighted sum of the faces around each position). Every face index is checked against the
+// vertex and normal counts (tinyobjloader turns negative indices into relative ones and leaves
+// the range to us).
+ref::Mesh mesh_of_obj(const tinyobj::ObjReader& obj, const std::string& path,
+                      const std::function<void(const std::string&)>& fail) {
   const tinyobj::attrib_t& a = obj.GetAttrib();
   ref::Mesh m;
   m.name = fs::path(path).filename().string();
   std::map<std::pair<int, int>, std::uint32_t> seen;
   const bool have_normals = !a.normals.empty();
+  const auto nv = static_cast<long long>(a.vertices.size() / 3), nn = static_cast<long long>(a.normals.size() / 3);
   for (const tinyobj::shape_t& shape : obj.GetShapes()) {
     for (const tinyobj::index_t& i : shape.mesh.indices) {
       const int vn = have_normals ? i.normal_index : -1;
       if (have_normals && vn < 0)
-        r.fail(where, fmt::format("mesh '{}': shape '{}' has faces without normals while others have them", path, shape.name));
+        fail(fmt::format("mesh '{}': shape '{}' has faces without normals while others have them", path, shape.name));
+      if (i.vertex_index < 0 || i.vertex_index >= nv)
+        fail(fmt::format("mesh '{}': shape '{}' has a face with vertex index {} (1-based), but the file has {} vertices", path,
+                         shape.name, static_cast<long long>(i.vertex_index) + 1, nv));
+      if (have_normals && vn >= nn)
+        fail(fmt::format("mesh '{}': shape '{}' has a face with normal index {} (1-based), but the file has {} normals", path,
+                         shape.name, static_cast<long long>(vn) + 1, nn));
       auto [it, fresh] = seen.try_emplace({i.vertex_index, vn}, static_cast<std::uint32_t>(m.positions.size()));
       if (fresh) {
         const auto vi = static_cast<std::size_t>(i.vertex_index);
@@ -240,7 +268,13 @@ ref::Mesh load_obj(const std::string& path, const Reader& r, const toml::node* w
       m.indices.push_back(it->second);
     }
   }
-  if (m.indices.empty()) r.fail(where, fmt::format("mesh '{}' has no faces", path));
+  if (m.indices.empty()) fail(fmt::format("mesh '{}' has no faces", path));
+  for (const dvec3& p : m.positions)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      fail(fmt::format("mesh '{}' has a vertex that is not finite", path));
+  for (const dvec3& n : m.normals)
+    if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z))
+      fail(fmt::format("mesh '{}' has a normal that is not finite", path));
   if (!have_normals) {
     for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
       const dvec3& p0 = m.positions[m.indices[t]];
@@ -253,21 +287,67 @@ ref::Mesh load_obj(const std::string& path, const Reader& r, const toml::node* w
   return m;
 }
 
+tinyobj::ObjReaderConfig obj_config() {
+  tinyobj::ObjReaderConfig cfg;
+  cfg.triangulate = true;
+  cfg.vertex_color = false;
+  cfg.mtl_search_path = "/nonexistent/";  // material files are never read
+  return cfg;
+}
+
+}  // namespace
+
+ref::Mesh parse_obj_text(const std::string& text, const std::string& path) {
+  tinyobj::ObjReader obj;
+  if (!obj.ParseFromString(text, "", obj_config())) {
+    std::string msg = obj.Error();
+    while (!msg.empty() && msg.back() == '\n') msg.pop_back();
+    throw InputError(path, 0, "not a valid OBJ file: " + msg);
+  }
+  return mesh_of_obj(obj, path, [&](const std::string& msg) { throw InputError(path, 0, msg); });
+}
+
+namespace {
+
+ref::Mesh load_obj(const std::string& path, const Reader& r, const toml::node* where) {
+  tinyobj::ObjReader obj;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) r.fail(where, fmt::format("cannot read mesh '{}': no such file", path));
+  if (!obj.ParseFromString(read_text(path), "", obj_config())) {
+    std::string msg = obj.Error();
+    while (!msg.empty() && msg.back() == '\n') msg.pop_back();
+    r.fail(where, fmt::format("mesh '{}' is not a valid OBJ file: {}", path, msg));
+  }
+  return mesh_of_obj(obj, path, [&](const std::string& msg) { r.fail(where, msg); });
+}
+
 ref::Mesh read_mesh(const Reader& r, const toml::table& t) {
   r.only(t, "[mesh]",
          {"kind", "color", "stacks", "slices", "divisions", "major", "minor", "rings", "sides", "file", "normal"});
   const std::string kind = r.choice(t, "kind", {"cube", "sphere", "plane", "torus", "obj"}, "cube");
   ref::Mesh m;
+  // Generated meshes of at most kMaxVertices vertices (a 4096 x 4096 sphere would be 16.8 million)
+  constexpr long long kMaxVertices = 1ll << 22;
+  const auto grid = [&](const char* a, int na, const char* b, int nb) {
+    if ((na + 1ll) * (nb + 1ll) > kMaxVertices)
+      r.fail_line(Reader::line_of(t), fmt::format("a mesh of {} x {} ({} x {}) has more than {} vertices", a, b, na, nb, kMaxVertices));
+  };
   if (kind == "cube") {
     m = ref::make_cube();
   } else if (kind == "sphere") {
-    m = ref::make_sphere(r.integer(t, "stacks", 16, 2, 4096), r.integer(t, "slices", 32, 3, 4096));
+    const int stacks = r.integer(t, "stacks", 16, 2, 4096), slices = r.integer(t, "slices", 32, 3, 4096);
+    grid("stacks", stacks, "slices", slices);
+    m = ref::make_sphere(stacks, slices);
   } else if (kind == "plane") {
-    m = ref::make_plane(r.integer(t, "divisions", 1, 1, 4096));
+    const int divisions = r.integer(t, "divisions", 1, 1, 4096);
+    grid("divisions", divisions, "divisions", divisions);
+    m = ref::make_plane(divisions);
   } else if (kind == "torus") {
     const double major = r.number(t, "major", 1.0), minor = r.number(t, "minor", 0.4);
     if (!(minor > 0.0 && major > minor)) r.fail_line(Reader::line_of(t), "a torus needs major > minor > 0");
-    m = ref::make_torus(major, minor, r.integer(t, "rings", 32, 3, 4096), r.integer(t, "sides", 16, 3, 4096));
+    const int rings = r.integer(t, "rings", 32, 3, 4096), sides = r.integer(t, "sides", 16, 3, 4096);
+    grid("rings", rings, "sides", sides);
+    m = ref::make_torus(major, minor, rings, sides);
   } else {
     const std::string rel = r.req_string(t, "file", "[mesh] of kind \"obj\"");
     m = load_obj((fs::path(r.file()).parent_path() / rel).lexically_normal().string(), r, t.get("file"));
@@ -384,8 +464,8 @@ Tolerance read_tolerance(const Reader& r, const toml::table* t, Target target) {
   tol.warn = r.number(*s, "warn", tol.warn);
   tol.fail_percent = r.number(*s, "fail_percent", tol.fail_percent);
   tol.hard_fail = r.number(*s, "hard_fail", tol.hard_fail);
-  if (tol.fail < 0.0 || tol.fail_percent < 0.0 || tol.fail_percent > 100.0)
-    r.fail(s, "thresholds must be >= 0 and 'fail_percent' within [0, 100]");
+  if (tol.fail < 0.0 || tol.warn < 0.0 || tol.hard_fail < 0.0 || tol.fail_percent < 0.0 || tol.fail_percent > 100.0)
+    r.fail(s, "thresholds ('fail', 'warn', 'hard_fail') must be >= 0 and 'fail_percent' within [0, 100]");
   return tol;
 }
 
@@ -398,8 +478,7 @@ void load_case(const Reader& r, const toml::table& doc, const std::string& text,
   const toml::table& head = *r.table(doc, "case", true, "");
   r.only(head, "[case]", {"name", "description", "targets"});
   c.name = r.req_string(head, "name", "[case]");
-  if (c.name.empty() || c.name.find_first_of(" \t/\\@") != std::string::npos)
-    r.fail(head.get("name"), "'name' must be a dotted name without spaces, slashes or '@' (e.g. seed.lighted_cube)");
+  if (const std::string why = name_problem(c.name); !why.empty()) r.fail(head.get("name"), "bad case 'name': " + why);
   c.description = r.opt_string(head, "description").value_or("");
   c.targets = {Target::rgba32f, Target::rgba8};
   if (const toml::node* n = head.get("targets")) {
@@ -408,9 +487,13 @@ void load_case(const Reader& r, const toml::table& doc, const std::string& text,
     c.targets.clear();
     for (const toml::node& e : *a) {
       auto s = e.value_exact<std::string>();
-      if (s && *s == "rgba32f") c.targets.push_back(Target::rgba32f);
-      else if (s && *s == "rgba8") c.targets.push_back(Target::rgba8);
+      Target t = Target::rgba32f;
+      if (s && *s == "rgba32f") t = Target::rgba32f;
+      else if (s && *s == "rgba8") t = Target::rgba8;
       else r.fail(&e, "'targets' entries must be \"rgba32f\" or \"rgba8\"");
+      if (std::find(c.targets.begin(), c.targets.end(), t) != c.targets.end())
+        r.fail(&e, fmt::format("'targets' names \"{}\" twice", *s));
+      c.targets.push_back(t);
     }
   }
 
@@ -446,6 +529,8 @@ void load_case(const Reader& r, const toml::table& doc, const std::string& text,
       s.clear_color = dvec4(v[0], v[1], v[2], v[3]);
     }
   }
+  if (const std::string why = memory_problem(s.width, s.height); !why.empty())
+    r.fail(doc.get("image"), why);
   s.mesh = read_mesh(r, *r.table(doc, "mesh", true, ""));
   if (const toml::table* t = r.table(doc, "transform", false, "")) s.model = read_model(r, *t);
   s.camera = read_camera(r, *r.table(doc, "camera", true, ""), static_cast<double>(s.width) / s.height);
@@ -507,6 +592,7 @@ void load_mutant(const Reader& r, const toml::table& doc, const std::string& tex
   m.file = r.file();
   m.file_hash = fnv1a64_hex(text);
   m.name = r.req_string(t, "name", "[mutant]");
+  if (const std::string why = name_problem(m.name); !why.empty()) r.fail(t.get("name"), "bad mutant 'name': " + why);
   m.mistake = r.req_string(t, "mistake", "[mutant]");
   m.profile = r.opt_string(t, "profile").value_or("native");
   if (!builtin_profile(m.profile)) r.fail(t.get("profile"), fmt::format("unknown profile '{}'", m.profile));
@@ -552,8 +638,17 @@ void load_mutant(const Reader& r, const toml::table& doc, const std::string& tex
 
 void load_file(const std::string& path, Suite& suite) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "no such case file");
-  const std::string text = read_text(path);
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(path, 0, ec && ec != std::errc::no_such_file_or_directory ? "cannot read the case file: " + ec.message()
+                                                                               : "no such case file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw InputError(path, 0, "cannot read the case file: " + ec.message());
+  if (size > kMaxCaseFileBytes)
+    throw InputError(path, 0, fmt::format("a case file of {} bytes: at most {} are read", size, kMaxCaseFileBytes));
+  load_text(read_text(path), path, suite);
+}
+
+void load_text(const std::string& text, const std::string& path, Suite& suite) {
   toml::table doc;
   try {
     doc = toml::parse(text, path);
@@ -566,20 +661,34 @@ void load_file(const std::string& path, Suite& suite) {
   else throw InputError(path, 1, "neither a case (a [case] table) nor a mutant (a [mutant] table)");
 }
 
-std::vector<std::string> list_case_files(const std::vector<std::string>& paths) {
+std::vector<std::string> list_case_files(const std::vector<std::string>& paths, std::vector<std::string>* errors) {
   std::vector<std::string> out;
+  const auto problem = [&](const std::string& path, const std::string& why) {
+    const InputError e(path, 0, why);
+    if (!errors) throw e;
+    errors->push_back(e.what());
+  };
   for (const std::string& p : paths) {
     std::error_code ec;
     if (fs::is_directory(p, ec)) {
       std::vector<std::string> files;
-      for (const auto& e : fs::recursive_directory_iterator(p))
-        if (e.is_regular_file() && e.path().extension() == ".toml") files.push_back(e.path().string());
+      // A looping link or an unreadable folder is named and passed over; the rest is read
+      fs::recursive_directory_iterator it(p, fs::directory_options::none, ec), end;
+      if (ec) problem(p, "cannot read the folder: " + ec.message());
+      for (; !ec && it != end; it.increment(ec)) {
+        if (it->path().extension() != ".toml") continue;
+        std::error_code fe;
+        const bool regular = fs::is_regular_file(it->path(), fe);
+        if (fe) problem(it->path().string(), "cannot read the case file: " + fe.message());
+        else if (regular) files.push_back(it->path().string());
+      }
+      if (ec) problem(p, "cannot read the folder to its end: " + ec.message());
       std::sort(files.begin(), files.end());
       out.insert(out.end(), files.begin(), files.end());
     } else if (fs::is_regular_file(p, ec)) {
       out.push_back(p);
     } else {
-      throw InputError(p, 0, "no such case file or folder");
+      problem(p, "no such case file or folder");
     }
   }
   return out;

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -29,6 +30,8 @@
 #include "shadecheck/renderer.h"
 #include "shadecheck/report.h"
 #include "shadecheck/runner.h"
+#include "shadecheck/process.h"
+#include "shadecheck/safety.h"
 #include "shadecheck/submission.h"
 
 namespace shadecheck {
@@ -42,17 +45,41 @@ int line_of(const toml::node* n) { return n ? static_cast<int>(n->source().begin
 }  // namespace
 
 Assignment load_assignment(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "no such assignment file");
+  const auto size = fs::file_size(path, ec);
+  if (ec || size > kMaxCaseFileBytes) throw InputError(path, 0, "cannot read the assignment file (or it is over 4 MiB)");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_assignment_text(text.str(), path);
+}
+
+Assignment load_assignment_text(const std::string& text, const std::string& path) {
   Assignment a;
   a.file = path;
   toml::table doc;
   try {
-    doc = toml::parse_file(path);
+    doc = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    const std::string d(e.description());
-    if (d.find("could not be opened") != std::string::npos || !fs::exists(path))
-      throw InputError(path, 0, "no such assignment file");
-    throw InputError(path, static_cast<int>(e.source().begin.line), "syntax error: " + d);
+    throw InputError(path, static_cast<int>(e.source().begin.line), "syntax error: " + std::string(e.description()));
   }
+  // Every value of the right type, or an error with its line (never a default in its place)
+  const auto str = [&](const toml::table& t, const char* key) -> std::optional<std::string> {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) throw InputError(path, line_of(n), fmt::format("'{}' must be a string", key));
+    return n->value<std::string>();
+  };
+  const auto num = [&](const toml::table& t, const char* key) -> std::optional<double> {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_integer() && !n->is_floating_point())
+      throw InputError(path, line_of(n), fmt::format("'{}' must be a number", key));
+    const double v = *n->value<double>();
+    if (!std::isfinite(v)) throw InputError(path, line_of(n), fmt::format("'{}' must be finite", key));
+    return v;
+  };
   const toml::table* t = doc["assignment"].as_table();
   if (!t) throw InputError(path, 1, "an assignment file needs an [assignment] table");
   for (const auto& [k, v] : *t) {
@@ -61,41 +88,51 @@ Assignment load_assignment(const std::string& path) {
     if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return k.str() == x; }))
       throw InputError(path, line_of(&v), fmt::format("unknown key '{}' in [assignment]", k.str()));
   }
-  a.title = (*t)["title"].value_or(std::string(fs::path(path).stem().string()));
-  a.profile = (*t)["profile"].value_or(std::string("webgl-guide"));
+  a.title = str(*t, "title").value_or(fs::path(path).stem().string());
+  a.profile = str(*t, "profile").value_or("webgl-guide");
   // A user profile: loaded (and registered) from its file, relative to the assignment
-  if (auto pf = (*t)["profile_file"].value<std::string>()) {
+  if (auto pf = str(*t, "profile_file")) {
     const std::string name = load_profile_file((fs::path(path).parent_path() / *pf).lexically_normal().string());
     if (!t->contains("profile")) a.profile = name;
   }
   if (!builtin_profile(a.profile)) throw InputError(path, line_of(t->get("profile")), "unknown profile '" + a.profile + "'");
-  if (auto sp = (*t)["specular"].value<std::string>()) {
+  if (auto sp = str(*t, "specular")) {
     if (*sp != "phong" && *sp != "blinn") throw InputError(path, line_of(t->get("specular")), "'specular' is phong or blinn");
     a.specular = *sp == "phong" ? ref::SpecularModel::phong : ref::SpecularModel::blinn;
   }
-  if (auto fr = (*t)["frequency"].value<std::string>()) {
+  if (auto fr = str(*t, "frequency")) {
     if (*fr != "per-vertex" && *fr != "per-fragment")
       throw InputError(path, line_of(t->get("frequency")), "'frequency' is per-vertex or per-fragment");
     a.frequency = *fr == "per-vertex" ? ref::Frequency::per_vertex : ref::Frequency::per_fragment;
   }
-  if (auto tg = (*t)["target"].value<std::string>()) {
+  if (auto tg = str(*t, "target")) {
     if (*tg != "rgba8" && *tg != "rgba32f") throw InputError(path, line_of(t->get("target")), "'target' is rgba8 or rgba32f");
     a.target = *tg == "rgba8" ? Target::rgba8 : Target::rgba32f;
   }
-  a.timeout_seconds = (*t)["timeout"].value_or(5.0);
-  a.memory_mb = (*t)["memory_mb"].value_or(2048.0);
-  if (!(a.timeout_seconds > 0.0)) throw InputError(path, line_of(t->get("timeout")), "'timeout' must be > 0 seconds");
-  a.cases_dir = (fs::path(path).parent_path() / (*t)["cases_dir"].value_or(std::string("cases"))).lexically_normal().string();
-  const toml::array* cases = doc["case"].as_array();
-  if (!cases || cases->empty())
-    throw InputError(path, 1, "an assignment needs [[case]] tables with 'name' and 'points'");
+  a.timeout_seconds = num(*t, "timeout").value_or(5.0);
+  a.memory_mb = num(*t, "memory_mb").value_or(2048.0);
+  if (!(a.timeout_seconds > 0.0 && a.timeout_seconds <= 3600.0))
+    throw InputError(path, line_of(t->get("timeout")), "'timeout' must lie in (0, 3600] seconds");
+  if (!(a.memory_mb >= kMinChildMemoryMb && a.memory_mb <= 1048576.0))
+    throw InputError(path, line_of(t->get("memory_mb")),
+                     fmt::format("'memory_mb' must lie in [{:g}, 1048576] MiB: a child needs about {:g} MiB of address space "
+                                 "for llvmpipe's context and code before any shader runs",
+                                 kMinChildMemoryMb, kMinChildMemoryMb));
+  a.cases_dir = (fs::path(path).parent_path() / str(*t, "cases_dir").value_or("cases")).lexically_normal().string();
+  const toml::node* cn = doc.get("case");
+  const toml::array* cases = cn ? cn->as_array() : nullptr;
+  if (!cases || cases->empty() || !cases->is_array_of_tables())
+    throw InputError(path, cn ? line_of(cn) : 1, "an assignment needs [[case]] tables with 'name' and 'points'");
   for (const toml::node& n : *cases) {
-    const toml::table* c = n.as_table();
+    const toml::table& c = *n.as_table();
+    for (const auto& [k, v] : c)
+      if (k.str() != "name" && k.str() != "points")
+        throw InputError(path, line_of(&v), fmt::format("unknown key '{}' in [[case]] (known keys: name, points)", k.str()));
     AssignmentCase ac;
-    ac.name = (*c)["name"].value_or(std::string());
-    ac.points = (*c)["points"].value_or(1.0);
+    ac.name = str(c, "name").value_or("");
+    ac.points = num(c, "points").value_or(1.0);
     if (ac.name.empty()) throw InputError(path, line_of(&n), "a [[case]] needs a 'name' (a case of the library)");
-    if (!(ac.points >= 0.0)) throw InputError(path, line_of(&n), "'points' must be >= 0");
+    if (!(ac.points >= 0.0 && ac.points <= 1e6)) throw InputError(path, line_of(c.get("points")), "'points' must lie in [0, 1e6]");
     a.cases.push_back(ac);
   }
   return a;
@@ -200,24 +237,71 @@ std::string name_the_mistake(const ref::Scene& scene, const ref::Expected& ex, c
 
 namespace {
 
-nlohmann::json to_json(const CaseGrade& g) {
-  return {{"name", g.name},     {"points", g.points},         {"max_points", g.max_points}, {"verdict", g.verdict},
-          {"reason", g.reason}, {"attribution", g.attribution}, {"log", g.log},             {"max_error", g.max_error},
-          {"images", g.images}, {"seconds", g.seconds},    {"mistake", g.mistake}, {"worst", g.worst}};
+// A double that may be NaN or infinite (a shader's output can be): JSON has no such numbers, so
+// those travel as strings.
+nlohmann::json number_json(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
 }
-CaseGrade from_json(const nlohmann::json& j) {
+nlohmann::json to_json(const CaseGrade& g) {
+  return {{"name", g.name},     {"points", g.points},         {"max_points", g.max_points},      {"verdict", g.verdict},
+          {"reason", g.reason}, {"attribution", g.attribution}, {"log", g.log},                  {"max_error", number_json(g.max_error)},
+          {"images", g.images}, {"seconds", g.seconds},       {"mistake", g.mistake},            {"worst", g.worst}};
+}
+// What a child sends as one line; a line that is not such a record is a message of its own,
+// never an exception in the parent.
+std::optional<CaseGrade> from_json(const std::string& line, std::string& why) {
+  nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    why = "not JSON";
+    return std::nullopt;
+  }
   CaseGrade g;
-  g.name = j["name"], g.points = j["points"], g.max_points = j["max_points"], g.verdict = j["verdict"];
-  g.reason = j["reason"], g.attribution = j["attribution"], g.log = j["log"], g.max_error = j["max_error"];
-  g.images = j["images"].get<std::vector<std::string>>(), g.seconds = j["seconds"];
-  g.mistake = j.value("mistake", std::string());
-  g.worst = j.value("worst", std::vector<std::string>());
+  const auto text = [&](const char* k, std::string& out) {
+    if (!j.contains(k)) return true;
+    if (!j[k].is_string()) return false;
+    out = j[k].get<std::string>();
+    return true;
+  };
+  const auto number = [&](const char* k, double& out) {
+    if (!j.contains(k)) return true;
+    const nlohmann::json& v = j[k];
+    if (v.is_number()) out = v.get<double>();
+    else if (v == "nan") out = std::nan("");
+    else if (v == "inf") out = HUGE_VAL;
+    else if (v == "-inf") out = -HUGE_VAL;
+    else if (v.is_null()) out = std::nan("");
+    else return false;
+    return true;
+  };
+  const auto texts = [&](const char* k, std::vector<std::string>& out) {
+    if (!j.contains(k)) return true;
+    if (!j[k].is_array()) return false;
+    for (const auto& e : j[k]) {
+      if (!e.is_string()) return false;
+      out.push_back(e.get<std::string>());
+    }
+    return true;
+  };
+  const bool ok = text("name", g.name) && text("verdict", g.verdict) && text("reason", g.reason) &&
+                  text("attribution", g.attribution) && text("log", g.log) && text("mistake", g.mistake) &&
+                  number("points", g.points) && number("max_points", g.max_points) && number("max_error", g.max_error) &&
+                  number("seconds", g.seconds) && texts("images", g.images) && texts("worst", g.worst);
+  if (!ok || g.verdict.empty() || !std::isfinite(g.points) || !std::isfinite(g.max_points)) {
+    why = "a record with missing or mistyped fields";
+    return std::nullopt;
+  }
   return g;
+}
+std::string line_of_json(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 // In the child: grade cases [first, end) and write one JSON line per case as each finishes.
 [[noreturn]] void child(const Assignment& a, const std::vector<CaseSpec>& cases, const Submission& sub, std::size_t first,
-                        int fd, const GradeOptions& opt, const std::string& sub_dir) {
+                        int fd, const GradeOptions& opt, const std::string& sub_dir, pid_t parent) {
+  die_with_parent(parent);
   const rlim_t limit = static_cast<rlim_t>(a.memory_mb * 1024.0 * 1024.0);
   const rlimit rl{limit, limit};
   setrlimit(RLIMIT_AS, &rl);
@@ -233,7 +317,10 @@ CaseGrade from_json(const nlohmann::json& j) {
     try {
       backend = open_backend(opt.backend, bo);
     } catch (const std::exception& e) {  // no context: the machine's fault, not the shader's
-      const std::string line = nlohmann::json{{"error", e.what()}}.dump() + "\n";
+      const std::string why = a.memory_mb < 1e6 ? fmt::format("{} (the child's address space is limited to memory_mb = {:g} MiB)",
+                                                              e.what(), a.memory_mb)
+                                                : std::string(e.what());
+      const std::string line = line_of_json({{"error", why}});
       (void)!write(fd, line.data(), line.size());
       _exit(3);
     }
@@ -266,7 +353,7 @@ CaseGrade from_json(const nlohmann::json& j) {
       }
       g.points = ok ? g.max_points : 0.0;
       g.seconds = since(t0);
-      const std::string line = to_json(g).dump() + "\n";
+      const std::string line = line_of_json(to_json(g));
       if (write(fd, line.data(), line.size()) < 0) break;
     }
   } catch (const std::exception& e) {
@@ -277,7 +364,7 @@ CaseGrade from_json(const nlohmann::json& j) {
     g.max_points = a.cases[k].points;
     g.verdict = "crash";
     g.reason = std::string("the run failed: ") + e.what();
-    const std::string line = to_json(g).dump() + "\n";
+    const std::string line = line_of_json(to_json(g));
     (void)!write(fd, line.data(), line.size());
     rc = 4;
   }
@@ -285,12 +372,8 @@ CaseGrade from_json(const nlohmann::json& j) {
   _exit(rc);
 }
 
-void write_file(const std::string& path, const std::string& text) {
-  fs::create_directories(fs::path(path).parent_path());
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw EnvironmentError("cannot write " + path);
-}
+// Written whole or not at all (a temporary beside it, renamed over it)
+void write_file(const std::string& path, const std::string& text) { write_file_atomic(path, text); }
 
 // Gradescope's autograder results.json
 nlohmann::json gradescope(const SubmissionGrade& g) {
@@ -367,11 +450,12 @@ void run_isolated(const Assignment& a, const std::vector<CaseSpec>& cases, const
     int fds[2];
     if (pipe(fds) != 0) throw EnvironmentError("cannot make a pipe for a child process");
     std::cout.flush();
+    const pid_t parent = getpid();
     const pid_t pid = fork();
     if (pid < 0) throw EnvironmentError("cannot fork a child process");
     if (pid == 0) {
       close(fds[0]);
-      child(a, cases, sub, next, fds[1], opt, sub_dir);
+      child(a, cases, sub, next, fds[1], opt, sub_dir, parent);
     }
     close(fds[1]);
     std::string buf;
@@ -421,16 +505,29 @@ void run_isolated(const Assignment& a, const std::vector<CaseSpec>& cases, const
         break;
       }
       buf.append(chunk.data(), static_cast<std::size_t>(n));
-      for (std::size_t nl = buf.find('\n'); nl != std::string::npos; nl = buf.find('\n')) {
-        const nlohmann::json j = nlohmann::json::parse(buf.substr(0, nl));
+      for (std::size_t nl = buf.find('\n'); nl != std::string::npos && next < cases.size(); nl = buf.find('\n')) {
+        const std::string line = buf.substr(0, nl);
         buf.erase(0, nl + 1);
-        if (j.contains("error")) {  // the child could not run at all (no context): the environment's fault
+        const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+        if (j.is_object() && j.contains("error") && j["error"].is_string()) {
+          // the child could not run at all (no context): the environment's fault
           kill(pid, SIGKILL);
           waitpid(pid, nullptr, 0);
           close(fds[0]);
           throw EnvironmentError(j["error"].get<std::string>());
         }
-        g.cases.push_back(from_json(j));
+        std::string why;
+        std::optional<CaseGrade> c = from_json(line, why);
+        if (!c) {  // validated, never trusted: a garbled record is this case's crash
+          c = CaseGrade{};
+          c->verdict = "crash";
+          c->reason = "the process grading it sent an unreadable result (" + why + ")";
+        }
+        // The parent's own names and points, whatever the child said
+        c->name = cases[next].name;
+        c->max_points = a.cases[next].points;
+        c->points = std::clamp(c->points, 0.0, c->max_points);
+        g.cases.push_back(*c);
         ++next;
         budget = a.timeout_seconds;
         started = Clock::now();
@@ -463,16 +560,29 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
   for (const std::string& p : paths)
     for (const std::string& s : list_submissions(p)) subs.push_back(s);
   std::vector<SubmissionGrade> grades;
+  // Folder names unique in the batch and safe (bob.js, bob.html and a folder bob are three
+  // submissions: bob, bob-2, bob-3); the gradebook's own file name is taken
+  std::set<std::string> taken{"gradebook.csv"};
+  const auto gradebook = [&] {
+    std::string csv = "submission,score,max_score,status";
+    for (const CaseSpec& c : cases) csv += "," + csv_field(c.name);
+    csv += "\n";
+    for (const SubmissionGrade& g : grades) {
+      csv += fmt::format("{},{:g},{:g},{}", csv_field(g.name), g.score, g.max_score, g.status);
+      for (const CaseGrade& c : g.cases) csv += fmt::format(",{:g}", c.points);
+      csv += "\n";
+    }
+    write_file(opt.out_dir + "/gradebook.csv", csv);
+  };
   for (const std::string& path : subs) {
     const auto t0 = Clock::now();
     SubmissionGrade g;
     g.path = path;
-    g.name = fs::path(path).stem().string();
+    g.name = unique_folder_name(fs::path(path).stem().string(), taken);
     for (const AssignmentCase& ac : a.cases) g.max_score += ac.points;
     std::optional<Submission> sub;
     try {
       sub = load_submission(path);
-      g.name = sub->name;
     } catch (const InputError& e) {
       g.status = std::string(e.what()).find("no shaders") != std::string::npos ? "no-shaders" : "input-error";
       g.message = e.what();
@@ -486,23 +596,17 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
         g.cases.push_back(c);
       }
     }
-    const std::string sub_dir = opt.out_dir + "/" + g.name;
+    const std::string sub_dir = confined_path(opt.out_dir, g.name);
     if (sub) run_isolated(a, cases, *sub, opt, sub_dir, g);
     for (const CaseGrade& c : g.cases) g.score += c.points;
     g.seconds = since(t0);
-    write_file(sub_dir + "/results.json", gradescope(g).dump(2) + "\n");
-    write_file(sub_dir + "/report.html", html_report(a, g, sub ? &*sub : nullptr));
+    // On disk the moment it exists: a killed batch keeps every finished submission
+    write_file(sub_dir + "/results.json", gradescope(g).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    write_file(sub_dir + "/report.html", utf8_clean(html_report(a, g, sub ? &*sub : nullptr)));
     grades.push_back(std::move(g));
+    gradebook();
   }
-  std::string csv = "submission,score,max_score,status";
-  for (const CaseSpec& c : cases) csv += "," + csv_field(c.name);
-  csv += "\n";
-  for (const SubmissionGrade& g : grades) {
-    csv += fmt::format("{},{:g},{:g},{}", csv_field(g.name), g.score, g.max_score, g.status);
-    for (const CaseGrade& c : g.cases) csv += fmt::format(",{:g}", c.points);
-    csv += "\n";
-  }
-  write_file(opt.out_dir + "/gradebook.csv", csv);
+  if (grades.empty()) gradebook();
   return grades;
 }
 

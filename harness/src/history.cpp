@@ -1,4 +1,5 @@
 #include "shadecheck/history.h"
+#include "shadecheck/safety.h"
 
 #include <algorithm>
 #include <chrono>
@@ -314,7 +315,14 @@ RunRecord record_of_results_file(const std::string& path) {
       m.case_name = c.value("case", "");
       m.target = c.value("target", "");
       if (c.contains("mutant")) m.mutant = c["mutant"].value("name", "");
+      if (!c["id"].is_string() || !c["verdict"].is_string())
+        throw InputError(path, 0, fmt::format("result {}: id and verdict must be text", n));
       m.status = c["verdict"].get<std::string>();
+      static const char* known[] = {"pass", "warn", "fail", "undefined-only", "not-applicable", "compile-error",
+                                    "interface-error", "case-error", "crash", "timeout"};
+      if (std::none_of(std::begin(known), std::end(known), [&](const char* k) { return m.status == k; }))
+        throw InputError(path, 0, fmt::format("result {} ({}): unknown verdict '{}'", n, utf8_clean(c["id"].get<std::string>()),
+                                              utf8_clean(m.status)));
       m.flake = flaky.count(m.id) > 0;
       m.reason = c.value("reason", "");
       m.image_hash = c.value("image_hash", "");
@@ -577,11 +585,13 @@ int History::prune(int keep) {
 }
 
 RunRecord load_run(const std::string& ref, const std::string& history_path) {
-  if (fs::is_regular_file(ref) && fs::path(ref).extension() == ".json") return record_of_results_file(ref);
+  const std::string ext = fs::path(ref).extension().string();
+  if (fs::is_regular_file(ref) && (ext == ".json" || ext == ".jsonl")) return record_of_results_file(ref);
   if (fs::is_directory(ref)) {
-    const fs::path inside = fs::path(ref) / "results.json";
-    if (!fs::is_regular_file(inside)) throw InputError(ref, 0, "a folder without a results.json (a run's --out folder has one)");
-    return record_of_results_file(inside.string());
+    // A run that completed has results.json; one that was killed, only its journal
+    for (const char* name : {"results.json", "results.jsonl"})
+      if (const fs::path inside = fs::path(ref) / name; fs::is_regular_file(inside)) return record_of_results_file(inside.string());
+    throw InputError(ref, 0, "a folder without a results.json or results.jsonl (a run's --out folder has one)");
   }
   if (!fs::exists(history_path))
     throw InputError(ref, 0, "neither a results.json file (or a folder with one) nor a run of a history (there is none at " +

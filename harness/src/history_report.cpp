@@ -66,7 +66,7 @@ std::string trend_svg(const std::vector<TrendPoint>& t, int width, int height) {
                      "{}, band use {}{}</title></circle>",
                      x_at(i), y_at(v[i]), i + 1 == t.size() ? 3 : 2, std::isfinite(v[i]) ? (ok ? "#246" : "#c00") : "none",
                      ok ? "#246" : "#c00", p.run.run_id, p.run.label.empty() ? "" : " (" + html_escape(p.run.label) + ")",
-                     p.m.status, metric(p.m.max_error), p.m.unit, metric(p.m.band_use),
+                     html_escape(p.m.status), metric(p.m.max_error), html_escape(p.m.unit), metric(p.m.band_use),
                      changed ? ", pixels changed" : "");
   }
   return s + "</svg>";
@@ -114,7 +114,7 @@ void write_run_html(const RunReport& rep, const RunInfo& info,
     h += "<tr><td>" + html_escape(r.id) + "</td><td class=\"" + cls + "\" title=\"" + html_escape(r.reason) + "\">" +
          html_escape(v) + "</td>";
     if (r.has_compare)
-      h += fmt::format("<td class=\"n\">{:.3g} {}</td><td class=\"n\">{}</td>", r.cmp.max_error, r.cmp.unit,
+      h += fmt::format("<td class=\"n\">{:.3g} {}</td><td class=\"n\">{}</td>", r.cmp.max_error, html_escape(r.cmp.unit),
                        std::isfinite(r.cmp.max_band_use) ? fmt::format("{:.3g}", r.cmp.max_band_use) : "-");
     else
       h += "<td></td><td></td>";

@@ -16,6 +16,9 @@
 #include <cstdlib>
 #include <iostream>
 
+#include <csignal>
+#include <cstring>
+
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -24,12 +27,26 @@
 #include "shadecheck/errors.h"
 #include "shadecheck/grade.h"
 #include "shadecheck/history.h"
+#include "shadecheck/process.h"
+#include "shadecheck/safety.h"
 #include "shadecheck/report.h"
 
 #include <nlohmann/json.hpp>
 #include "shadecheck/runner.h"
 
 namespace {
+
+// SIGINT / SIGTERM during `run`: the signal's number; the runner stops, the command keeps what is done
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop_signal(int sig) { g_stop = sig; }
+void catch_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a blocking poll returns at once
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 // Runs a subcommand's body; bad input and an unusable environment end it with their message and
 // exit code 2 (never an uncaught exception).
@@ -61,6 +78,7 @@ int judge_against_baseline(const shadecheck::RunOptions& opt, const shadecheck::
   using namespace shadecheck;
   std::vector<std::string> rerun_passed;
   for (const CaseResult& r : report.results) {
+    if (!report.interrupted.empty()) break;  // no reruns after an interruption
     if (!r.mutant.empty() || r.verdict == Verdict::pass || r.verdict == Verdict::warn ||
         r.verdict == Verdict::undefined_only || r.verdict == Verdict::not_applicable)
       continue;
@@ -71,6 +89,8 @@ int judge_against_baseline(const shadecheck::RunOptions& opt, const shadecheck::
     again.shard = again.shards = 1;
     again.out_dir.clear();
     again.write_images = false;
+    again.on_result = nullptr;  // the rerun is judged here, not printed or journalled as a run of its own
+    again.on_driver = nullptr;
     try {
       const RunReport rr = run_suite(again);
       for (const CaseResult& x : rr.results)
@@ -85,7 +105,7 @@ int judge_against_baseline(const shadecheck::RunOptions& opt, const shadecheck::
   for (const std::string& f : b.unexpected_passes) std::cout << "UNEXPECTED PASS " << f << " (update the baseline)\n";
   std::cout << fmt::format("Baseline: {} regression(s), {} unexpected pass(es), {} flake(s)\n", b.regressions.size(),
                            b.unexpected_passes.size(), b.flakes.size());
-  if (!report.input_errors.empty()) return 2;
+  if (!report.input_errors.empty() || !report.interrupted.empty()) return 2;
   return b.ok() ? 0 : 1;
 }
 
@@ -109,12 +129,57 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
 
   // Fixed thread count for llvmpipe, unless the environment sets one: runs are reproducible.
   if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", std::to_string(gl_threads).c_str(), 1);
+  std::string selection;
+  for (const std::string& p : opt.paths) selection += p + " ";
+  selection += fmt::format("--filter {} --target {} --shard {}/{}", opt.filter, target, opt.shard, opt.shards);
+  const nlohmann::json selection_json{{"paths", opt.paths}, {"filter", opt.filter}, {"target", target},
+                                      {"shard", opt.shard}, {"shards", opt.shards}};
+  // The output folder is checked before anything runs, and every result is appended to its
+  // journal the moment it exists: a killed run leaves what it finished
+  Journal journal;
+  if (!opt.out_dir.empty()) {
+    journal = Journal(opt.out_dir + "/results.jsonl");
+    journal.append(nlohmann::json{{"schema", "shadecheck.journal"},
+                                  {"schema_version", kJournalSchemaVersion},
+                                  {"shadecheck_version", SHADECHECK_VERSION},
+                                  {"selection", selection_json}}
+                       .dump());
+  }
+  const auto jline = [](const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); };
+  std::string journal_error;
+  const auto journal_append = [&](const nlohmann::json& j) {
+    try {
+      journal.append(jline(j));
+    } catch (const std::exception& e) {
+      if (journal_error.empty()) journal_error = e.what();
+    }
+  };
+  std::string cpu = cpu_model(), lp = std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : "unset";
+  opt.on_driver = [&](const DriverInfo& d) {
+    std::cout << fmt::format("shadecheck {} | {} ({}) | {} | {} | LP_NUM_THREADS={} | {}\n", SHADECHECK_VERSION, d.backend,
+                             d.context, d.renderer, d.version, lp, cpu)
+              << std::flush;
+    journal_append({{"producer",
+                     {{"backend", d.backend}, {"context", d.context}, {"gl_vendor", d.vendor}, {"gl_renderer", d.renderer},
+                      {"gl_version", d.version}, {"glsl_version", d.glsl_version}, {"mesa_version", d.mesa_version},
+                      {"cpu", cpu}, {"lp_num_threads", lp}}}});
+  };
+  opt.on_result = [&](const CaseResult& r) {
+    std::cout << terminal_line(r) << "\n" << std::flush;
+    journal_append(case_json(r));
+  };
+  opt.stop = &g_stop;
+  g_stop = 0;
+  catch_stop_signals();
   const RunReport report = run_suite(opt);
-  std::cout << fmt::format("shadecheck {} | {} ({}) | {} | {} | LP_NUM_THREADS={} | {}\n", SHADECHECK_VERSION,
-                           report.driver.backend, report.driver.context, report.driver.renderer, report.driver.version,
-                           report.lp_num_threads, report.cpu);
-  for (const std::string& e : report.input_errors) std::cout << "ERROR  " << e << "\n";
-  for (const CaseResult& r : report.results) std::cout << terminal_line(r) << "\n";
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  for (const std::string& e : report.input_errors) {
+    std::cout << "ERROR  " << terminal_safe(e) << "\n";
+    journal_append({{"input_error", e}});
+  }
+  if (!report.interrupted.empty())
+    std::cout << fmt::format("INTERRUPTED     by {}: {}; what finished is kept\n", strsignal(g_stop), report.interrupted);
   for (const MutantSummary& m : report.mutants) {
     if (m.runs == 0) continue;
     std::cout << fmt::format("{:<15} {} ({}): failed {} of {} runs\n", m.caught() ? "MUTANT CAUGHT" : "MUTANT MISSED",
@@ -127,6 +192,7 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
   // The results first, so that nothing is lost if the history cannot be written
   if (!opt.out_dir.empty()) {
     nlohmann::json extra = nlohmann::json::object();
+    extra["selection"] = selection_json;
     if (judged)
       extra["baseline"] = {{"baseline_file", baseline_file},   {"flakes_file", flakes_file},
                            {"regressions", outcome.regressions}, {"unexpected_passes", outcome.unexpected_passes},
@@ -144,9 +210,6 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
     try {
       const auto t0 = std::chrono::steady_clock::now();
       History h(hist.path);
-      std::string selection;
-      for (const std::string& p : opt.paths) selection += p + " ";
-      selection += fmt::format("--filter {} --target {} --shard {}/{}", opt.filter, target, opt.shard, opt.shards);
       RunRecord rec = record_of(report, hist.label, selection);
       for (CaseMetrics& m : rec.results)
         m.flake = std::find(outcome.flake_ids.begin(), outcome.flake_ids.end(), m.id) != outcome.flake_ids.end();
@@ -166,9 +229,14 @@ int run_command(shadecheck::RunOptions opt, const std::string& target, const std
     write_run_html(report, recorded, trends, opt.out_dir + "/report.html");
     std::cout << "Results: " << opt.out_dir << "/results.json, junit.xml, results.csv, failures.csv, report.html\n";
   }
+  journal_append({{"end", {{"exit_code", code}, {"wall_seconds", report.wall_seconds}}}});
   if (!history_error.empty()) {
     std::cerr << "shadecheck: the run is not recorded in the history: " << history_error
               << " (--history FILE elsewhere, or --no-history)\n";
+    return 2;
+  }
+  if (!journal_error.empty()) {
+    std::cerr << "shadecheck: the journal is incomplete: " << journal_error << "\n";
     return 2;
   }
   return code;
@@ -202,6 +270,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   run->add_flag("--no-images", no_images, "write results.json only");
+  run->add_option("--case-timeout", opt.case_timeout,
+                  "seconds one run of a case may take (its process is killed: verdict timeout); 0: no worker process, no limit")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
 
   std::vector<std::string> list_paths;
   bool markdown = false;
@@ -419,17 +491,20 @@ int main(int argc, char** argv) {
       const Assignment a = load_assignment(assignment_file);
       const std::vector<SubmissionGrade> grades = shadecheck::grade(a, submissions, gopt);
       for (const SubmissionGrade& g : grades) {
+        // Student text (names, driver logs with a student's #error) never reaches the terminal raw
         std::cout << fmt::format("{:<32} {:>6g} / {:<6g} {}\n", g.name, g.score, g.max_score,
-                                 g.status == "graded" ? fmt::format("({:.2f} s)", g.seconds) : g.status + ": " + g.message);
+                                 g.status == "graded" ? fmt::format("({:.2f} s)", g.seconds)
+                                                      : g.status + ": " + terminal_safe(g.message));
         for (const CaseGrade& c : g.cases) {
           std::cout << fmt::format("    {:<14} {:<40} {:>5g} / {:<5g} {}\n", c.verdict, c.name, c.points, c.max_points,
-                                   c.points >= c.max_points ? c.attribution : c.reason);
+                                   terminal_safe(c.points >= c.max_points ? c.attribution : c.reason));
           if (c.points < c.max_points && !c.mistake.empty()) std::cout << "                   looks like: " << c.mistake << "\n";
           if (c.points < c.max_points && !c.attribution.empty()) std::cout << "                   terms: " << c.attribution << "\n";
         }
       }
-      std::cout << fmt::format("Graded {} submission(s) in {:.2f} s; gradebook: {}/gradebook.csv\n", grades.size(),
-                               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), gopt.out_dir);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cout << fmt::format("Graded {} submission(s) in {:.2f} s ({:.2f} s per submission); gradebook: {}/gradebook.csv\n",
+                               grades.size(), wall, grades.empty() ? 0.0 : wall / double(grades.size()), gopt.out_dir);
       return 0;
     });
   }

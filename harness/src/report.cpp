@@ -1,6 +1,8 @@
 #include "shadecheck/report.h"
 
 #include "shadecheck/errors.h"
+#include "shadecheck/process.h"
+#include "shadecheck/safety.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,7 +42,8 @@ std::string terminal_line(const CaseResult& r) {
     else if (r.verdict == Verdict::pass || r.verdict == Verdict::warn) status = "SURVIVED";
   }
   std::string line = fmt::format("{:<15} {:<66} {:<32} {:>8.1f} ms", status, r.id, error_text(r), r.time.total() * 1e3);
-  if (r.verdict != Verdict::pass) line += "\n" + std::string(16, ' ') + r.reason;
+  if (r.verdict != Verdict::pass) line += "\n" + std::string(16, ' ') + terminal_safe(r.reason);
+  if (!r.write_error.empty()) line += "\n" + std::string(16, ' ') + "images not written: " + terminal_safe(r.write_error);
   if (r.verdict == Verdict::fail && r.has_compare && r.cmp.compared > 0 && r.cmp.reason.find("@ (") == std::string::npos) {
     static const char* ch = "RGBA";
     const PixelError& w = r.cmp.worst;
@@ -48,7 +51,7 @@ std::string terminal_line(const CaseResult& r) {
                         ch[w.channel], w.expected, w.actual);
   }
   if (!r.log.empty()) {
-    std::string log = r.log;
+    std::string log = terminal_safe(r.log);
     while (!log.empty() && log.back() == '\n') log.pop_back();
     std::string indented;
     std::size_t start = 0;
@@ -139,7 +142,19 @@ nlohmann::json results_json(const RunReport& rep) {
   j["exit_code"] = rep.exit_code();
   j["input_errors"] = rep.input_errors;
   nlohmann::json cases = nlohmann::json::array();
-  for (const CaseResult& r : rep.results) {
+  for (const CaseResult& r : rep.results) cases.push_back(case_json(r));
+  j["results"] = std::move(cases);
+  nlohmann::json mutants = nlohmann::json::array();
+  for (const MutantSummary& m : rep.mutants)
+    mutants.push_back({{"name", m.name}, {"mistake", m.mistake}, {"file", m.file}, {"runs", m.runs},
+                       {"failed_runs", m.failed}, {"caught", m.caught()}});
+  j["mutants"] = std::move(mutants);
+  if (!rep.interrupted.empty()) j["interrupted"] = rep.interrupted;
+  j["planned_runs"] = rep.planned;
+  return j;
+}
+
+nlohmann::json case_json(const CaseResult& r) {
     nlohmann::json c{{"id", r.id},
                      {"case", r.case_name},
                      {"case_file", r.case_file},
@@ -181,24 +196,14 @@ nlohmann::json results_json(const RunReport& rep) {
                       {"coverage_extra", m.extra},
                       {"worst_pixels", worst}};
     }
-    cases.push_back(std::move(c));
-  }
-  j["results"] = std::move(cases);
-  nlohmann::json mutants = nlohmann::json::array();
-  for (const MutantSummary& m : rep.mutants)
-    mutants.push_back({{"name", m.name}, {"mistake", m.mistake}, {"file", m.file}, {"runs", m.runs},
-                       {"failed_runs", m.failed}, {"caught", m.caught()}});
-  j["mutants"] = std::move(mutants);
-  return j;
+    if (!r.write_error.empty()) c["write_error"] = r.write_error;
+    return c;
 }
 
 void write_results_json(const RunReport& rep, const std::string& path, const nlohmann::json& extra) {
-  fs::create_directories(fs::path(path).parent_path());
   nlohmann::json j = results_json(rep);
   for (const auto& [k, v] : extra.items()) j[k] = v;
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw EnvironmentError("cannot write " + path);
+  write_file_atomic(path, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 std::string effects_matrix_markdown(const Suite& suite) {
@@ -227,9 +232,63 @@ std::string case_list(const Suite& suite) {
   return out;
 }
 
+namespace {
+
+// A journal (results.jsonl, what `run` appends as it goes) as a results document: what a run
+// that was killed left is readable by everything that reads results.json.
+nlohmann::json results_of_journal(const std::string& path, std::istream& in) {
+  nlohmann::json j{{"schema", "shadecheck.results"}, {"schema_version", kResultsSchemaVersion}, {"input_errors", nlohmann::json::array()},
+                   {"mutants", nlohmann::json::array()}, {"journal", path}};
+  nlohmann::json results = nlohmann::json::array();
+  std::string line;
+  bool ended = false;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    nlohmann::json e = nlohmann::json::parse(line, nullptr, false);
+    if (e.is_discarded() || !e.is_object()) {
+      // A line cut by the kill is the journal's last; anywhere else the file is damaged
+      if (in.peek() == EOF) break;
+      throw InputError(path, n, "not a journal line (JSON object)");
+    }
+    if (n == 1) {
+      if (e.value("schema", "") != "shadecheck.journal") throw InputError(path, 1, "not a shadecheck journal");
+      if (e.value("schema_version", 0) > kJournalSchemaVersion)
+        throw InputError(path, 1, fmt::format("journal schema version {} is newer than this shadecheck reads ({})",
+                                              e.value("schema_version", 0), kJournalSchemaVersion));
+      for (const char* k : {"shadecheck_version", "selection"})
+        if (e.contains(k)) j[k] = e[k];
+      continue;
+    }
+    if (e.contains("producer")) {
+      j["producer"] = e["producer"];
+    } else if (e.contains("input_error") && e["input_error"].is_string()) {
+      j["input_errors"].push_back(e["input_error"]);
+    } else if (e.contains("end") && e["end"].is_object()) {
+      ended = true;
+      for (const auto& [k, v] : e["end"].items()) j[k] = v;
+    } else if (e.contains("id") && e.contains("verdict")) {
+      results.push_back(std::move(e));
+    } else {
+      throw InputError(path, n, "a journal line that is neither a producer, a result nor the end");
+    }
+  }
+  j["results"] = std::move(results);
+  if (!ended) {
+    j["interrupted"] = "the journal has no end: the run was killed or is still going";
+    j["exit_code"] = 2;
+  }
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json read_results_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "not a results file (no such regular file)");
+  if (fs::file_size(path, ec) > (1u << 30)) throw InputError(path, 0, "a results file over 1 GiB");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot read the results file");
+  if (fs::path(path).extension() == ".jsonl") return results_of_journal(path, in);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
@@ -248,17 +307,56 @@ nlohmann::json merge_results(const std::vector<std::string>& files) {
   nlohmann::json merged;
   nlohmann::json results = nlohmann::json::array(), errors = nlohmann::json::array(), shards = nlohmann::json::array();
   std::map<std::string, nlohmann::json> mutants;
+  std::map<std::string, std::string> id_from;    // run id -> the file it came from
+  std::map<int, std::string> shard_from;         // shard k -> the file
+  int shard_count = 0;
   double wall = 0.0;
   for (const std::string& f : files) {
     const nlohmann::json j = read_results_file(f);
+    // Every field read is checked first: a file is merged whole or refused with its name
+    const auto bad = [&](const std::string& why) { throw InputError(f, 0, "cannot be merged: " + why); };
+    if (!j.contains("producer") || !j["producer"].is_object()) bad("no 'producer' object");
+    if (!j.contains("results") || !j["results"].is_array()) bad("no 'results' array");
+    if (j.contains("input_errors") && !j["input_errors"].is_array()) bad("'input_errors' is not an array");
+    if (j.contains("mutants") && !j["mutants"].is_array()) bad("'mutants' is not an array");
+    if (j.contains("interrupted")) bad("the run was interrupted (" + j["interrupted"].dump() + "): run the shard again");
     if (merged.is_null()) {
       merged = j;
     } else if (j["producer"] != merged["producer"]) {
       throw InputError(f, 0, "produced by another backend or machine than " + files.front() + ": shards must match");
     }
-    for (const auto& r : j["results"]) results.push_back(r);
-    for (const auto& e : j["input_errors"]) errors.push_back(e);
-    for (const auto& m : j["mutants"]) {
+    if (j.contains("selection") && j["selection"].is_object() && j["selection"].contains("shard")) {
+      const nlohmann::json& sel = j["selection"];
+      if (!sel["shard"].is_number_integer() || !sel.value("shards", nlohmann::json()).is_number_integer())
+        bad("'selection' has no whole shard K/N");
+      const int k = sel["shard"].get<int>(), n = sel["shards"].get<int>();
+      if (shard_count != 0 && n != shard_count)
+        bad(fmt::format("shard {}/{}, but {} is of {} shards", k, n, shard_from.begin()->second, shard_count));
+      shard_count = n;
+      if (const auto it = shard_from.find(k); it != shard_from.end())
+        bad(fmt::format("shard {}/{} is also {}: the same shard twice", k, n, it->second));
+      shard_from[k] = f;
+    }
+    std::size_t index = 0;
+    for (const auto& r : j["results"]) {
+      ++index;
+      if (!r.is_object() || !r.contains("id") || !r["id"].is_string() || !r.contains("verdict") || !r["verdict"].is_string())
+        bad(fmt::format("result {} has no id or verdict", index));
+      const std::string id = r["id"].get<std::string>();
+      if (const auto it = id_from.find(id); it != id_from.end())
+        bad(fmt::format("run '{}' is also in {}: a shard merged twice?", id, it->second));
+      id_from[id] = f;
+      results.push_back(r);
+    }
+    for (const auto& e : j.value("input_errors", nlohmann::json::array())) {
+      if (!e.is_string()) bad("an input error that is not text");
+      // Every shard loads every file, so each reports the same bad files: once in the merge
+      if (std::find(errors.begin(), errors.end(), e) == errors.end()) errors.push_back(e);
+    }
+    for (const auto& m : j.value("mutants", nlohmann::json::array())) {
+      if (!m.is_object() || !m.contains("name") || !m["name"].is_string() || !m.value("runs", nlohmann::json()).is_number_integer() ||
+          !m.value("failed_runs", nlohmann::json()).is_number_integer())
+        bad("a mutant without name, runs and failed_runs");
       auto& t = mutants[m["name"].get<std::string>()];
       if (t.is_null()) {
         t = m;
@@ -269,12 +367,19 @@ nlohmann::json merge_results(const std::vector<std::string>& files) {
       t["failed_runs"] = t["failed_runs"].get<int>() + m["failed_runs"].get<int>();
       t["caught"] = t["failed_runs"].get<int>() > 0;
     }
-    wall = std::max(wall, j.value("wall_seconds", 0.0));
-    shards.push_back({{"file", f}, {"wall_seconds", j.value("wall_seconds", 0.0)}});
+    const double w = j.contains("wall_seconds") && j["wall_seconds"].is_number() ? j["wall_seconds"].get<double>() : 0.0;
+    wall = std::max(wall, w);
+    shards.push_back({{"file", f}, {"wall_seconds", w}});
   }
+  if (shard_count > 0)
+    for (int k = 1; k <= shard_count; ++k)
+      if (!shard_from.count(k))
+        throw InputError(files.front(), 0, fmt::format("shard {}/{} is missing from the merge: give all {} shards", k, shard_count, shard_count));
   std::sort(results.begin(), results.end(), [](const nlohmann::json& a, const nlohmann::json& b) { return a["id"] < b["id"]; });
+  // The exit code the unsharded run would give (RunReport::exit_code)
   int code = errors.empty() ? 0 : 2;
   for (const auto& r : results) {
+    if (r.contains("write_error")) code = 2;
     if (r.contains("mutant")) continue;
     const std::string v = r["verdict"];
     if (v == "compile-error" || v == "interface-error" || v == "case-error") code = 2;
@@ -291,6 +396,8 @@ nlohmann::json merge_results(const std::vector<std::string>& files) {
   merged["wall_seconds"] = wall;
   merged["exit_code"] = code;
   merged["merged_from"] = shards;
+  merged.erase("selection");
+  merged.erase("baseline");
   return merged;
 }
 

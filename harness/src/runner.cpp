@@ -4,12 +4,25 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <iostream>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "shadecheck/golden.h"
 #include "shadecheck/profile.h"
 #include "shadecheck/reference/raster.h"
+#include "shadecheck/process.h"
 #include "shadecheck/report.h"
+#include "shadecheck/safety.h"
 
 namespace shadecheck {
 
@@ -69,13 +82,17 @@ std::string not_applicable_reason(const Program& p, const Profile& profile, cons
 }  // namespace
 
 int RunReport::exit_code() const {
-  if (!input_errors.empty()) return 2;
+  if (!input_errors.empty() || !interrupted.empty()) return 2;
   bool failed = false;
   for (const CaseResult& r : results) {
     switch (r.verdict) {
       case Verdict::compile_error:
       case Verdict::interface_error:
       case Verdict::case_error: return 2;
+      default: break;
+    }
+    if (!r.write_error.empty()) return 2;
+    switch (r.verdict) {
       case Verdict::fail:
       case Verdict::crash:
       case Verdict::timeout:
@@ -151,10 +168,17 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
     if (write_images && !out_dir.empty()) {
       const auto t3 = Clock::now();
       const std::string rel = run_name + "/" + target_name(t);
-      r.images = write_case_images(out_dir + "/" + rel, ex, frame.color, r.cmp, t, r.tolerance);
-      for (auto& f : r.images) f = rel + "/" + f;
+      try {  // a full disk or a refused path costs this run its images, not its verdict
+        r.images = write_case_images(confined_path(out_dir, rel), ex, frame.color, r.cmp, t, r.tolerance);
+        for (auto& f : r.images) f = rel + "/" + f;
+      } catch (const std::exception& e) {
+        r.images.clear();
+        r.write_error = e.what();
+      }
       r.time.write = since(t3);
     }
+    // The per-pixel error map served the images; results keep only what the reports need
+    std::vector<float>().swap(r.cmp.error_map);
     if (keep_actual) r.actual = frame.color;
     r.image_hash = fnv1a64_hex(std::string(reinterpret_cast<const char*>(frame.color.rgba.data()),
                                            frame.color.rgba.size() * sizeof(float)));
@@ -169,6 +193,207 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
   return r;
 }
 
+namespace {
+
+// One run of the suite: a case on a target, with its own shaders or a mutant's
+struct Job {
+  std::size_t c;
+  Target t;
+  int mutant;  // index into the suite's mutants, or -1
+};
+
+// What a worker sends of a result (the parent knows the case, target, tolerance and ids itself)
+nlohmann::json num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
+}
+double num_of(const nlohmann::json& j) {
+  if (j.is_number()) return j.get<double>();
+  if (j == "inf") return HUGE_VAL;
+  if (j == "-inf") return -HUGE_VAL;
+  if (j == "nan" || j.is_null()) return std::nan("");
+  throw std::runtime_error("not a number");
+}
+nlohmann::json pixel_wire(const PixelError& p) {
+  return {p.x, p.y, p.channel, num(p.expected), num(p.actual), num(p.error), num(p.band_lo), num(p.band_hi), num(p.excess)};
+}
+PixelError pixel_of(const nlohmann::json& j) {
+  PixelError p;
+  p.x = j.at(0).get<int>(), p.y = j.at(1).get<int>(), p.channel = std::clamp(j.at(2).get<int>(), 0, 3);
+  p.expected = num_of(j.at(3)), p.actual = num_of(j.at(4)), p.error = num_of(j.at(5));
+  p.band_lo = num_of(j.at(6)), p.band_hi = num_of(j.at(7)), p.excess = num_of(j.at(8));
+  return p;
+}
+nlohmann::json wire(const CaseResult& r, std::size_t job) {
+  nlohmann::json j{{"job", job},
+                   {"verdict", static_cast<int>(r.verdict)},
+                   {"reason", r.reason},
+                   {"log", r.log},
+                   {"shader_hash", r.shader_hash},
+                   {"vertex", r.vertex_path},
+                   {"fragment", r.fragment_path},
+                   {"time", {r.time.reference, r.time.compile, r.time.draw, r.time.compare, r.time.write}},
+                   {"images", r.images},
+                   {"image_hash", r.image_hash},
+                   {"write_error", r.write_error}};
+  if (r.has_compare) {
+    const CompareResult& m = r.cmp;
+    nlohmann::json worst = nlohmann::json::array();
+    for (const PixelError& p : m.worst_pixels) worst.push_back(pixel_wire(p));
+    j["cmp"] = {{"verdict", static_cast<int>(m.verdict)},
+                {"reason", m.reason},
+                {"unit", m.unit},
+                {"counts", {m.full, m.partial, m.none, m.compared, m.undefined, m.over_fail, m.over_warn, m.nonfinite, m.missing, m.extra}},
+                {"values", {num(m.max_error), num(m.mean_error), num(m.rms_error), num(m.psnr_db), num(m.max_band_width),
+                            num(m.mean_band_width), num(m.max_excess), num(m.max_band_use), num(m.over_fail_percent)}},
+                {"worst", pixel_wire(m.worst)},
+                {"worst_pixels", worst}};
+  }
+  return j;
+}
+// Fills `r` (whose ids the parent set) from a worker's record; throws on a malformed one.
+void unwire(const nlohmann::json& j, CaseResult& r) {
+  const int v = j.at("verdict").get<int>();
+  if (v < 0 || v > static_cast<int>(Verdict::timeout)) throw std::runtime_error("no such verdict");
+  r.verdict = static_cast<Verdict>(v);
+  r.reason = j.at("reason").get<std::string>();
+  r.log = j.at("log").get<std::string>();
+  r.shader_hash = j.at("shader_hash").get<std::string>();
+  r.vertex_path = j.at("vertex").get<std::string>();
+  r.fragment_path = j.at("fragment").get<std::string>();
+  const nlohmann::json& t = j.at("time");
+  r.time = {t.at(0).get<double>(), t.at(1).get<double>(), t.at(2).get<double>(), t.at(3).get<double>(), t.at(4).get<double>()};
+  r.images = j.at("images").get<std::vector<std::string>>();
+  r.image_hash = j.at("image_hash").get<std::string>();
+  r.write_error = j.at("write_error").get<std::string>();
+  if (!j.contains("cmp")) return;
+  const nlohmann::json& c = j.at("cmp");
+  CompareResult& m = r.cmp;
+  r.has_compare = true;
+  m.verdict = static_cast<Verdict>(std::clamp(c.at("verdict").get<int>(), 0, static_cast<int>(Verdict::timeout)));
+  m.reason = c.at("reason").get<std::string>();
+  m.unit = c.at("unit").get<std::string>();
+  const nlohmann::json& n = c.at("counts");
+  std::size_t* counts[] = {&m.full, &m.partial, &m.none, &m.compared, &m.undefined, &m.over_fail, &m.over_warn, &m.nonfinite, &m.missing, &m.extra};
+  for (std::size_t k = 0; k < std::size(counts); ++k) *counts[k] = n.at(k).get<std::size_t>();
+  const nlohmann::json& x = c.at("values");
+  double* values[] = {&m.max_error, &m.mean_error, &m.rms_error, &m.psnr_db, &m.max_band_width, &m.mean_band_width, &m.max_excess, &m.max_band_use, &m.over_fail_percent};
+  for (std::size_t k = 0; k < std::size(values); ++k) *values[k] = num_of(x.at(k));
+  m.worst = pixel_of(c.at("worst"));
+  for (const nlohmann::json& p : c.at("worst_pixels")) m.worst_pixels.push_back(pixel_of(p));
+}
+
+std::string dump_line(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n"; }
+
+bool write_line(int fd, const std::string& line) {
+  std::size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = write(fd, line.data() + done, line.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// Runs jobs [first, end) in this process. `emit` gets each result as it is made.
+template <class Emit>
+void run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::size_t first, Renderer& renderer, const RunOptions& opt,
+              Emit&& emit) {
+  std::size_t cached = SIZE_MAX;
+  ref::Expected ex;
+  double ref_seconds = 0.0;
+  for (std::size_t k = first; k < jobs.size(); ++k) {
+    if (opt.stop && *opt.stop) return;
+    const Job& job = jobs[k];
+    const CaseSpec& c = suite.cases[job.c];
+    CaseResult r;
+    try {
+      if (cached != job.c) {
+        const auto tr = Clock::now();
+        ref::RasterOptions ropt;
+        ropt.precision = c.precision;
+        ex = ref::render(c.scene, ropt);
+        ref_seconds = since(tr);
+        cached = job.c;
+      } else {
+        ref_seconds = 0.0;  // one reference image serves every run of the case: its time goes to the first
+      }
+      r = run_case(renderer, c, ex, job.mutant < 0 ? nullptr : &suite.mutants[static_cast<std::size_t>(job.mutant)], job.t,
+                   opt.out_dir, opt.write_images);
+      r.time.reference = ref_seconds;
+    } catch (const std::bad_alloc&) {
+      cached = SIZE_MAX;
+      r = CaseResult{};
+      r.verdict = Verdict::crash;
+      r.reason = fmt::format("out of memory ({} x {} pixels: the reference holds about {} bytes a pixel)", c.scene.width,
+                             c.scene.height, kReferenceBytesPerPixel);
+    } catch (const std::exception& e) {
+      r = CaseResult{};
+      r.verdict = Verdict::crash;
+      r.reason = std::string("the run failed: ") + e.what();
+    }
+    if (!emit(k, r)) return;
+  }
+}
+
+// The parent's half of a result: the ids and what the case says, whatever the worker sent
+void fill_from_case(CaseResult& r, const Suite& suite, const Job& job) {
+  const CaseSpec& c = suite.cases[job.c];
+  const MutantSpec* m = job.mutant < 0 ? nullptr : &suite.mutants[static_cast<std::size_t>(job.mutant)];
+  r.case_name = c.name;
+  r.case_file = c.file;
+  r.case_hash = c.file_hash;
+  r.mutant = m ? m->name : std::string();
+  r.mistake = m ? m->mistake : std::string();
+  r.target = job.t;
+  r.effects = ref::derive_effects(c.scene).describe();
+  r.tolerance = c.tolerance(job.t);
+  r.id = c.name + (m ? "@" + m->name : std::string()) + "[" + target_name(job.t) + "]";
+  if (r.vertex_path.empty()) r.vertex_path = m ? m->vertex.path : c.vertex.path;
+  if (r.fragment_path.empty()) r.fragment_path = m ? m->fragment.path : c.fragment.path;
+}
+
+nlohmann::json driver_wire(const DriverInfo& d) {
+  return {d.backend, d.context, d.vendor, d.renderer, d.version, d.glsl_version, d.mesa_version};
+}
+DriverInfo driver_of(const nlohmann::json& j) {
+  return {j.at(0).get<std::string>(), j.at(1).get<std::string>(), j.at(2).get<std::string>(), j.at(3).get<std::string>(),
+          j.at(4).get<std::string>(), j.at(5).get<std::string>(), j.at(6).get<std::string>()};
+}
+
+// The worker: opens the backend, says which driver it has, runs jobs from `first`, one line each.
+[[noreturn]] void worker(const Suite& suite, const std::vector<Job>& jobs, std::size_t first, const RunOptions& opt, int fd,
+                         pid_t parent) {
+  die_with_parent(parent);
+  signal(SIGINT, SIG_IGN);  // the parent decides what an interruption means
+  signal(SIGTERM, SIG_DFL);
+  signal(SIGPIPE, SIG_IGN);
+  try {
+    std::unique_ptr<Backend> backend;
+    try {
+      backend = open_backend(opt.backend, opt.backend_options);
+    } catch (const std::exception& e) {
+      write_line(fd, dump_line({{"error", e.what()}}));
+      _exit(3);
+    }
+    if (!write_line(fd, dump_line({{"driver", driver_wire(backend->info())}}))) _exit(5);
+    Renderer renderer(*backend);
+    RunOptions local = opt;
+    local.stop = nullptr;
+    run_jobs(suite, jobs, first, renderer, local,
+             [&](std::size_t k, const CaseResult& r) { return write_line(fd, dump_line(wire(r, k))); });
+  } catch (const std::exception& e) {
+    write_line(fd, dump_line({{"error", e.what()}}));
+    _exit(3);
+  }
+  close(fd);
+  _exit(0);
+}
+
+}  // namespace
+
 RunReport run_suite(const RunOptions& opt) {
   const auto t0 = Clock::now();
   RunReport report;
@@ -177,64 +402,174 @@ RunReport run_suite(const RunOptions& opt) {
   report.cpu = cpu_model();
 
   Suite suite;
-  std::vector<std::string> files;
-  try {
-    files = list_case_files(opt.paths);
-  } catch (const InputError& e) {
-    report.input_errors.push_back(e.what());
-  }
-  for (const std::string& f : files) {
+  for (const std::string& f : list_case_files(opt.paths, &report.input_errors)) {
     try {
       load_file(f, suite);
     } catch (const InputError& e) {
       report.input_errors.push_back(e.what());
     }
   }
-
   report.load_seconds = since(t0);
-  const auto tc = Clock::now();
-  std::unique_ptr<Backend> backend = open_backend(opt.backend, opt.backend_options);
-  report.context_seconds = since(tc);
-  report.driver = backend->info();
-  Renderer renderer(*backend);
   for (const MutantSpec& m : suite.mutants) report.mutants.push_back({m.name, m.mistake, m.file, 0, 0});
 
+  // The runs, in order: each case's own on a target, then the mutants that name it there
+  std::vector<Job> jobs;
   std::size_t selected = 0;
-  for (const CaseSpec& c : suite.cases) {
+  for (std::size_t ci = 0; ci < suite.cases.size(); ++ci) {
+    const CaseSpec& c = suite.cases[ci];
     if (!glob_match(opt.filter, c.name)) continue;
     // Interleaved shards, so that neighbouring near-duplicates spread over the machines
     if (selected++ % static_cast<std::size_t>(opt.shards) != static_cast<std::size_t>(opt.shard - 1)) continue;
-    const auto tr = Clock::now();
-    ref::RasterOptions ropt;
-    ropt.precision = c.precision;
-    const ref::Expected ex = ref::render(c.scene, ropt);
-    const double ref_seconds = since(tr);
-    bool first = true;  // one reference image serves every target: its time goes to the first
     for (Target t : c.targets) {
       if (std::find(opt.targets.begin(), opt.targets.end(), t) == opt.targets.end()) continue;
-      CaseResult r = run_case(renderer, c, ex, nullptr, t, opt.out_dir, opt.write_images);
-      r.time.reference = first ? ref_seconds : 0.0;
-      first = false;
-      report.results.push_back(std::move(r));
+      jobs.push_back({ci, t, -1});
       for (std::size_t k = 0; k < suite.mutants.size(); ++k) {
         const MutantSpec& m = suite.mutants[k];
-        const bool applies = m.profile == c.profile &&
-                             std::any_of(m.case_patterns.begin(), m.case_patterns.end(),
-                                         [&](const std::string& p) { return glob_match(p, c.name); });
-        if (!applies) continue;
-        CaseResult mr = run_case(renderer, c, ex, &m, t, opt.out_dir, opt.write_images);
-        mr.time.reference = 0.0;  // shared with the case's own run
-        if (mr.verdict != Verdict::not_applicable && mr.verdict != Verdict::compile_error &&
-            mr.verdict != Verdict::interface_error && mr.verdict != Verdict::case_error) {
-          ++report.mutants[k].runs;
-          if (mr.verdict == Verdict::fail) ++report.mutants[k].failed;
-        }
-        report.results.push_back(std::move(mr));
+        if (m.profile == c.profile && std::any_of(m.case_patterns.begin(), m.case_patterns.end(),
+                                                  [&](const std::string& p) { return glob_match(p, c.name); }))
+          jobs.push_back({ci, t, static_cast<int>(k)});
       }
     }
   }
+  report.planned = jobs.size();
+
+  const auto take = [&](std::size_t k, CaseResult r) {
+    const Job& job = jobs[k];
+    fill_from_case(r, suite, job);
+    if (job.mutant >= 0 && r.verdict != Verdict::not_applicable && r.verdict != Verdict::compile_error &&
+        r.verdict != Verdict::interface_error && r.verdict != Verdict::case_error) {
+      MutantSummary& ms = report.mutants[static_cast<std::size_t>(job.mutant)];
+      ++ms.runs;
+      if (r.verdict == Verdict::fail) ++ms.failed;
+    }
+    if (opt.on_result) opt.on_result(r);
+    report.results.push_back(std::move(r));
+  };
+  const auto driver_known = [&](const DriverInfo& d) {
+    if (!report.driver.backend.empty()) return;
+    report.driver = d;
+    if (opt.on_driver) opt.on_driver(d);
+  };
+
+  if (!jobs.empty() && opt.case_timeout <= 0.0) {
+    // In this process: no isolation, no time limit (the API's and the benchmarks' way)
+    const auto tc = Clock::now();
+    std::unique_ptr<Backend> backend = open_backend(opt.backend, opt.backend_options);
+    report.context_seconds = since(tc);
+    driver_known(backend->info());
+    Renderer renderer(*backend);
+    run_jobs(suite, jobs, 0, renderer, opt, [&](std::size_t k, const CaseResult& r) {
+      take(k, r);
+      return true;
+    });
+  }
+  // In worker processes: a hang or a crash costs one run, never the suite
+  std::size_t next = 0;
+  while (opt.case_timeout > 0.0 && next < jobs.size()) {
+    if (opt.stop && *opt.stop) break;
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) throw EnvironmentError("cannot make a pipe for the worker process");
+    std::cout.flush();
+    std::cerr.flush();
+    const pid_t parent = getpid();
+    const auto tc = Clock::now();
+    const pid_t pid = fork();
+    if (pid < 0) throw EnvironmentError("cannot fork the worker process");
+    if (pid == 0) {
+      close(fds[0]);
+      worker(suite, jobs, next, opt, fds[1], parent);
+    }
+    close(fds[1]);
+    std::string buf;
+    bool first = true, ended = false;
+    auto started = Clock::now();
+    const auto finish = [&](bool kill_it) {
+      if (kill_it) kill(pid, SIGKILL);
+      int status = 0;
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      close(fds[0]);
+      return status;
+    };
+    const auto lost = [&](Verdict v, const std::string& why) {
+      CaseResult r;
+      r.verdict = v;
+      r.reason = why;
+      take(next, std::move(r));
+      ++next;
+    };
+    while (!ended) {
+      if (opt.stop && *opt.stop) {
+        finish(true);
+        ended = true;
+        break;
+      }
+      const double budget = opt.case_timeout + (first ? 2.0 : 0.0);
+      const double left = budget - since(started);
+      pollfd pfd{fds[0], POLLIN, 0};
+      const int ready = left > 0.0 ? poll(&pfd, 1, static_cast<int>(std::min(left, 0.25) * 1000.0) + 1) : 0;
+      if (ready < 0 && errno == EINTR) continue;  // a signal: look at `stop` again
+      if (ready == 0) {
+        if (left > 0.0) continue;  // the short slice passed, the budget did not
+        finish(true);
+        lost(Verdict::timeout, fmt::format("no result within {:g} s (--case-timeout): the shader hangs or the driver is "
+                                           "far too slow; the process running it was killed",
+                                           budget));
+        ended = true;
+        break;
+      }
+      char chunk[65536];
+      const ssize_t n = read(fds[0], chunk, sizeof chunk);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {  // the worker ended: done, or died
+        const int status = finish(false);
+        if (next < jobs.size() && !(opt.stop && *opt.stop)) {
+          const std::string how = WIFSIGNALED(status)
+                                      ? fmt::format("died of signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)))
+                                      : fmt::format("exited with status {}", WEXITSTATUS(status));
+          lost(Verdict::crash, "the process running it " + how);
+        }
+        ended = true;
+        break;
+      }
+      buf.append(chunk, static_cast<std::size_t>(n));
+      for (std::size_t nl = buf.find('\n'); nl != std::string::npos; nl = buf.find('\n')) {
+        const nlohmann::json j = nlohmann::json::parse(buf.substr(0, nl), nullptr, false);
+        buf.erase(0, nl + 1);
+        if (j.is_object() && j.contains("error")) {  // no context at all: the environment's fault
+          finish(true);
+          throw EnvironmentError(j["error"].is_string() ? j["error"].get<std::string>() : "the worker could not start");
+        }
+        try {
+          if (j.is_object() && j.contains("driver")) {
+            if (report.context_seconds == 0.0) report.context_seconds = since(tc);
+            driver_known(driver_of(j.at("driver")));
+            continue;
+          }
+          if (!j.is_object() || j.value("job", SIZE_MAX) != next) throw std::runtime_error("out of order");
+          CaseResult r;
+          unwire(j, r);
+          take(next, std::move(r));
+        } catch (const std::exception& e) {  // validated, never trusted
+          CaseResult r;
+          r.verdict = Verdict::crash;
+          r.reason = std::string("the worker process sent an unreadable result: ") + e.what();
+          take(next, std::move(r));
+          finish(true);
+          ++next;
+          ended = true;
+          break;
+        }
+        ++next;
+        first = false;
+        started = Clock::now();
+      }
+    }
+  }
+  if (opt.stop && *opt.stop && report.results.size() < report.planned)
+    report.interrupted = fmt::format("stopped after {} of {} runs", report.results.size(), report.planned);
   // A run that checks nothing must not look like a green one
-  if (report.results.empty() && report.input_errors.empty()) {
+  if (report.results.empty() && report.input_errors.empty() && report.interrupted.empty()) {
     std::string where;
     for (const auto& p : opt.paths) where += (where.empty() ? "" : ", ") + p;
     report.input_errors.push_back(suite.cases.empty() ? "no case files under " + where

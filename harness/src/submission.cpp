@@ -3,8 +3,15 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <regex>
-#include <sstream>
+#include <cerrno>
+#include <cstring>
+#include <string_view>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
 
 #include "shadecheck/errors.h"
 
@@ -14,12 +21,38 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Reads a submission's file without following a symbolic link (a link in an unpacked archive
+// could name any file of the grader's machine), and at most kMaxSubmissionFileBytes of it.
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot read the file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) {
+    if (errno == ELOOP) throw InputError(path, 0, "a symbolic link: submission files are read without following links");
+    throw InputError(path, 0, std::string("cannot read the file: ") + std::strerror(errno));
+  }
+  struct stat st {};
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    close(fd);
+    throw InputError(path, 0, "not a regular file");
+  }
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxSubmissionFileBytes) {
+    close(fd);
+    throw InputError(path, 0, fmt::format("a file of {} bytes: at most {} are read", st.st_size, kMaxSubmissionFileBytes));
+  }
+  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t n = read(fd, text.data() + got, text.size() - got);
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  close(fd);
+  text.resize(got);
+  return text;
+}
+
+bool is_link(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_symlink(fs::symlink_status(p, ec));
 }
 
 int line_at(const std::string& text, std::size_t pos) {
@@ -62,12 +95,29 @@ void skip_space_and_comments(const std::string& t, std::size_t& i) {
   }
 }
 
-// `NAME = 'a' + 'b' // comment \n + "c";` or `NAME = `...`;` : the concatenated text.
-bool js_assignment(const std::string& t, const std::regex& name, std::string& out, std::size_t& at) {
-  std::smatch m;
-  auto begin = t.cbegin();
-  while (std::regex_search(begin, t.cend(), m, name)) {
-    std::size_t i = static_cast<std::size_t>(m.position(0) + (begin - t.cbegin()) + m.length(0));
+bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '$'; }
+
+// `NAME = 'a' + 'b' // comment \n + "c";` or `NAME = `...`;` for any of `names`: the
+// concatenated text of the first such assignment. Plain scanning, no regular expression: no
+// input can make it recurse.
+bool js_assignment(const std::string& t, std::initializer_list<const char*> names, std::string& out, std::size_t& at) {
+  for (std::size_t pos = 0; pos < t.size(); ++pos) {
+    if (!ident_char(t[pos]) || (pos > 0 && ident_char(t[pos - 1]))) continue;
+    std::size_t e = pos;
+    while (e < t.size() && ident_char(t[e])) ++e;
+    const std::string_view word(t.data() + pos, e - pos);
+    const bool wanted = std::any_of(names.begin(), names.end(), [&](const char* n) { return word == n; });
+    if (!wanted) {
+      pos = e - 1;
+      continue;
+    }
+    std::size_t i = e;
+    while (i < t.size() && std::isspace(static_cast<unsigned char>(t[i]))) ++i;
+    if (i >= t.size() || t[i] != '=' || (i + 1 < t.size() && t[i + 1] == '=')) {
+      pos = e - 1;
+      continue;
+    }
+    ++i;
     skip_space_and_comments(t, i);
     std::string acc;
     bool any = false;
@@ -87,33 +137,52 @@ bool js_assignment(const std::string& t, const std::regex& name, std::string& ou
       out = acc;
       return true;
     }
-    begin = t.cbegin() + static_cast<std::ptrdiff_t>(i);
+    pos = e - 1;
   }
   return false;
 }
 
+char lower(char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); }
+
+std::size_t find_nocase(const std::string& t, std::string_view what, std::size_t from) {
+  if (what.empty() || t.size() < what.size()) return std::string::npos;
+  for (std::size_t i = from; i + what.size() <= t.size(); ++i) {
+    std::size_t k = 0;
+    while (k < what.size() && lower(t[i + k]) == what[k]) ++k;
+    if (k == what.size()) return i;
+  }
+  return std::string::npos;
+}
+
+// <script type="x-shader/x-vertex"> ... </script> (any case, any quotes, other attributes
+// around it), by plain scanning.
 bool script_tag(const std::string& t, const char* type, std::string& out, std::size_t& at) {
-  const std::regex open(std::string(R"(<script[^>]*type\s*=\s*["']x-shader/)") + type + R"(["'][^>]*>)",
-                        std::regex::icase);
-  std::smatch m;
-  if (!std::regex_search(t, m, open)) return false;
-  at = static_cast<std::size_t>(m.position(0) + m.length(0));
-  const std::size_t end = t.find("</script>", at);
-  if (end == std::string::npos) return false;
-  out = t.substr(at, end - at);
-  return true;
+  const std::string want = std::string("x-shader/") + type;
+  for (std::size_t open = find_nocase(t, "<script", 0); open != std::string::npos; open = find_nocase(t, "<script", open + 7)) {
+    const std::size_t close = t.find('>', open);
+    if (close == std::string::npos) return false;
+    const std::string tag = t.substr(open, close - open);
+    const std::size_t ty = find_nocase(tag, "type", 0);
+    if (ty == std::string::npos || find_nocase(tag, want, ty) == std::string::npos) continue;
+    at = close + 1;
+    const std::size_t end = find_nocase(t, "</script", at);
+    if (end == std::string::npos) return false;
+    out = t.substr(at, end - at);
+    return true;
+  }
+  return false;
 }
 
 }  // namespace
 
 Extracted extract_shaders(const std::string& text, const std::string& path) {
-  static const std::regex vs_name(R"(\b(VSHADER_SOURCE|VSHADER|vertexShaderSource|vsSource|VERTEX_SHADER_SOURCE)\s*=)");
-  static const std::regex fs_name(R"(\b(FSHADER_SOURCE|FSHADER|fragmentShaderSource|fsSource|FRAGMENT_SHADER_SOURCE)\s*=)");
+  static const auto vs_names = {"VSHADER_SOURCE", "VSHADER", "vertexShaderSource", "vsSource", "VERTEX_SHADER_SOURCE"};
+  static const auto fs_names = {"FSHADER_SOURCE", "FSHADER", "fragmentShaderSource", "fsSource", "FRAGMENT_SHADER_SOURCE"};
   Extracted e;
   std::string vs, fsrc;
   std::size_t vat = 0, fat = 0;
-  const bool v = js_assignment(text, vs_name, vs, vat) || script_tag(text, "x-vertex", vs, vat);
-  const bool f = js_assignment(text, fs_name, fsrc, fat) || script_tag(text, "x-fragment", fsrc, fat);
+  const bool v = js_assignment(text, vs_names, vs, vat) || script_tag(text, "x-vertex", vs, vat);
+  const bool f = js_assignment(text, fs_names, fsrc, fat) || script_tag(text, "x-fragment", fsrc, fat);
   if (!v && !f)
     throw InputError(path, 0,
                      "no shaders in this file: expected VSHADER_SOURCE / FSHADER_SOURCE strings or "
@@ -137,6 +206,7 @@ Submission load_submission(const std::string& path) {
   s.path = path;
   s.name = fs::path(path).filename().string();
   std::error_code ec;
+  if (is_link(path)) throw InputError(path, 0, "a symbolic link: submissions are read without following links");
   if (fs::is_regular_file(path, ec)) {
     const std::string ext = fs::path(path).extension().string();
     if (ext != ".js" && ext != ".html" && ext != ".htm")
@@ -149,12 +219,24 @@ Submission load_submission(const std::string& path) {
   }
   if (!fs::is_directory(path, ec)) throw InputError(path, 0, "no such submission file or folder");
   std::vector<fs::path> vert, frag, pages;
-  for (const auto& entry : fs::directory_iterator(path)) {
-    const std::string ext = entry.path().extension().string();
-    if (ext == ".vert" || ext == ".vs") vert.push_back(entry.path());
-    if (ext == ".frag" || ext == ".fs") frag.push_back(entry.path());
-    if (ext == ".js" || ext == ".html" || ext == ".htm") pages.push_back(entry.path());
+  std::string links;
+  fs::directory_iterator it(path, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const fs::path& p = it->path();
+    const std::string ext = p.extension().string();
+    const bool wanted = ext == ".vert" || ext == ".vs" || ext == ".frag" || ext == ".fs" || ext == ".js" || ext == ".html" ||
+                        ext == ".htm";
+    if (!wanted) continue;
+    if (is_link(p)) {  // named in the message, never followed
+      links += (links.empty() ? "" : ", ") + p.filename().string();
+      continue;
+    }
+    if (ext == ".vert" || ext == ".vs") vert.push_back(p);
+    if (ext == ".frag" || ext == ".fs") frag.push_back(p);
+    if (ext == ".js" || ext == ".html" || ext == ".htm") pages.push_back(p);
   }
+  if (ec) throw InputError(path, 0, "cannot read the folder: " + ec.message());
+  const std::string link_note = links.empty() ? "" : " (symbolic links are not followed: " + links + ")";
   std::sort(vert.begin(), vert.end());
   std::sort(frag.begin(), frag.end());
   std::sort(pages.begin(), pages.end());
@@ -166,7 +248,7 @@ Submission load_submission(const std::string& path) {
   if (vert.size() > 1 || frag.size() > 1)
     throw InputError(path, 0, "more than one .vert or .frag file: which pair is the submission?");
   // A page or script: the first one that has shaders in it
-  std::string why = "no .vert/.frag pair and no .js or .html file";
+  std::string why = "no .vert/.frag pair and no .js or .html file" + link_note;
   for (const fs::path& p : pages) {
     try {
       const Extracted e = extract_shaders(read_text(p.string()), p.string());
@@ -174,26 +256,33 @@ Submission load_submission(const std::string& path) {
       s.fragment = e.fragment;
       return s;
     } catch (const InputError& err) {
-      why = err.what();
+      why = err.what() + link_note;
     }
   }
   throw InputError(path, 0, "no shaders found: " + why);
 }
 
-std::vector<std::string> list_submissions(const std::string& path) {
+std::vector<std::string> list_submissions(const std::string& given) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path, 0, "no such submission file or folder");
+  if (!fs::exists(given, ec)) throw InputError(given, 0, "no such submission file or folder");
+  // The path the grader names may be a link; links inside it are never followed
+  const std::string path = is_link(given) ? fs::canonical(given, ec).string() : given;
+  if (ec) throw InputError(given, 0, "cannot resolve the link: " + ec.message());
   if (fs::is_regular_file(path, ec)) return {path};
-  // A folder that is itself one submission (shader files directly inside)
-  for (const auto& entry : fs::directory_iterator(path)) {
-    const std::string ext = entry.path().extension().string();
-    if (ext == ".vert" || ext == ".frag" || ext == ".vs" || ext == ".fs") return {path};
-  }
   std::vector<std::string> out;
-  for (const auto& entry : fs::directory_iterator(path)) {
-    const std::string ext = entry.path().extension().string();
-    if (entry.is_directory() || ext == ".js" || ext == ".html" || ext == ".htm") out.push_back(entry.path().string());
+  bool shaders_here = false;
+  fs::directory_iterator it(path, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const fs::path& p = it->path();
+    const std::string ext = p.extension().string();
+    if (ext == ".vert" || ext == ".frag" || ext == ".vs" || ext == ".fs") shaders_here = true;
+    // A link is listed, so that it gets a status of its own (never followed, never skipped)
+    std::error_code te;
+    if (is_link(p) || fs::is_directory(p, te) || ext == ".js" || ext == ".html" || ext == ".htm") out.push_back(p.string());
   }
+  if (ec) throw InputError(given, 0, "cannot read the folder: " + ec.message());
+  // A folder that is itself one submission (shader files directly inside)
+  if (shaders_here) return {path};
   std::sort(out.begin(), out.end());
   return out;
 }

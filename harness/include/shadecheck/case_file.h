@@ -2,6 +2,8 @@
 // every error names the file and line.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -50,10 +52,30 @@ struct Suite {
 Tolerance default_tolerance(Target t);
 
 // Loads one file: a case (a [case] table) or a mutant (a [mutant] table). Throws InputError.
+// Files over kMaxCaseFileBytes are refused.
+inline constexpr std::uintmax_t kMaxCaseFileBytes = 4u << 20;
 void load_file(const std::string& path, Suite& suite);
-// The *.toml files under each path (a file or a folder, recursively, in name order); a path
-// that does not exist throws InputError.
-std::vector<std::string> list_case_files(const std::vector<std::string>& paths);
+// The same from text already read (`path` names it in errors, and shader and mesh paths are
+// relative to it): what the fuzz target drives.
+void load_text(const std::string& text, const std::string& path, Suite& suite);
+// The *.toml files under each path (a file or a folder, recursively, in name order). A path
+// that does not exist, a looping link or an unreadable folder throws InputError, or, where
+// `errors` is given, is named there and passed over.
+std::vector<std::string> list_case_files(const std::vector<std::string>& paths,
+                                         std::vector<std::string>* errors = nullptr);
+
+// A Wavefront OBJ mesh from text (every face index range-checked); throws InputError naming
+// `path`. The OBJ reader of [mesh] kind = "obj", and what its fuzz target drives.
+ref::Mesh parse_obj_text(const std::string& text, const std::string& path);
+
+// What the reference and the comparison of one case hold per pixel (the expected image with its
+// bands, per-term images, coverage, GL's image and the error map), measured: the loader refuses
+// an [image] whose estimate is over the memory budget.
+inline constexpr std::size_t kReferenceBytesPerPixel = 320;
+// Half the machine's memory (or of RLIMIT_AS, where lower); SHADECHECK_MEMORY_MB overrides.
+std::size_t memory_budget_bytes();
+// Empty where width x height fits the budget, else the message naming the estimate and the limit.
+std::string memory_problem(int width, int height);
 // Loads every *.toml under each path (a file or a folder, recursively, in name order).
 Suite load_suite(const std::vector<std::string>& paths);
 

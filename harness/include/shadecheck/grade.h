@@ -31,8 +31,14 @@ struct Assignment {
   double memory_mb = 2048.0;                   // address-space limit of each child
 };
 
+// A child process needs this much address space for llvmpipe's context and JIT before any shader
+// runs (measured on Mesa 22.3.6): memory_mb below it is refused when the assignment is read.
+inline constexpr double kMinChildMemoryMb = 1024.0;
+
 // Throws InputError naming the file and line.
 Assignment load_assignment(const std::string& path);
+// The same from text already read (`path` names it in errors): what the fuzz target drives.
+Assignment load_assignment_text(const std::string& text, const std::string& path);
 
 struct CaseGrade {
   std::string name;

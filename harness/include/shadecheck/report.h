@@ -12,6 +12,10 @@
 namespace shadecheck {
 
 inline constexpr int kResultsSchemaVersion = 1;
+// results.jsonl, the journal `run --out` appends to as each result exists: line 1 the header
+// (schema "shadecheck.journal"), then the producer, the input errors, one line per result (as
+// in results.json), and an "end" line when the run completed.
+inline constexpr int kJournalSchemaVersion = 1;
 
 // Escapes text for HTML (element content and quoted attributes): student text, case names.
 std::string html_escape(const std::string& s);
@@ -19,6 +23,8 @@ std::string html_escape(const std::string& s);
 std::string terminal_line(const CaseResult& r);
 std::string summary_line(const RunReport& report);
 nlohmann::json results_json(const RunReport& report);
+// One result as results.json (and the journal) holds it.
+nlohmann::json case_json(const CaseResult& r);
 // `extra`: more top-level keys (a run against a baseline adds "baseline").
 void write_results_json(const RunReport& report, const std::string& path,
                         const nlohmann::json& extra = nlohmann::json::object());
@@ -36,7 +42,8 @@ void write_junit_xml(const RunReport& report, const std::string& path);
 // results.csv: one row per run: id, case, target, mutant, status, seconds, max_error, unit,
 // image_hash (the verdict names: pass, warn, fail, crash, timeout, not-applicable, ...).
 void write_results_csv(const RunReport& report, const std::string& path);
-// Reads a results.json; throws InputError naming a file that is not one (or of a newer schema).
+// Reads a results.json, or a journal (results.jsonl: a run killed midway reads as interrupted,
+// exit code 2); throws InputError naming a file that is not one (or of a newer schema).
 nlohmann::json read_results_file(const std::string& path);
 // Joins results.json files of shard runs into one report (results in case order, mutant runs
 // summed); throws InputError naming a file that is not a shadecheck results file.

@@ -3,6 +3,8 @@
 // so a case can later run in a child process.
 #pragma once
 
+#include <csignal>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,8 @@
 
 namespace shadecheck {
 
+struct CaseResult;
+
 struct RunOptions {
   std::vector<std::string> paths;
   std::string filter = "*";           // glob over case names
@@ -23,6 +27,16 @@ struct RunOptions {
   std::string backend = "osmesa";
   BackendOptions backend_options;
   bool write_images = true;
+  // Each run of a case gets at most this many seconds (wall clock), its first in a process 2 s
+  // more for the context: the cases run in a worker process that the runner kills and replaces
+  // when a case hangs (verdict timeout) or crashes it (verdict crash). 0: in this process, no limit.
+  double case_timeout = 60.0;
+  // Called in the runner's process as things happen: the driver once it is known, each result
+  // the moment it exists (to print it, to journal it)
+  std::function<void(const DriverInfo&)> on_driver;
+  std::function<void(const CaseResult&)> on_result;
+  // Set (by a signal handler) to stop: the run in flight is abandoned, the report keeps what is done
+  const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 struct Timings {
@@ -50,6 +64,7 @@ struct CaseResult {
   std::vector<std::string> images;  // written files, relative to the output folder
   Image actual;                     // what GL drew, where run_case was asked to keep it
   std::string image_hash;           // FNV-1a 64 of the drawn pixels as stored: "changed at all"
+  std::string write_error;          // the images could not be written (the verdict stands)
 };
 
 struct MutantSummary {
@@ -68,6 +83,8 @@ struct RunReport {
   double context_seconds = 0.0;  // opening the backend and making the context
   double load_seconds = 0.0;     // reading and parsing the case files
   std::vector<std::string> input_errors;  // bad case files and such, each "file:line: message"
+  std::size_t planned = 0;                // runs selected; results.size() == planned unless stopped
+  std::string interrupted;                // "SIGINT" and the like where the run was stopped
   // 0 all good, 1 a case failed or a mutant was not caught, 2 bad input or environment
   [[nodiscard]] int exit_code() const;
 };

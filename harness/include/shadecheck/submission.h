@@ -2,12 +2,16 @@
 // the shaders are extracted (PROFILES.md; docs/grading.md).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "shadecheck/renderer.h"
 
 namespace shadecheck {
+
+// A submission's files are read up to this size (and never through a symbolic link).
+inline constexpr std::uintmax_t kMaxSubmissionFileBytes = 4u << 20;
 
 struct Submission {
   std::string name;  // the folder's or file's name
