@@ -11,6 +11,16 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SHADECHECK_BUILD_TESTS "Build the GoogleTest suite" ON)
+# The fuzz targets need clang: the "fuzz" preset sets CMAKE_CXX_COMPILER=clang++ and this on, and
+# instruments everything for libFuzzer with ASan + UBSan.
+option(SHADECHECK_BUILD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(SHADECHECK_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SHADECHECK_BUILD_FUZZ needs clang (cmake --preset fuzz)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Every dependency is a Debian 12 package; nothing is vendored or fetched.
 find_package(PkgConfig REQUIRED)
@@ -63,6 +73,9 @@ add_subdirectory(harness)
 if(SHADECHECK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SHADECHECK_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Benchmark programs (not tests: their figures depend on the machine; docs/benchmarks.md)

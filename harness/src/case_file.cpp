@@ -102,7 +102,8 @@ class Reader {
   // Rejects keys not in `allowed` (catches typos such as 'lihgt').
   void only(const toml::table& t, const std::string& where, std::initializer_list<const char*> allowed) const {
     for (const auto& [k, v] : t) {
-      const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return k.str() == a; });
+      const std::string_view key = k.str();  // (a structured binding cannot be captured before C++20 in clang 14)
+      const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
       if (!known) {
         std::string list;
         for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);

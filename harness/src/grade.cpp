@@ -85,7 +85,8 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
   for (const auto& [k, v] : *t) {
     static const char* known[] = {"title", "profile", "profile_file", "specular", "frequency", "cases_dir", "target",
                                   "timeout", "memory_mb"};
-    if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return k.str() == x; }))
+    const std::string_view key = k.str();
+    if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return key == x; }))
       throw InputError(path, line_of(&v), fmt::format("unknown key '{}' in [assignment]", k.str()));
   }
   a.title = str(*t, "title").value_or(fs::path(path).stem().string());

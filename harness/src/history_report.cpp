@@ -44,7 +44,8 @@ std::string metric(const std::optional<double>& v) { return v ? fmt::format("{:.
 
 std::string trend_svg(const std::vector<TrendPoint>& t, int width, int height) {
   const std::vector<double> v = log_errors(t);
-  const auto [lo, hi] = finite_range(v);
+  const std::pair<double, double> range = finite_range(v);  // named: lambdas below use them (clang 14)
+  const double lo = range.first, hi = range.second;
   const double pad = 4.0;
   const auto x_at = [&](std::size_t i) {
     return t.size() < 2 ? width / 2.0 : pad + static_cast<double>(i) * (width - 2 * pad) / static_cast<double>(t.size() - 1);
