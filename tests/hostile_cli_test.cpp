@@ -294,17 +294,24 @@ TEST(GradingFaults, SameNamesHostileNamesAndHostileTextEachKeepTheirOwnResult) {
   dir.write("batch/bob/main.js", good);
   dir.write("batch/....js", good);
   dir.write("batch/caf\xe9.js", good);  // not UTF-8: once aborted the batch
+  // NaN everywhere: the child's infinite max error once reached the parent as JSON null and
+  // aborted the batch (type_error.302)
+  const std::string ref = kSrc + "/tests/data/grading/submissions/good_reference/";
+  std::string nan_frag = read(ref + "shader.frag");
+  nan_frag.replace(nan_frag.find("gl_FragColor = vec4("), 20, "gl_FragColor = vec4(sqrt(u_Shininess - 1e9) + ");
+  dir.write("batch/nan/shader.vert", read(ref + "shader.vert"));
+  dir.write("batch/nan/shader.frag", nan_frag);
   // A student's #error with terminal escapes: once reached the grader's terminal raw
   dir.write("batch/eve/shader.vert", "void main() { gl_Position = vec4(0.0); }\n");
   dir.write("batch/eve/shader.frag", "#error \x1b[2J\x1b]0;owned\x07 caf\xe9\nvoid main() {}\n");
   const Outcome r = shadecheck("grade --assignment '" + assignment(dir, 5) + "' '" + dir.str() + "/batch' --out '" + dir.str() +
                                "/top/g' --no-images");
   ASSERT_EQ(r.rc, 0) << r.out;
-  EXPECT_NE(r.out.find("Graded 6 submission(s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Graded 7 submission(s)"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << "a raw ESC reached the terminal";
   EXPECT_NE(r.out.find("\\x1b[2J"), std::string::npos) << r.out;
   const std::string book = read(dir.str() + "/top/g/gradebook.csv");
-  for (const char* name : {"\nbob,1,", "\nbob-2,1,", "\nbob-3,1,", "\n_..,1,", "\ncaf_,1,", "\neve,0,"})
+  for (const char* name : {"\nbob,1,", "\nbob-2,1,", "\nbob-3,1,", "\n_..,1,", "\ncaf_,1,", "\neve,0,", "\nnan,0,1,graded"})
     EXPECT_NE(book.find(name), std::string::npos) << name << " in\n" << book;
   for (const auto& e : fs::directory_iterator(dir.str() + "/top")) EXPECT_EQ(e.path().filename(), "g");
   for (const char* sub : {"bob", "bob-2", "bob-3", "_..", "caf_", "eve"})
