@@ -289,11 +289,13 @@ TEST(GradingFaults, AGraderKilledByItsJobRunnerTakesItsChildWithIt) {
 TEST(GradingFaults, SameNamesHostileNamesAndHostileTextEachKeepTheirOwnResult) {
   TempDir dir;
   const std::string good = read(kSrc + "/tests/data/grading/submissions/good_js/PointLightedSphere.js");
-  dir.write("batch/bob.js", good);
-  dir.write("batch/bob.html", "<html><script>" + good + "</script></html>");
+  // Two batches that each have a bob (once, the second overwrote the first), a file named
+  // "...js" (once wrote into the parent of --out), a name that is not UTF-8 (once aborted the batch)
   dir.write("batch/bob/main.js", good);
-  dir.write("batch/....js", good);
-  dir.write("batch/caf\xe9.js", good);  // not UTF-8: once aborted the batch
+  dir.write("batch2/bob/shadedCube.html", "<html><script>" + good + "</script></html>");
+  dir.write("batch2/alice/shadedCube.html", "<html><script>" + good + "</script></html>");
+  dir.write("loose/....js", good);
+  dir.write("batch/caf\xe9/main.js", good);
   // NaN everywhere: the child's infinite max error once reached the parent as JSON null and
   // aborted the batch (type_error.302)
   const std::string ref = kSrc + "/tests/data/grading/submissions/good_reference/";
@@ -303,21 +305,24 @@ TEST(GradingFaults, SameNamesHostileNamesAndHostileTextEachKeepTheirOwnResult) {
   dir.write("batch/nan/shader.frag", nan_frag);
   // A student's #error with terminal escapes: once reached the grader's terminal raw
   dir.write("batch/eve/shader.vert", "void main() { gl_Position = vec4(0.0); }\n");
-  dir.write("batch/eve/shader.frag", "#error \x1b[2J\x1b]0;owned\x07 caf\xe9\nvoid main() {}\n");
-  const Outcome r = shadecheck("grade --assignment '" + assignment(dir, 5) + "' '" + dir.str() + "/batch' --out '" + dir.str() +
-                               "/top/g' --no-images");
+  dir.write("batch/eve/shader.frag", "#error \x1b[2J\x1b]0;owned\x07 caf\xe9\nvoid main() { gl_FragColor = vec4(1.0); }\n");
+  const Outcome r = shadecheck("grade --assignment '" + assignment(dir, 5) + "' '" + dir.str() + "/batch' '" + dir.str() +
+                               "/batch2' '" + dir.str() + "/loose/....js' --out '" + dir.str() + "/top/g' --no-images");
   ASSERT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("Graded 7 submission(s)"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << "a raw ESC reached the terminal";
   EXPECT_NE(r.out.find("\\x1b[2J"), std::string::npos) << r.out;
   const std::string book = read(dir.str() + "/top/g/gradebook.csv");
-  for (const char* name : {"\nbob,1,", "\nbob-2,1,", "\nbob-3,1,", "\n_..,1,", "\ncaf_,1,", "\neve,0,", "\nnan,0,1,graded"})
+  for (const char* name : {"\nbob,1,", "\nbob-2,1,", "\nalice,1,", "\n_..,1,", "\ncaf_,1,", "\neve,0,", "\nnan,0,1,graded"})
     EXPECT_NE(book.find(name), std::string::npos) << name << " in\n" << book;
   for (const auto& e : fs::directory_iterator(dir.str() + "/top")) EXPECT_EQ(e.path().filename(), "g");
-  for (const char* sub : {"bob", "bob-2", "bob-3", "_..", "caf_", "eve"})
+  for (const char* sub : {"bob", "bob-2", "alice", "_..", "caf_", "eve", "nan"})
     EXPECT_TRUE(fs::exists(dir.str() + "/top/g/" + sub + "/results.json")) << sub;
   // A driver log that is not UTF-8 stays a compile error (it once turned into a crash of the child)
   EXPECT_NE(read(dir.str() + "/top/g/eve/results.json").find("compile-error: "), std::string::npos);
+  // NaN is named as what it is, where it is, and what usually makes it
+  EXPECT_NE(r.out.find("your shader outputs NaN at "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pow() of a negative number"), std::string::npos) << r.out;
 }
 
 }  // namespace

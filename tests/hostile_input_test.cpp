@@ -159,10 +159,10 @@ TEST(HostileSubmission, LongTagsAndLongWhitespaceDoNotOverflowTheStack) {
   // Before: std::regex's recursive matcher overflowed the stack on these (SIGSEGV, the batch lost)
   const std::string tag = "<script " + std::string(40000, 'a') + " type=\"x-shader/x-vertex\">void main(){}</script>";
   EXPECT_NE(error_of([&] { extract_shaders(tag, "page.html"); }).find("a vertex shader but no fragment shader"), std::string::npos);
-  const std::string js = "var VSHADER_SOURCE =" + std::string(40000, ' ') + "'void main(){}';\nvar FSHADER_SOURCE = 'x';\n";
+  const std::string js = "var VSHADER_SOURCE =" + std::string(40000, ' ') + "'void main(){}';\nvar FSHADER_SOURCE = 'void main() { gl_FragColor = vec4(1.0); }';\n";
   const Extracted e = extract_shaders(js, "main.js");
   EXPECT_EQ(e.vertex.text, "void main(){}");
-  EXPECT_EQ(e.fragment.text, "x");
+  EXPECT_EQ(e.fragment.text, "void main() { gl_FragColor = vec4(1.0); }");
   EXPECT_NE(error_of([&] { extract_shaders(std::string(1 << 20, '<'), "x.html"); }).find("no shaders"), std::string::npos);
 }
 

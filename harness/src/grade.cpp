@@ -299,6 +299,33 @@ std::string line_of_json(const nlohmann::json& j) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
+// "your shader outputs NaN at 1200 of 3000 compared pixels, first at (42, 80): ..." with the
+// usual causes for the terms the scene has
+std::string nonfinite_reason(const ref::Scene& scene, const ref::Expected& ex, const Image& act, std::size_t count) {
+  int fx = -1, fy = -1;
+  bool nan = false;
+  for (int y = 0; y < ex.height && fx < 0; ++y)
+    for (int x = 0; x < ex.width && fx < 0; ++x) {
+      const std::size_t i = ex.index(x, y);
+      if (ex.coverage[i] != ref::Coverage::full) continue;
+      for (int ch = 0; ch < 4; ++ch) {
+        const float v = act.rgba[4 * i + static_cast<std::size_t>(ch)];
+        if (!std::isfinite(v)) {
+          fx = x, fy = y;  // image coordinates, origin top-left, as the comparator reports them
+          nan = std::isnan(v);
+          break;
+        }
+      }
+    }
+  const ref::Effects e = ref::derive_effects(scene);
+  std::string cause;
+  if (e.has(ref::kSpecular))
+    cause = "pow() of a negative number: is r.v (or n.h) clamped at 0 before pow(x, shininess)? ";
+  cause += "Also check normalize() of a zero vector and divisions by zero";
+  return fmt::format("your shader outputs {} at {} pixel(s){}: {}", nan ? "NaN" : "Inf", count,
+                     fx >= 0 ? fmt::format(", first at ({}, {})", fx, fy) : std::string(), cause);
+}
+
 // In the child: grade cases [first, end) and write one JSON line per case as each finishes.
 [[noreturn]] void child(const Assignment& a, const std::vector<CaseSpec>& cases, const Submission& sub, std::size_t first,
                         int fd, const GradeOptions& opt, const std::string& sub_dir, pid_t parent) {
@@ -349,8 +376,13 @@ std::string line_of_json(const nlohmann::json& j) {
         for (const PixelError& w : r.cmp.worst_pixels)
           if (w.error > 0.0)
             g.worst.push_back(fmt::format("({}, {}, {}): expected {:.6g}, yours {:.6g}", w.x, w.y, ch[w.channel], w.expected, w.actual));
-        g.attribution = attribute_terms(ex, r.actual).describe();
-        if (!ok) g.mistake = name_the_mistake(c.scene, ex, r.actual, a.target);
+        if (r.cmp.nonfinite > 0) {
+          // NaN or Inf: named as what it is, where it is, and what usually makes it
+          g.reason = nonfinite_reason(c.scene, ex, r.actual, r.cmp.nonfinite) + " (" + r.reason + ")";
+        } else {
+          g.attribution = attribute_terms(ex, r.actual).describe();
+          if (!ok) g.mistake = name_the_mistake(c.scene, ex, r.actual, a.target);
+        }
       }
       g.points = ok ? g.max_points : 0.0;
       g.seconds = since(t0);
@@ -371,6 +403,22 @@ std::string line_of_json(const nlohmann::json& j) {
   }
   close(fd);
   _exit(rc);
+}
+
+// A compile or interface error that every case got is said once, for the submission
+void say_once(SubmissionGrade& g) {
+  if (g.cases.size() < 2 || !g.message.empty()) return;
+  const CaseGrade& first = g.cases.front();
+  if (first.verdict != "compile-error" && first.verdict != "interface-error") return;
+  for (const CaseGrade& c : g.cases)
+    if (c.verdict != first.verdict || c.reason != first.reason) return;
+  g.message = first.reason;
+  g.log = first.log;
+  for (CaseGrade& c : g.cases) {
+    c.reason = first.verdict == "compile-error" ? "the shaders do not compile (the error is above, once for every case)"
+                                                : "the shaders' interface does not fit the profile (above, once for every case)";
+    c.log.clear();
+  }
 }
 
 // Written whole or not at all (a temporary beside it, renamed over it)
@@ -395,9 +443,15 @@ nlohmann::json gradescope(const SubmissionGrade& g) {
                      {"output", out},
                      {"visibility", "visible"}});
   }
+  std::string output = g.status == "graded" ? fmt::format("{:g} of {:g} points", g.score, g.max_score) : g.message;
+  if (g.status == "graded" && !g.message.empty()) output += "\n" + g.message;
+  if (!g.log.empty()) output += "\n" + g.log;
+  for (const std::string& n : g.notes) output += "\nNote: " + n;
   return {{"score", g.score},
-          {"execution_time", g.seconds},
-          {"output", g.status == "graded" ? fmt::format("{:g} of {:g} points", g.score, g.max_score) : g.message},
+          {"execution_time", static_cast<int>(std::ceil(g.seconds))},
+          {"output", output},
+          {"visibility", "visible"},
+          {"stdout_visibility", "hidden"},
           {"tests", tests}};
 }
 
@@ -408,6 +462,8 @@ std::string html_report(const Assignment& a, const SubmissionGrade& g, const Sub
   h += "<h1>" + html_escape(a.title) + "</h1><h2>" + html_escape(g.name) + ": " +
        fmt::format("{:g} / {:g}", g.score, g.max_score) + "</h2>\n";
   if (!g.message.empty()) h += "<p class=\"fail\">" + html_escape(g.message) + "</p>\n";
+  if (!g.log.empty()) h += "<pre>" + html_escape(g.log) + "</pre>\n";
+  for (const std::string& n : g.notes) h += "<p><i>Note:</i> " + html_escape(n) + "</p>\n";
   for (const CaseGrade& c : g.cases) {
     const bool ok = c.points >= c.max_points;
     h += "<h3 class=\"" + std::string(ok ? "pass" : "fail") + "\">" + html_escape(c.name) + ": " + html_escape(c.verdict) +
@@ -559,7 +615,7 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
   }
   std::vector<std::string> subs;
   for (const std::string& p : paths)
-    for (const std::string& s : list_submissions(p)) subs.push_back(s);
+    for (const std::string& s : list_submissions(p, opt.single)) subs.push_back(s);
   std::vector<SubmissionGrade> grades;
   // Folder names unique in the batch and safe (bob.js, bob.html and a folder bob are three
   // submissions: bob, bob-2, bob-3); the gradebook's own file name is taken
@@ -584,6 +640,7 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
     std::optional<Submission> sub;
     try {
       sub = load_submission(path);
+      g.notes = sub->notes;
     } catch (const InputError& e) {
       g.status = std::string(e.what()).find("no shaders") != std::string::npos ? "no-shaders" : "input-error";
       g.message = e.what();
@@ -599,6 +656,7 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
     }
     const std::string sub_dir = confined_path(opt.out_dir, g.name);
     if (sub) run_isolated(a, cases, *sub, opt, sub_dir, g);
+    say_once(g);
     for (const CaseGrade& c : g.cases) g.score += c.points;
     g.seconds = since(t0);
     // On disk the moment it exists: a killed batch keeps every finished submission

@@ -236,16 +236,29 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
     line = prog.fragment.lines.to_file(declaration_line(prog.fragment.text, name));
     return line > 0 ? prog.fragment.path : prog.vertex.path;
   };
+  // Every name the profile does not know, in one error (the first as the headline)
+  std::vector<Diagnostic> unknown;
+  for (const bool attribute : {true, false})
+    for (const ActiveVar& v : attribute ? prog.attributes : prog.uniforms) {
+      const ProfileEntry* e = profile.find(v.name);
+      if (e && e->attribute == attribute) continue;
+      int line = 0;
+      const std::string& file = where(v.name, line);
+      unknown.push_back({file, line, std::string(attribute ? "attribute" : "uniform") + " '" + v.name + "' is not part of profile " +
+                                         profile.name + " (nearest known names: " + join(profile.nearest(v.name, attribute)) + ")"});
+    }
+  if (!unknown.empty()) {
+    std::string all;
+    for (std::size_t k = 1; k < unknown.size(); ++k) all += "; and " + unknown[k].str();
+    Diagnostic d = unknown[0];
+    d.message += all;
+    throw ShaderError(ShaderError::Kind::interface, d);
+  }
   const auto check = [&](const ActiveVar& v, bool attribute) {
     int line = 0;
     const std::string& file = where(v.name, line);
     const char* kind = attribute ? "attribute" : "uniform";
     const ProfileEntry* e = profile.find(v.name);
-    if (!e || e->attribute != attribute) {
-      throw ShaderError(ShaderError::Kind::interface,
-                        {file, line, std::string(kind) + " '" + v.name + "' is not part of profile " + profile.name +
-                                         " (nearest known names: " + join(profile.nearest(v.name, attribute)) + ")"});
-    }
     const bool type_ok = attribute ? (v.type == GL_FLOAT_VEC4 || v.type == GL_FLOAT_VEC3) : v.type == e->gl_type;
     if (!type_ok || (!attribute && v.size != 1 && !e->per_light)) {
       throw ShaderError(ShaderError::Kind::interface,

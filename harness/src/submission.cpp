@@ -1,15 +1,15 @@
 #include "shadecheck/submission.h"
 
-#include <algorithm>
-#include <filesystem>
-#include <fstream>
-#include <cerrno>
-#include <cstring>
-#include <string_view>
-
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -23,20 +23,20 @@ namespace {
 
 // Reads a submission's file without following a symbolic link (a link in an unpacked archive
 // could name any file of the grader's machine), and at most kMaxSubmissionFileBytes of it.
-std::string read_text(const std::string& path) {
+std::string read_text(const std::string& path, const std::string& shown) {
   const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
-    if (errno == ELOOP) throw InputError(path, 0, "a symbolic link: submission files are read without following links");
-    throw InputError(path, 0, std::string("cannot read the file: ") + std::strerror(errno));
+    if (errno == ELOOP) throw InputError(shown, 0, "a symbolic link: submission files are read without following links");
+    throw InputError(shown, 0, std::string("cannot read the file: ") + std::strerror(errno));
   }
   struct stat st {};
   if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     close(fd);
-    throw InputError(path, 0, "not a regular file");
+    throw InputError(shown, 0, "not a regular file");
   }
   if (static_cast<std::uintmax_t>(st.st_size) > kMaxSubmissionFileBytes) {
     close(fd);
-    throw InputError(path, 0, fmt::format("a file of {} bytes: at most {} are read", st.st_size, kMaxSubmissionFileBytes));
+    throw InputError(shown, 0, fmt::format("a file of {} bytes: at most {} are read", st.st_size, kMaxSubmissionFileBytes));
   }
   std::string text(static_cast<std::size_t>(st.st_size), '\0');
   std::size_t got = 0;
@@ -55,94 +55,411 @@ bool is_link(const fs::path& p) {
   return fs::is_symlink(fs::symlink_status(p, ec));
 }
 
-int line_at(const std::string& text, std::size_t pos) {
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+char lower(char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); }
+std::string lowered(std::string s) {
+  for (char& c : s) c = lower(c);
+  return s;
 }
-
-// The JavaScript string literal starting at text[i] (a quote), unescaped; i moves past it.
-bool js_string(const std::string& t, std::size_t& i, std::string& out) {
-  const char q = t[i];
-  ++i;
-  while (i < t.size() && t[i] != q) {
-    char c = t[i];
-    if (c == '\\' && i + 1 < t.size()) {
-      const char e = t[++i];
-      c = e == 'n' ? '\n' : e == 't' ? '\t' : e == 'r' ? '\r' : e;
-      if (e == '\n') c = '\0';  // line continuation
-    } else if (c == '\n' && q != '`') {
-      return false;  // unterminated
-    }
-    if (c != '\0') out += c;
-    ++i;
-  }
-  if (i >= t.size()) return false;
-  ++i;
-  return true;
+bool ends_with(const std::string& s, std::string_view tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
-
-void skip_space_and_comments(const std::string& t, std::size_t& i) {
-  for (;;) {
-    while (i < t.size() && std::isspace(static_cast<unsigned char>(t[i]))) ++i;
-    if (t.compare(i, 2, "//") == 0) {
-      i = t.find('\n', i);
-      if (i == std::string::npos) i = t.size();
-    } else if (t.compare(i, 2, "/*") == 0) {
-      i = t.find("*/", i);
-      i = i == std::string::npos ? t.size() : i + 2;
-    } else {
-      return;
-    }
-  }
-}
-
 bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '$'; }
+bool space(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
 
-// `NAME = 'a' + 'b' // comment \n + "c";` or `NAME = `...`;` for any of `names`: the
-// concatenated text of the first such assignment. Plain scanning, no regular expression: no
-// input can make it recurse.
-bool js_assignment(const std::string& t, std::initializer_list<const char*> names, std::string& out, std::size_t& at) {
-  for (std::size_t pos = 0; pos < t.size(); ++pos) {
-    if (!ident_char(t[pos]) || (pos > 0 && ident_char(t[pos - 1]))) continue;
-    std::size_t e = pos;
-    while (e < t.size() && ident_char(t[e])) ++e;
-    const std::string_view word(t.data() + pos, e - pos);
-    const bool wanted = std::any_of(names.begin(), names.end(), [&](const char* n) { return word == n; });
-    if (!wanted) {
-      pos = e - 1;
-      continue;
+// File kinds by name
+bool is_page(const std::string& name) {
+  const std::string n = lowered(name);
+  for (const char* e : {".js", ".mjs", ".cjs", ".ts", ".tsx", ".jsx", ".html", ".htm"})
+    if (ends_with(n, e)) return true;
+  return false;
+}
+bool is_html(const std::string& name) {
+  const std::string n = lowered(name);
+  return ends_with(n, ".html") || ends_with(n, ".htm");
+}
+bool is_shader_file(const std::string& name) {
+  const std::string n = lowered(name);
+  for (const char* e : {".vert", ".frag", ".vs", ".fs", ".glsl", ".vsh", ".fsh", ".vertex", ".fragment", ".vshader",
+                        ".fshader", ".vp", ".fp", ".essl", ".gl"})
+    if (ends_with(n, e)) return true;
+  return false;
+}
+
+// The text without comments, strings of the shader's own being rare: for the content tests.
+std::string without_comments(const std::string& t) {
+  std::string out;
+  out.reserve(t.size());
+  for (std::size_t i = 0; i < t.size();) {
+    if (t.compare(i, 2, "//") == 0) {
+      while (i < t.size() && t[i] != '\n') ++i;
+    } else if (t.compare(i, 2, "/*") == 0) {
+      const std::size_t e = t.find("*/", i + 2);
+      i = e == std::string::npos ? t.size() : e + 2;
+      out += ' ';
+    } else {
+      out += t[i++];
     }
-    std::size_t i = e;
-    while (i < t.size() && std::isspace(static_cast<unsigned char>(t[i]))) ++i;
-    if (i >= t.size() || t[i] != '=' || (i + 1 < t.size() && t[i + 1] == '=')) {
-      pos = e - 1;
-      continue;
-    }
-    ++i;
-    skip_space_and_comments(t, i);
-    std::string acc;
-    bool any = false;
-    while (i < t.size() && (t[i] == '\'' || t[i] == '"' || t[i] == '`')) {
-      if (!any) at = i;
-      if (!js_string(t, i, acc)) break;
-      any = true;
-      skip_space_and_comments(t, i);
-      if (i < t.size() && t[i] == '+') {
-        ++i;
-        skip_space_and_comments(t, i);
-        continue;
-      }
-      break;
-    }
-    if (any) {
-      out = acc;
-      return true;
-    }
-    pos = e - 1;
+  }
+  return out;
+}
+
+bool has_word(const std::string& t, std::string_view w) {
+  for (std::size_t at = t.find(w); at != std::string::npos; at = t.find(w, at + 1)) {
+    const bool left = at == 0 || !ident_char(t[at - 1]);
+    const bool right = at + w.size() >= t.size() || !ident_char(t[at + w.size()]);
+    if (left && right) return true;
   }
   return false;
 }
 
-char lower(char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); }
+// `void main(` with any spacing
+bool has_main(const std::string& t) {
+  for (std::size_t at = t.find("main"); at != std::string::npos; at = t.find("main", at + 1)) {
+    if (at > 0 && ident_char(t[at - 1])) continue;
+    std::size_t r = at + 4;
+    while (r < t.size() && space(t[r])) ++r;
+    if (r >= t.size() || t[r] != '(') continue;
+    std::size_t l = at;
+    while (l > 0 && space(t[l - 1])) --l;
+    if (l >= 4 && t.compare(l - 4, 4, "void") == 0 && (l == 4 || !ident_char(t[l - 5]))) return true;
+  }
+  return false;
+}
+
+// A global `out vec4 x;` (ESSL 3.00 / GLSL 1.30+ fragment output), with optional layout and precision
+bool has_fragment_out(const std::string& t) {
+  for (std::size_t at = t.find("out"); at != std::string::npos; at = t.find("out", at + 1)) {
+    if ((at > 0 && ident_char(t[at - 1])) || (at + 3 < t.size() && ident_char(t[at + 3]))) continue;
+    std::size_t i = at + 3;
+    while (i < t.size() && space(t[i])) ++i;
+    for (const char* q : {"highp", "mediump", "lowp"})
+      if (t.compare(i, std::strlen(q), q) == 0) {
+        i += std::strlen(q);
+        while (i < t.size() && space(t[i])) ++i;
+      }
+    if (t.compare(i, 4, "vec4") == 0 || t.compare(i, 4, "vec3") == 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::optional<Stage> stage_by_content(const std::string& glsl) {
+  const std::string t = without_comments(glsl);
+  if (!has_main(t)) return std::nullopt;
+  const bool vertex = has_word(t, "gl_Position");
+  const bool fragment = has_word(t, "gl_FragColor") || has_word(t, "gl_FragData") ||
+                        (!vertex && has_fragment_out(t));
+  if (vertex == fragment) return std::nullopt;
+  return vertex ? Stage::vertex : Stage::fragment;
+}
+
+std::optional<Stage> stage_by_name(const std::string& name) {
+  // Tokens of the name: "shader.vert.glsl" -> shader, vert, glsl; "phongVS" -> phong, vs
+  std::vector<std::string> tokens;
+  std::string cur;
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const char c = name[i];
+    const bool upper_start = i > 0 && std::isupper(static_cast<unsigned char>(c)) && std::islower(static_cast<unsigned char>(name[i - 1]));
+    if (!std::isalnum(static_cast<unsigned char>(c)) || upper_start) {
+      if (!cur.empty()) tokens.push_back(lowered(cur));
+      cur.clear();
+      if (!std::isalnum(static_cast<unsigned char>(c))) continue;
+    }
+    cur += c;
+  }
+  if (!cur.empty()) tokens.push_back(lowered(cur));
+  bool v = false, f = false;
+  for (const std::string& tk : tokens) {
+    if (tk == "vs" || tk == "vsh" || tk == "vp" || tk == "vshader" || tk.rfind("vert", 0) == 0 || tk == "vsource") v = true;
+    if (tk == "fs" || tk == "fsh" || tk == "fp" || tk == "fshader" || tk.rfind("frag", 0) == 0 || tk == "pixel" ||
+        tk == "ps" || tk == "fsource")
+      f = true;
+    // VSHADER_SOURCE, FSHADER: one letter glued to "shader"
+    if (tk == "vshader_source" || (tk.size() > 6 && tk[0] == 'v' && tk.compare(1, 6, "shader") == 0)) v = true;
+    if (tk.size() > 6 && tk[0] == 'f' && tk.compare(1, 6, "shader") == 0) f = true;
+  }
+  if (v == f) return std::nullopt;
+  return v ? Stage::vertex : Stage::fragment;
+}
+
+namespace {
+
+// Text with the line of the source character each of its characters came from
+struct Traced {
+  std::string text;
+  std::vector<int> lines;
+  void add(char c, int line) {
+    text += c;
+    lines.push_back(line);
+  }
+};
+
+// Scans JavaScript (or TypeScript) text for string expressions: literals joined by '+',
+// ['...', '...'].join('\n') arrays, template literals (a ${...} interpolation reads as empty).
+// Comments and regular-expression literals are skipped. Plain loops: no input recurses.
+class JsScanner {
+ public:
+  JsScanner(const std::string& t, int first_line) : t_(t), line_(first_line) {}
+
+  struct Expr {
+    Traced value;
+    std::size_t at = 0;
+    int line = 0;
+    std::string name;  // the identifier assigned to, where there is one
+    std::string how;
+  };
+
+  std::vector<Expr> all() {
+    std::vector<Expr> out;
+    char prev = '\0';  // the last significant character, to tell a regex literal from a division
+    std::string last_ident;
+    while (i_ < t_.size()) {
+      const char c = t_[i_];
+      if (c == '\n') {
+        ++line_;
+        ++i_;
+        continue;
+      }
+      if (space(c)) {
+        ++i_;
+        continue;
+      }
+      if (skip_comment()) continue;
+      if (c == '\'' || c == '"' || c == '`') {
+        Expr e = expression();
+        e.name = last_ident;
+        if (!e.value.text.empty()) out.push_back(std::move(e));
+        prev = '\'';
+        continue;
+      }
+      if (c == '[') {
+        const std::size_t save = i_;
+        const int save_line = line_;
+        Expr e;
+        if (joined_array(e)) {
+          e.name = last_ident;
+          out.push_back(std::move(e));
+          prev = ')';
+          continue;
+        }
+        i_ = save, line_ = save_line;
+      }
+      if (c == '/' && (prev == '\0' || std::strchr("(,=:[!&|?{};+-*%<>~^", prev))) {
+        skip_regex();
+        prev = '/';
+        continue;
+      }
+      if (ident_char(c)) {
+        std::size_t e = i_;
+        while (e < t_.size() && ident_char(t_[e])) ++e;
+        const std::string word = t_.substr(i_, e - i_);
+        i_ = e;
+        if (word != "var" && word != "let" && word != "const" && word != "return" && word != "export") last_ident = word;
+        prev = 'a';
+        continue;
+      }
+      if (c == ';' || c == '}' || c == '{') last_ident.clear();
+      prev = c;
+      ++i_;
+    }
+    return out;
+  }
+
+ private:
+  bool skip_comment() {
+    if (t_.compare(i_, 2, "//") == 0) {
+      while (i_ < t_.size() && t_[i_] != '\n') ++i_;
+      return true;
+    }
+    if (t_.compare(i_, 2, "/*") == 0) {
+      i_ += 2;
+      while (i_ < t_.size() && t_.compare(i_, 2, "*/") != 0) {
+        if (t_[i_] == '\n') ++line_;
+        ++i_;
+      }
+      i_ = std::min(t_.size(), i_ + 2);
+      return true;
+    }
+    return false;
+  }
+  void skip_space_and_comments() {
+    for (;;) {
+      while (i_ < t_.size() && space(t_[i_])) {
+        if (t_[i_] == '\n') ++line_;
+        ++i_;
+      }
+      if (!skip_comment()) return;
+    }
+  }
+  void skip_regex() {
+    ++i_;
+    bool in_class = false;
+    while (i_ < t_.size() && t_[i_] != '\n') {
+      const char c = t_[i_];
+      if (c == '\\') {
+        i_ += 2;
+        continue;
+      }
+      if (c == '[') in_class = true;
+      else if (c == ']') in_class = false;
+      else if (c == '/' && !in_class) {
+        ++i_;
+        return;
+      }
+      ++i_;
+    }
+  }
+  // One literal at i_ (a quote), appended to `out`; false where it does not end.
+  bool literal(Traced& out) {
+    const char q = t_[i_++];
+    while (i_ < t_.size() && t_[i_] != q) {
+      const char c = t_[i_];
+      if (c == '\\' && i_ + 1 < t_.size()) {
+        const char e = t_[i_ + 1];
+        const int at = line_;
+        i_ += 2;
+        if (e == '\n') {  // a line continuation
+          ++line_;
+          continue;
+        }
+        out.add(e == 'n' ? '\n' : e == 't' ? '\t' : e == 'r' ? '\r' : e, at);
+        continue;
+      }
+      if (c == '\n') {
+        if (q != '`') return false;  // unterminated
+        out.add('\n', line_);
+        ++line_;
+        ++i_;
+        continue;
+      }
+      if (q == '`' && c == '$' && i_ + 1 < t_.size() && t_[i_ + 1] == '{') {
+        // ${...}: skipped, braces counted (strings inside it are not read)
+        int depth = 0;
+        for (; i_ < t_.size(); ++i_) {
+          if (t_[i_] == '\n') ++line_;
+          if (t_[i_] == '{') ++depth;
+          if (t_[i_] == '}' && --depth == 0) break;
+        }
+        ++i_;
+        continue;
+      }
+      out.add(c, line_);
+      ++i_;
+    }
+    if (i_ >= t_.size()) return false;
+    ++i_;
+    return true;
+  }
+  // 'a' + 'b' // comment \n + `c`
+  Expr expression() {
+    Expr e;
+    e.at = i_;
+    e.line = line_;
+    e.how = t_[i_] == '`' ? "a template literal" : "a string";
+    int pieces = 0;
+    while (i_ < t_.size() && (t_[i_] == '\'' || t_[i_] == '"' || t_[i_] == '`')) {
+      if (!literal(e.value)) break;
+      ++pieces;
+      const std::size_t save = i_;
+      const int save_line = line_;
+      skip_space_and_comments();
+      if (i_ < t_.size() && t_[i_] == '+') {
+        ++i_;
+        skip_space_and_comments();
+        if (i_ < t_.size() && (t_[i_] == '\'' || t_[i_] == '"' || t_[i_] == '`')) continue;
+      }
+      i_ = save, line_ = save_line;
+      break;
+    }
+    if (pieces > 1) e.how = "a string concatenation";
+    return e;
+  }
+  // ['a', 'b'].join('\n')
+  bool joined_array(Expr& e) {
+    e.at = i_;
+    e.line = line_;
+    e.how = "an array of strings joined";
+    ++i_;
+    std::vector<Traced> items;
+    for (;;) {
+      skip_space_and_comments();
+      if (i_ >= t_.size()) return false;
+      if (t_[i_] == ']') break;
+      if (t_[i_] != '\'' && t_[i_] != '"' && t_[i_] != '`') return false;
+      Traced item;
+      if (!literal(item)) return false;
+      items.push_back(std::move(item));
+      skip_space_and_comments();
+      if (i_ < t_.size() && t_[i_] == ',') {
+        ++i_;
+        continue;
+      }
+      if (i_ < t_.size() && t_[i_] == ']') break;
+      return false;
+    }
+    ++i_;
+    skip_space_and_comments();
+    if (t_.compare(i_, 5, ".join") != 0) return false;
+    i_ += 5;
+    skip_space_and_comments();
+    if (i_ >= t_.size() || t_[i_] != '(') return false;
+    ++i_;
+    skip_space_and_comments();
+    Traced sep;
+    if (i_ < t_.size() && (t_[i_] == '\'' || t_[i_] == '"' || t_[i_] == '`')) {
+      if (!literal(sep)) return false;
+      skip_space_and_comments();
+    } else {
+      sep.add(',', line_);  // join() with no argument
+    }
+    if (i_ >= t_.size() || t_[i_] != ')') return false;
+    ++i_;
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      if (k > 0)
+        for (std::size_t s = 0; s < sep.text.size(); ++s) e.value.add(sep.text[s], items[k - 1].lines.empty() ? e.line : items[k - 1].lines.back());
+      for (std::size_t c = 0; c < items[k].text.size(); ++c) e.value.add(items[k].text[c], items[k].lines[c]);
+    }
+    return !items.empty();
+  }
+
+  const std::string& t_;
+  std::size_t i_ = 0;
+  int line_;
+};
+
+// The file's line of each line of a traced text
+std::vector<int> line_table(const Traced& t, int fallback) {
+  std::vector<int> out;
+  bool start = true;
+  for (std::size_t k = 0; k < t.text.size(); ++k) {
+    if (start) out.push_back(t.lines[k]);
+    start = t.text[k] == '\n';
+  }
+  if (start) out.push_back(t.lines.empty() ? fallback : t.lines.back());
+  return out;
+}
+
+std::optional<FoundShader> as_shader(const Traced& value, const std::string& path, const std::string& name_hint,
+                                     const std::string& how, int line) {
+  std::optional<Stage> stage = stage_by_content(value.text);
+  bool by_name = false;
+  if (!stage) {
+    if (!has_main(without_comments(value.text))) return std::nullopt;
+    stage = stage_by_name(name_hint);
+    by_name = true;
+    if (!stage) return std::nullopt;
+  }
+  FoundShader f;
+  f.stage = *stage;
+  f.by_name = by_name;
+  f.how = how;
+  f.line = line;
+  LineMap m;
+  m.file_lines = line_table(value, line);
+  f.file = ShaderFile(path, value.text, m);
+  return f;
+}
 
 std::size_t find_nocase(const std::string& t, std::string_view what, std::size_t from) {
   if (what.empty() || t.size() < what.size()) return std::string::npos;
@@ -154,135 +471,298 @@ std::size_t find_nocase(const std::string& t, std::string_view what, std::size_t
   return std::string::npos;
 }
 
-// <script type="x-shader/x-vertex"> ... </script> (any case, any quotes, other attributes
-// around it), by plain scanning.
-bool script_tag(const std::string& t, const char* type, std::string& out, std::size_t& at) {
-  const std::string want = std::string("x-shader/") + type;
-  for (std::size_t open = find_nocase(t, "<script", 0); open != std::string::npos; open = find_nocase(t, "<script", open + 7)) {
-    const std::size_t close = t.find('>', open);
-    if (close == std::string::npos) return false;
-    const std::string tag = t.substr(open, close - open);
-    const std::size_t ty = find_nocase(tag, "type", 0);
-    if (ty == std::string::npos || find_nocase(tag, want, ty) == std::string::npos) continue;
-    at = close + 1;
-    const std::size_t end = find_nocase(t, "</script", at);
-    if (end == std::string::npos) return false;
-    out = t.substr(at, end - at);
-    return true;
+int line_at(const std::string& text, std::size_t pos) {
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(pos, text.size())), '\n'));
+}
+
+void scan_js(const std::string& text, std::size_t from, std::size_t to, const std::string& path, std::vector<FoundShader>& out) {
+  const std::string part = text.substr(from, to - from);
+  JsScanner js(part, line_at(text, from));
+  for (const JsScanner::Expr& e : js.all())
+    if (auto s = as_shader(e.value, path, e.name, e.how, e.line)) out.push_back(std::move(*s));
+}
+
+// The value of attribute `name` in a tag's text, lowercased ("" where absent)
+std::string attribute(const std::string& tag, std::string_view name) {
+  for (std::size_t at = find_nocase(tag, name, 0); at != std::string::npos; at = find_nocase(tag, name, at + 1)) {
+    if (at > 0 && (ident_char(tag[at - 1]) || tag[at - 1] == '-')) continue;
+    std::size_t i = at + name.size();
+    while (i < tag.size() && space(tag[i])) ++i;
+    if (i >= tag.size() || tag[i] != '=') continue;
+    ++i;
+    while (i < tag.size() && space(tag[i])) ++i;
+    if (i >= tag.size()) return {};
+    const char q = tag[i];
+    std::size_t e = i;
+    if (q == '"' || q == '\'') {
+      e = tag.find(q, i + 1);
+      return lowered(tag.substr(i + 1, (e == std::string::npos ? tag.size() : e) - i - 1));
+    }
+    while (e < tag.size() && !space(tag[e]) && tag[e] != '>') ++e;
+    return lowered(tag.substr(i, e - i));
   }
-  return false;
+  return {};
+}
+
+bool javascript_type(const std::string& type) {
+  return type.empty() || type == "text/javascript" || type == "application/javascript" || type == "module" ||
+         type == "text/babel" || type == "text/ecmascript" || type == "application/ecmascript" || type == "text/jsx";
 }
 
 }  // namespace
 
-Extracted extract_shaders(const std::string& text, const std::string& path) {
-  static const auto vs_names = {"VSHADER_SOURCE", "VSHADER", "vertexShaderSource", "vsSource", "VERTEX_SHADER_SOURCE"};
-  static const auto fs_names = {"FSHADER_SOURCE", "FSHADER", "fragmentShaderSource", "fsSource", "FRAGMENT_SHADER_SOURCE"};
-  Extracted e;
-  std::string vs, fsrc;
-  std::size_t vat = 0, fat = 0;
-  const bool v = js_assignment(text, vs_names, vs, vat) || script_tag(text, "x-vertex", vs, vat);
-  const bool f = js_assignment(text, fs_names, fsrc, fat) || script_tag(text, "x-fragment", fsrc, fat);
-  if (!v && !f)
-    throw InputError(path, 0,
-                     "no shaders in this file: expected VSHADER_SOURCE / FSHADER_SOURCE strings or "
-                     "<script type=\"x-shader/x-vertex\"> and x-fragment tags");
-  if (!v) throw InputError(path, 0, "a fragment shader but no vertex shader (VSHADER_SOURCE or x-shader/x-vertex)");
-  if (!f) throw InputError(path, 0, "a vertex shader but no fragment shader (FSHADER_SOURCE or x-shader/x-fragment)");
-  // Driver line 1 is the file's line where the shader starts
-  const auto map = [&](std::size_t at) {
-    LineMap m;
-    m.inserted_after = 0;
-    m.inserted = -(line_at(text, at) - 1);
-    return m;
-  };
-  e.vertex = ShaderFile(path, vs, map(vat));
-  e.fragment = ShaderFile(path, fsrc, map(fat));
-  return e;
+std::vector<FoundShader> shaders_in_page(const std::string& text, const std::string& path) {
+  std::vector<FoundShader> out;
+  if (!is_html(path)) {
+    scan_js(text, 0, text.size(), path, out);
+    return out;
+  }
+  // A page: each <script>: JavaScript is scanned for strings; any other type is a shader's text
+  for (std::size_t open = find_nocase(text, "<script", 0); open != std::string::npos;
+       open = find_nocase(text, "<script", open + 7)) {
+    const std::size_t close = text.find('>', open);
+    if (close == std::string::npos) break;
+    const std::string tag = text.substr(open, close - open);
+    const std::size_t body = close + 1;
+    std::size_t end = find_nocase(text, "</script", body);
+    if (end == std::string::npos) end = text.size();
+    const std::string type = attribute(tag, "type");
+    if (javascript_type(type)) {
+      scan_js(text, body, end, path, out);
+    } else {
+      Traced t;
+      int line = line_at(text, body);
+      for (std::size_t k = body; k < end; ++k) {
+        t.add(text[k], line);
+        if (text[k] == '\n') ++line;
+      }
+      const std::string hint = type + " " + attribute(tag, "id");
+      if (auto s = as_shader(t, path, hint, "a <script type=\"" + type + "\"> tag", line_at(text, body)))
+        out.push_back(std::move(*s));
+    }
+    open = end;
+  }
+  return out;
 }
+
+Extracted extract_shaders(const std::string& text, const std::string& path) {
+  const std::vector<FoundShader> found = shaders_in_page(text, path);
+  const auto first = [&](Stage s) {
+    return std::find_if(found.begin(), found.end(), [&](const FoundShader& f) { return f.stage == s; });
+  };
+  const auto v = first(Stage::vertex), f = first(Stage::fragment);
+  if (v == found.end() && f == found.end())
+    throw InputError(path, 0,
+                     "no shaders in this file: no string, template literal or <script> tag in it holds a GLSL main() "
+                     "that writes gl_Position (a vertex shader) or gl_FragColor / an out vec4 (a fragment shader)");
+  if (v == found.end()) throw InputError(path, f->line, "a fragment shader but no vertex shader (none writes gl_Position)");
+  if (f == found.end())
+    throw InputError(path, v->line, "a vertex shader but no fragment shader (none writes gl_FragColor or an out vec4)");
+  return {v->file, f->file};
+}
+
+namespace {
+
+constexpr int kMaxDepth = 8;
+constexpr std::size_t kMaxEntries = 5000;
+
+struct Seen {
+  std::vector<std::string> links, skipped, other;
+  std::size_t entries = 0;
+};
+
+// Every file of a submission folder, depth-first in name order, without following links
+void walk(const fs::path& root, const fs::path& dir, int depth, std::vector<fs::path>& files, Seen& seen) {
+  std::vector<fs::path> entries;
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec), end;
+  for (; !ec && it != end && seen.entries < kMaxEntries; it.increment(ec), ++seen.entries) entries.push_back(it->path());
+  std::sort(entries.begin(), entries.end());
+  for (const fs::path& p : entries) {
+    const std::string rel = p.lexically_relative(root).string();
+    const std::string name = p.filename().string();
+    if (is_link(p)) {
+      if (is_page(name) || is_shader_file(name)) seen.links.push_back(rel);
+      continue;
+    }
+    std::error_code te;
+    if (fs::is_directory(p, te)) {
+      if (name.empty() || name[0] == '.' || name == "node_modules" || name == "__MACOSX" || depth >= kMaxDepth) {
+        seen.skipped.push_back(rel + "/");
+        continue;
+      }
+      walk(root, p, depth + 1, files, seen);
+    } else if (fs::is_regular_file(p, te)) {
+      if (is_page(name) || is_shader_file(name)) files.push_back(p);
+      else if (seen.other.size() < 6) seen.other.push_back(rel);
+    }
+  }
+}
+
+const char* stage_name(Stage s) { return s == Stage::vertex ? "vertex" : "fragment"; }
+
+}  // namespace
 
 Submission load_submission(const std::string& path) {
   Submission s;
   s.path = path;
-  s.name = fs::path(path).filename().string();
+  const fs::path given(path);
+  s.name = given.filename().string();
   std::error_code ec;
-  if (is_link(path)) throw InputError(path, 0, "a symbolic link: submissions are read without following links");
-  if (fs::is_regular_file(path, ec)) {
-    const std::string ext = fs::path(path).extension().string();
-    if (ext != ".js" && ext != ".html" && ext != ".htm")
-      throw InputError(path, 0, "a submission file must be .js or .html (or give a folder with .vert and .frag)");
-    s.name = fs::path(path).stem().string();
-    const Extracted e = extract_shaders(read_text(path), path);
-    s.vertex = e.vertex;
-    s.fragment = e.fragment;
-    return s;
+  if (is_link(given)) throw InputError(path, 0, "a symbolic link: submissions are read without following links");
+  std::vector<fs::path> files;
+  Seen seen;
+  fs::path root;
+  if (fs::is_regular_file(given, ec)) {
+    if (!is_page(s.name) && !is_shader_file(s.name))
+      throw InputError(path, 0,
+                       "a submission file is a page or script (.js .mjs .ts .tsx .jsx .html) or a folder holding "
+                       "shader files (.vert .frag .glsl .vs .fs .vsh .fsh ...)");
+    s.name = given.stem().string();
+    root = given.parent_path();
+    files.push_back(given);
+  } else if (fs::is_directory(given, ec)) {
+    root = given;
+    walk(root, given, 0, files, seen);
+  } else {
+    throw InputError(path, 0, "no such submission file or folder");
   }
-  if (!fs::is_directory(path, ec)) throw InputError(path, 0, "no such submission file or folder");
-  std::vector<fs::path> vert, frag, pages;
-  std::string links;
-  fs::directory_iterator it(path, ec), end;
-  for (; !ec && it != end; it.increment(ec)) {
-    const fs::path& p = it->path();
-    const std::string ext = p.extension().string();
-    const bool wanted = ext == ".vert" || ext == ".vs" || ext == ".frag" || ext == ".fs" || ext == ".js" || ext == ".html" ||
-                        ext == ".htm";
-    if (!wanted) continue;
-    if (is_link(p)) {  // named in the message, never followed
-      links += (links.empty() ? "" : ", ") + p.filename().string();
+  // Every shader in every file, each with its path relative to the submission
+  std::vector<FoundShader> found;
+  std::vector<std::string> looked;
+  std::string unreadable;
+  for (const fs::path& f : files) {
+    const std::string rel = root.empty() ? f.string() : f.lexically_relative(root).string();
+    std::string text;
+    try {
+      text = read_text(f.string(), rel);
+    } catch (const InputError& e) {
+      unreadable += std::string(unreadable.empty() ? "" : "; ") + e.what();
       continue;
     }
-    if (ext == ".vert" || ext == ".vs") vert.push_back(p);
-    if (ext == ".frag" || ext == ".fs") frag.push_back(p);
-    if (ext == ".js" || ext == ".html" || ext == ".htm") pages.push_back(p);
+    const std::size_t before = found.size();
+    if (is_page(rel)) {
+      for (FoundShader& x : shaders_in_page(text, rel)) found.push_back(std::move(x));
+    } else {
+      Traced t;
+      int line = 1;
+      for (char c : text) {
+        t.add(c, line);
+        if (c == '\n') ++line;
+      }
+      std::optional<FoundShader> x = as_shader(t, rel, fs::path(rel).filename().string(), "a shader file", 1);
+      // A shader file the content does not tell but the name does (no main() is no shader)
+      if (x) found.push_back(std::move(*x));
+    }
+    std::string what = rel;
+    if (found.size() == before) what += " (no shader in it)";
+    for (std::size_t k = before; k < found.size(); ++k)
+      what += fmt::format("{} {} shader at line {}", k == before ? ":" : ",", stage_name(found[k].stage), found[k].line);
+    looked.push_back(what);
   }
-  if (ec) throw InputError(path, 0, "cannot read the folder: " + ec.message());
-  const std::string link_note = links.empty() ? "" : " (symbolic links are not followed: " + links + ")";
-  std::sort(vert.begin(), vert.end());
-  std::sort(frag.begin(), frag.end());
-  std::sort(pages.begin(), pages.end());
-  if (vert.size() == 1 && frag.size() == 1) {
-    s.vertex = ShaderFile(vert[0].string(), read_text(vert[0].string()));
-    s.fragment = ShaderFile(frag[0].string(), read_text(frag[0].string()));
-    return s;
-  }
-  if (vert.size() > 1 || frag.size() > 1)
-    throw InputError(path, 0, "more than one .vert or .frag file: which pair is the submission?");
-  // A page or script: the first one that has shaders in it
-  std::string why = "no .vert/.frag pair and no .js or .html file" + link_note;
-  for (const fs::path& p : pages) {
-    try {
-      const Extracted e = extract_shaders(read_text(p.string()), p.string());
-      s.vertex = e.vertex;
-      s.fragment = e.fragment;
-      return s;
-    } catch (const InputError& err) {
-      why = err.what() + link_note;
+  // The pair: from one file where a file holds both, else the first of each stage
+  const auto count = [&](Stage st) {
+    return std::count_if(found.begin(), found.end(), [&](const FoundShader& f) { return f.stage == st; });
+  };
+  const FoundShader* v = nullptr;
+  const FoundShader* f = nullptr;
+  for (const FoundShader& a : found) {
+    if (a.stage != Stage::vertex) continue;
+    const auto b = std::find_if(found.begin(), found.end(),
+                                [&](const FoundShader& x) { return x.stage == Stage::fragment && x.file.path == a.file.path; });
+    if (b != found.end()) {
+      v = &a;
+      f = &*b;
+      break;
     }
   }
-  throw InputError(path, 0, "no shaders found: " + why);
+  if (!v)
+    for (const FoundShader& a : found) {
+      if (!v && a.stage == Stage::vertex) v = &a;
+      if (!f && a.stage == Stage::fragment) f = &a;
+    }
+  if (!v || !f) {
+    std::string why;
+    if (found.empty()) why = "no shaders found";
+    else why = !v ? "a fragment shader but no vertex shader (none writes gl_Position)"
+                  : "a vertex shader but no fragment shader (none writes gl_FragColor or an out vec4)";
+    std::string detail;
+    if (!looked.empty()) {
+      detail += "; looked at ";
+      for (std::size_t k = 0; k < looked.size(); ++k) detail += (k ? ", " : "") + looked[k];
+    } else {
+      detail += "; no shader, page or script file in it";
+    }
+    if (!seen.other.empty()) {
+      detail += " (other files: ";
+      for (std::size_t k = 0; k < seen.other.size(); ++k) detail += (k ? ", " : "") + seen.other[k];
+      detail += ")";
+    }
+    if (!seen.links.empty()) {
+      detail += "; symbolic links are not followed: ";
+      for (std::size_t k = 0; k < seen.links.size(); ++k) detail += (k ? ", " : "") + seen.links[k];
+    }
+    if (!unreadable.empty()) detail += "; " + unreadable;
+    throw InputError(path, 0, why + detail);
+  }
+  s.vertex = v->file;
+  s.fragment = f->file;
+  const auto describe = [](const FoundShader& x) { return fmt::format("{}:{} ({})", x.file.path, x.line, x.how); };
+  if (count(Stage::vertex) > 1 || count(Stage::fragment) > 1) {
+    std::string others;
+    for (const FoundShader& x : found)
+      if (&x != v && &x != f) others += (others.empty() ? "" : ", ") + std::string(stage_name(x.stage)) + " " + describe(x);
+    s.notes.push_back("graded the vertex shader of " + describe(*v) + " and the fragment shader of " + describe(*f) +
+                      "; also found: " + others);
+  }
+  for (const FoundShader* x : {v, f})
+    if (x->by_name)
+      s.notes.push_back(fmt::format("{}: the {} stage was told by the name, as the text writes neither gl_Position nor a "
+                                    "fragment output",
+                                    describe(*x), stage_name(x->stage)));
+  if (!seen.links.empty()) {
+    std::string l;
+    for (const std::string& x : seen.links) l += (l.empty() ? "" : ", ") + x;
+    s.notes.push_back("symbolic links are not followed: " + l);
+  }
+  return s;
 }
 
-std::vector<std::string> list_submissions(const std::string& given) {
+std::vector<std::string> list_submissions(const std::string& given, bool one) {
   std::error_code ec;
-  if (!fs::exists(given, ec)) throw InputError(given, 0, "no such submission file or folder");
+  if (!fs::exists(fs::symlink_status(given, ec))) throw InputError(given, 0, "no such submission file or folder");
   // The path the grader names may be a link; links inside it are never followed
   const std::string path = is_link(given) ? fs::canonical(given, ec).string() : given;
   if (ec) throw InputError(given, 0, "cannot resolve the link: " + ec.message());
-  if (fs::is_regular_file(path, ec)) return {path};
+  if (fs::is_regular_file(path, ec) || one) return {path};
   std::vector<std::string> out;
-  bool shaders_here = false;
+  bool files_here = false;
   fs::directory_iterator it(path, ec), end;
   for (; !ec && it != end; it.increment(ec)) {
     const fs::path& p = it->path();
-    const std::string ext = p.extension().string();
-    if (ext == ".vert" || ext == ".frag" || ext == ".vs" || ext == ".fs") shaders_here = true;
+    const std::string name = p.filename().string();
+    if ((is_page(name) || is_shader_file(name)) && !is_link(p)) files_here = true;
+    if (name.empty() || name[0] == '.' || name == "__MACOSX") continue;
     // A link is listed, so that it gets a status of its own (never followed, never skipped)
     std::error_code te;
-    if (is_link(p) || fs::is_directory(p, te) || ext == ".js" || ext == ".html" || ext == ".htm") out.push_back(p.string());
+    if (is_link(p) || fs::is_directory(p, te)) out.push_back(p.string());
   }
   if (ec) throw InputError(given, 0, "cannot read the folder: " + ec.message());
-  // A folder that is itself one submission (shader files directly inside)
-  if (shaders_here) return {path};
+  // A folder with shader or page files directly inside is one submission. A folder of folders is
+  // a batch where at least two of its folders hold a vertex and fragment shader each (a student's
+  // src/ beside the book's lib/ is one submission, not two)
+  if (files_here || out.empty()) return {path};
+  std::size_t with_pair = 0;
+  for (const std::string& p : out) {
+    if (is_link(p)) continue;
+    try {
+      load_submission(p);
+      ++with_pair;
+    } catch (const InputError&) {
+    }
+    if (with_pair >= 2) break;
+  }
+  if (with_pair < 2) return {path};
   std::sort(out.begin(), out.end());
   return out;
 }

@@ -57,7 +57,9 @@ struct CaseGrade {
 struct SubmissionGrade {
   std::string name, path;
   std::string status = "graded";  // graded | no-shaders | input-error
-  std::string message;
+  std::string message;            // about the whole submission (a compile error shared by every case, say)
+  std::string log;                // the driver's log of that error
+  std::vector<std::string> notes; // what intake chose where it had a choice
   double score = 0.0, max_score = 0.0;
   std::vector<CaseGrade> cases;
   double seconds = 0.0;
@@ -67,6 +69,7 @@ struct GradeOptions {
   std::string out_dir = "grades";
   std::string backend = "egl";  // egl: the profile's own API (webgl-guide: GLES 2, icg: GLES 3)
   bool images = true;
+  bool single = false;  // every path is one submission, even a folder of folders (--gradescope)
 };
 
 // Grades every submission under the paths (one per subfolder, or the path itself); writes

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -18,13 +19,18 @@ namespace shadecheck {
 
 // Lines the harness inserted into a shader (#defines after the #version line), so that the
 // driver's line numbers can be mapped back to the file's.
+// A shader extracted from a page also carries, per line of its text, the page's line it came
+// from (the pieces of a '...\n' + '...' concatenation stand on lines of their own, with comment
+// lines between them).
 struct LineMap {
   int inserted_after = 0;  // the file's line after which they stand (0: at the top)
   int inserted = 0;        // how many
+  std::vector<int> file_lines;  // empty: the text's line k is the file's line k
   [[nodiscard]] int to_file(int line) const {
-    if (line <= inserted_after) return line;
-    if (line <= inserted_after + inserted) return inserted_after;  // in the inserted lines
-    return line - inserted;
+    int text_line = line;
+    if (line > inserted_after) text_line = line <= inserted_after + inserted ? inserted_after : line - inserted;
+    if (file_lines.empty() || text_line < 1) return text_line;
+    return file_lines[static_cast<std::size_t>(std::min<int>(text_line, static_cast<int>(file_lines.size()))) - 1];
   }
 };
 
