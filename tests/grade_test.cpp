@@ -134,8 +134,9 @@ TEST(Grade, IcgSubmissionsInEyeSpace) {
 // A course's own names, in a profile file the assignment names
 TEST(Grade, UserProfileFromAFile) {
   TempDir dir;
+  // The student's folder itself: a folder given is one submission, named after it
   const Outcome r = shadecheck("grade --assignment '" + kData + "/assignment_course.toml' '" + kData +
-                        "/course_submissions' --no-images --out '" + dir.str() + "/g'");
+                        "/course_submissions/good_course_names' --no-images --out '" + dir.str() + "/g'");
   ASSERT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("good_course_names                    14 / 14"), std::string::npos) << r.out;
   const std::string bad = dir.write("p.toml", "[profile]\nname = \"x\"\n[names]\nuFoo = \"light_direktion\"\n");
@@ -151,7 +152,7 @@ TEST(Grade, StudentTextIsEscapedInTheReport) {
   frag = "// </pre><script>alert('x')</script> & more\n" + frag;
   dir.write("sub/evil/shader.frag", frag);
   dir.write("sub/evil/shader.vert", read(kData + "/submissions/good_reference/shader.vert"));
-  const Outcome r = shadecheck("grade --assignment '" + kData + "/assignment.toml' '" + dir.str() + "/sub' --no-images --out '" +
+  const Outcome r = shadecheck("grade --assignment '" + kData + "/assignment.toml' '" + dir.str() + "/sub/evil' --no-images --out '" +
                         dir.str() + "/g'");
   ASSERT_EQ(r.rc, 0) << r.out;
   const std::string html = read(dir.str() + "/g/evil/report.html");

@@ -177,8 +177,13 @@ TEST(HostileSubmission, ASymlinkedFileIsNeverFollowed) {
   ASSERT_EQ(symlink("/etc/passwd", (dir.str() + "/mallory.js").c_str()), 0);
   EXPECT_NE(error_of([&] { load_submission(dir.str() + "/mallory.js"); }).find("a symbolic link"), std::string::npos);
   // A link inside a batch is listed, so that it gets a status of its own
+  for (const char* who : {"ann", "ben"}) {
+    dir.write(std::string(who) + "/shader.vert", "void main() { gl_Position = vec4(0.0); }\n");
+    dir.write(std::string(who) + "/shader.frag", "void main() { gl_FragColor = vec4(1.0); }\n");
+  }
   const std::vector<std::string> subs = list_submissions(dir.str());
-  EXPECT_EQ(subs.size(), 2u);
+  ASSERT_EQ(subs.size(), 4u);  // ann, ben, eve (no pair: its own status), the link
+  EXPECT_EQ(fs::path(subs[3]).filename(), "mallory.js");
 }
 
 std::string assignment_error(const TempDir& dir, const std::string& body, const std::string& before = "") {

@@ -650,7 +650,7 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
         c.name = cases[k].name;
         c.max_points = a.cases[k].points;
         c.verdict = g.status;
-        c.reason = e.what();
+        c.reason = "not graded: the submission's shaders were not found (why is said above, once)";
         g.cases.push_back(c);
       }
     }

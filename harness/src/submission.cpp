@@ -655,7 +655,11 @@ Submission load_submission(const std::string& path) {
       if (x) found.push_back(std::move(*x));
     }
     std::string what = rel;
-    if (found.size() == before) what += " (no shader in it)";
+    if (found.size() == before)
+      what += !is_page(rel) && has_main(without_comments(text))
+                  ? " (a main() that writes neither gl_Position nor a fragment output, under a name that does not "
+                    "say the stage)"
+                  : " (no shader in it)";
     for (std::size_t k = before; k < found.size(); ++k)
       what += fmt::format("{} {} shader at line {}", k == before ? ":" : ",", stage_name(found[k].stage), found[k].line);
     looked.push_back(what);
@@ -703,7 +707,7 @@ Submission load_submission(const std::string& path) {
       for (std::size_t k = 0; k < seen.links.size(); ++k) detail += (k ? ", " : "") + seen.links[k];
     }
     if (!unreadable.empty()) detail += "; " + unreadable;
-    throw InputError(path, 0, why + detail);
+    throw InputError(given.filename().string(), 0, why + detail);  // the student's name for it, not the grader's path
   }
   s.vertex = v->file;
   s.fragment = f->file;
