@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
       opt.paths = paths;
       opt.backend = name;
       opt.backend_options.api = api;
-      opt.write_images = false;
+      opt.write_images = nullptr;
       const RunReport rep = run_suite(opt);
       Timings t;
       for (const CaseResult& r : rep.results) {

@@ -1,56 +1,99 @@
-# The harness: GL backends, profiles, runner, comparator, reports. Uses the reference; the
-# reference never uses it.
-add_library(shadecheck_harness
-  src/gl/gl_api.cpp
-  src/backend.cpp
-  src/backend_osmesa.cpp
-  src/backend_egl.cpp
-  src/profile.cpp
-  src/renderer.cpp
-  src/compare.cpp
-  src/case_file.cpp
-  src/safety.cpp
-  src/process.cpp
-  src/runner.cpp
-  src/report.cpp
-  src/bench_accuracy.cpp
-  src/submission.cpp
-  src/grade.cpp
-  src/baseline.cpp
-  src/history.cpp
-  src/history_report.cpp
-  src/shadecheck_api.cpp)
-add_library(shadecheck::harness ALIAS shadecheck_harness)
-target_include_directories(shadecheck_harness
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_definitions(shadecheck_harness PUBLIC
-  GL_GLEXT_PROTOTYPES=1
-  SHADECHECK_VERSION="${PROJECT_VERSION}"
-  SHADECHECK_OSMESA_SONAME="${SHADECHECK_OSMESA_SONAME}"
-  SHADECHECK_EGL_SONAME="${SHADECHECK_EGL_SONAME}")
-# GL headers only: the libraries themselves are opened at run time.
-get_target_property(_osmesa_inc PkgConfig::OSMESA INTERFACE_INCLUDE_DIRECTORIES)
-get_target_property(_egl_inc PkgConfig::EGL INTERFACE_INCLUDE_DIRECTORIES)
-foreach(_inc IN LISTS _osmesa_inc _egl_inc)
-  if(_inc)
-    target_include_directories(shadecheck_harness PRIVATE ${_inc})
-  endif()
-endforeach()
-target_link_libraries(shadecheck_harness
-  PUBLIC shadecheck::reference nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE shadecheck::oracle shadecheck::fast
-  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader pugixml::pugixml PkgConfig::OIIO SQLite::SQLite3 ${CMAKE_DL_LIBS} Threads::Threads
-          shadecheck_warnings)
+# The harness, as layers (docs/architecture.md). Each folder is one library with its headers in
+# <layer>/include: a layer sees the headers of the layers it links and no others, so a lower
+# layer that includes a higher one's header does not compile (tests/layers/ checks that it
+# does not). Lowest first:
+#   util      errors, output-path safety, processes and atomic files
+#   profiles  shader interface profiles: names -> model quantities
+#   gl        GL backends (OSMesa, EGL), GL entry points, the renderer, the golden GLSL
+#   check     case files, the comparator, the runner (worker processes)
+#   report    terminal lines, results.json, JUnit, CSV, the case images
+#   bench     what accuracy costs (shadecheck bench accuracy)
+#   grade     submissions and grading
+#   track     history, baselines, diff, merge, the run's report.html
+#   api       the public C++ API (check_shader)
+#   cli       the shadecheck command, one file per subcommand
+# All of it uses reference/ (shadecheck::reference); reference/ uses none of it.
 
-add_executable(shadecheck src/main.cpp)
-target_link_libraries(shadecheck PRIVATE shadecheck::harness CLI11::CLI11 shadecheck_warnings)
+function(shadecheck_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(shadecheck_${name} STATIC ${L_SOURCES})
+  add_library(shadecheck::${name} ALIAS shadecheck_${name})
+  target_include_directories(shadecheck_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name}/include
+                                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${name}/src)
+  target_link_libraries(shadecheck_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} shadecheck_warnings)
+endfunction()
+
+shadecheck_layer(util
+  SOURCES util/src/safety.cpp util/src/process.cpp
+  PUBLIC fmt::fmt)
+target_compile_definitions(shadecheck_util PUBLIC SHADECHECK_VERSION="${PROJECT_VERSION}")
+
+shadecheck_layer(profiles
+  SOURCES profiles/src/profile.cpp
+  PUBLIC shadecheck::util shadecheck::reference
+  PRIVATE tomlplusplus::tomlplusplus)
 
 # The golden GLSL, compiled into the binary so that it is found wherever shadecheck runs.
-set(_glsl_dir ${CMAKE_CURRENT_SOURCE_DIR}/glsl)
+set(_glsl_dir ${CMAKE_CURRENT_SOURCE_DIR}/gl/glsl)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${_glsl_dir}/golden.vert ${_glsl_dir}/golden.frag ${_glsl_dir}/lighting.glsl)
 file(READ ${_glsl_dir}/golden.vert SHADECHECK_GOLDEN_VERT)
 file(READ ${_glsl_dir}/golden.frag SHADECHECK_GOLDEN_FRAG)
 file(READ ${_glsl_dir}/lighting.glsl SHADECHECK_GOLDEN_LIGHTING)
-configure_file(src/golden_sources.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/golden_sources.cpp @ONLY)
-target_sources(shadecheck_harness PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden_sources.cpp src/golden.cpp)
+configure_file(gl/src/golden_sources.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/golden_sources.cpp @ONLY)
+shadecheck_layer(gl
+  SOURCES gl/src/gl_api.cpp gl/src/backend.cpp gl/src/backend_osmesa.cpp gl/src/backend_egl.cpp gl/src/renderer.cpp
+          gl/src/golden.cpp ${CMAKE_CURRENT_BINARY_DIR}/golden_sources.cpp
+  PUBLIC shadecheck::profiles
+  PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(shadecheck_gl PUBLIC GL_GLEXT_PROTOTYPES=1
+  PRIVATE SHADECHECK_OSMESA_SONAME="${SHADECHECK_OSMESA_SONAME}" SHADECHECK_EGL_SONAME="${SHADECHECK_EGL_SONAME}")
+# GL headers only: the libraries themselves are opened at run time.
+get_target_property(_osmesa_inc PkgConfig::OSMESA INTERFACE_INCLUDE_DIRECTORIES)
+get_target_property(_egl_inc PkgConfig::EGL INTERFACE_INCLUDE_DIRECTORIES)
+foreach(_inc IN LISTS _osmesa_inc _egl_inc)
+  if(_inc)
+    target_include_directories(shadecheck_gl PUBLIC ${_inc})
+  endif()
+endforeach()
+
+shadecheck_layer(check
+  SOURCES check/src/case_file.cpp check/src/case_reader.cpp check/src/compare.cpp check/src/runner.cpp check/src/worker.cpp
+  PUBLIC shadecheck::gl nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader)
+
+shadecheck_layer(report
+  SOURCES report/src/report.cpp
+  PUBLIC shadecheck::check
+  PRIVATE pugixml::pugixml PkgConfig::OIIO)
+
+shadecheck_layer(bench
+  SOURCES bench/src/bench_accuracy.cpp
+  PUBLIC shadecheck::check
+  PRIVATE shadecheck::oracle shadecheck::fast)
+
+shadecheck_layer(grade
+  SOURCES grade/src/assignment.cpp grade/src/feedback.cpp grade/src/grade.cpp grade/src/js_scan.cpp grade/src/submission.cpp
+  PUBLIC shadecheck::report
+  PRIVATE tomlplusplus::tomlplusplus)
+
+shadecheck_layer(track
+  SOURCES track/src/history.cpp track/src/diff.cpp track/src/history_report.cpp track/src/baseline.cpp track/src/merge.cpp
+  PUBLIC shadecheck::report
+  PRIVATE SQLite::SQLite3)
+
+shadecheck_layer(api
+  SOURCES api/src/shadecheck_api.cpp
+  PUBLIC shadecheck::check)
+
+# Everything, for the tests and the benchmarks
+add_library(shadecheck_harness INTERFACE)
+add_library(shadecheck::harness ALIAS shadecheck_harness)
+target_link_libraries(shadecheck_harness INTERFACE shadecheck::api shadecheck::bench shadecheck::grade shadecheck::track)
+
+add_executable(shadecheck
+  cli/src/main.cpp cli/src/run_command.cpp cli/src/grade_command.cpp cli/src/history_command.cpp
+  cli/src/diff_command.cpp cli/src/small_commands.cpp)
+target_include_directories(shadecheck PRIVATE cli/src)
+target_link_libraries(shadecheck PRIVATE shadecheck::bench shadecheck::grade shadecheck::track CLI11::CLI11 Threads::Threads
+                                         shadecheck_warnings)

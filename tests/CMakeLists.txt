@@ -5,23 +5,34 @@ set(SHADECHECK_TEST_DEFS
   SHADECHECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SHADECHECK_BINARY="$<TARGET_FILE:shadecheck>")
 
+# The tests mirror the layers (reference/, util/, gl/, check/, grade/, track/, api/, cli/); their
+# helpers are in support/.
+include_directories(support)
+
 # Pure reference tests: no GL.
-add_executable(reference_tests model_test.cpp raster_test.cpp band_test.cpp property_test.cpp fast_render_test.cpp mistakes_test.cpp)
+add_executable(reference_tests reference/model_test.cpp reference/raster_test.cpp reference/band_test.cpp
+                               reference/property_test.cpp reference/fast_render_test.cpp reference/mistakes_test.cpp)
 target_link_libraries(reference_tests PRIVATE shadecheck::reference shadecheck::oracle shadecheck::fast GTest::gtest_main shadecheck_warnings)
 gtest_discover_tests(reference_tests)
 
 # Harness tests: comparator, case files, profiles, and real OSMesa contexts.
-add_executable(harness_tests hostile_input_test.cpp compare_test.cpp case_file_test.cpp renderer_test.cpp gl_coverage_test.cpp hard_cases_test.cpp submission_test.cpp api_test.cpp history_test.cpp baseline_test.cpp)
+add_executable(harness_tests util/safety_test.cpp gl/renderer_test.cpp gl/gl_coverage_test.cpp check/case_file_test.cpp
+                             check/compare_test.cpp check/hard_cases_test.cpp check/hostile_input_test.cpp
+                             grade/submission_test.cpp grade/hostile_submission_test.cpp track/history_test.cpp
+                             track/baseline_test.cpp api/api_test.cpp)
 target_link_libraries(harness_tests PRIVATE shadecheck::harness SQLite::SQLite3 GTest::gtest_main shadecheck_warnings)
 target_compile_definitions(harness_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 gtest_discover_tests(harness_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
 
 # End to end: the shadecheck binary in a child process, as a user runs it.
-add_executable(cli_tests cli_test.cpp grade_test.cpp hostile_cli_test.cpp intake_test.cpp)
+add_executable(cli_tests cli/cli_test.cpp cli/hostile_cli_test.cpp grade/grade_test.cpp grade/intake_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json pugixml::pugixml shadecheck_warnings)
 target_compile_definitions(cli_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 add_dependencies(cli_tests shadecheck)
 gtest_discover_tests(cli_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
+
+# The layers held by the build: an upward include does not compile
+add_subdirectory(layers)
 
 # CLI smoke tests
 add_test(NAME cli.help COMMAND shadecheck --help)

@@ -1,3 +1,7 @@
+// The software rasterizer (raster.h). Over 500 lines on purpose: one templated Rasterizer whose
+// triangle setup, clipping, coverage classes, perspective-correct interpolation with its error
+// terms and per-pixel shading share one state; cut into files, that state and its templates would
+// have to move into a header that nothing else includes.
 #include "shadecheck/reference/raster.h"
 
 #include <algorithm>

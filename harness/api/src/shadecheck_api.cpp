@@ -1,0 +1,58 @@
+#include "shadecheck/shadecheck.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "shadecheck/backend.h"
+#include "shadecheck/case_file.h"
+#include "shadecheck/errors.h"
+#include "shadecheck/golden.h"
+#include "shadecheck/reference/raster.h"
+#include "shadecheck/renderer.h"
+#include "shadecheck/runner.h"
+
+namespace shadecheck {
+
+namespace {
+ShaderFile read_shader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "cannot read the shader");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ShaderFile(path, ss.str());
+}
+}  // namespace
+
+CheckResult check_shader(const std::string& case_file, const std::string& vertex_path, const std::string& fragment_path,
+                         const CheckOptions& options) {
+  CheckResult out;
+  try {
+    Suite suite;
+    load_file(case_file, suite);
+    if (suite.cases.empty()) throw InputError(case_file, 0, "not a case file");
+    CaseSpec c = suite.cases.front();
+    c.vertex = read_shader(vertex_path);
+    c.fragment = read_shader(fragment_path);
+    if (!options.profile.empty()) c.profile = options.profile;
+    std::unique_ptr<Backend> backend = open_backend(options.backend, {});
+    Renderer renderer(*backend);
+    ref::RasterOptions ro;
+    ro.precision = c.precision;
+    const ref::Expected ex = ref::render(c.scene, ro);
+    const CaseResult r = run_case(renderer, c, ex, nullptr, options.target, {}, nullptr);
+    out.verdict = r.verdict;
+    out.ok = r.verdict == Verdict::pass || r.verdict == Verdict::warn || r.verdict == Verdict::undefined_only;
+    out.max_error = r.cmp.max_error;
+    out.message = fmt::format("{} on {} [{}]: {}", verdict_name(r.verdict), c.name, target_name(options.target), r.reason);
+    if (!r.log.empty()) out.message += "\n" + r.log;
+  } catch (const std::exception& e) {
+    out.ok = false;
+    out.verdict = Verdict::case_error;
+    out.message = e.what();
+  }
+  return out;
+}
+
+}  // namespace shadecheck

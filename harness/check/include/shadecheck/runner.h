@@ -1,0 +1,111 @@
+// The runner: every case (and every mutant against the cases it names) on every target, in worker
+// processes (one context each, compiled programs reused) that stream each result back; a run
+// that hangs or kills its worker costs that run only. It writes no file itself: its caller
+// hands it the image writer (ImageWriter) and takes each result as it comes (on_result).
+#pragma once
+
+#include <csignal>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "shadecheck/case_file.h"
+#include "shadecheck/compare.h"
+#include "shadecheck/image.h"
+#include "shadecheck/reference/raster.h"
+#include "shadecheck/renderer.h"
+
+namespace shadecheck {
+
+struct CaseResult;
+
+// Writes a run's images into `dir` and returns the names of the files written. The runner does
+// not write images itself: its caller hands it the writer of the layer that owns images
+// (report.h's write_case_images), or none.
+using ImageWriter = std::function<std::vector<std::string>(const std::string& dir, const ref::Expected& expected,
+                                                           const Image& actual, const CompareResult& cmp, Target target,
+                                                           const Tolerance& tol)>;
+
+struct RunOptions {
+  std::vector<std::string> paths;
+  std::string filter = "*";           // glob over case names
+  int shard = 1, shards = 1;          // run the cases k with k % shards == shard - 1 (after the filter)
+  std::string out_dir;                // empty: write nothing
+  std::vector<Target> targets = {Target::rgba32f, Target::rgba8};
+  std::string backend = "osmesa";
+  BackendOptions backend_options;
+  ImageWriter write_images;           // empty: no images
+  // Each run of a case gets at most this many seconds (wall clock), its first in a process 2 s
+  // more for the context: the cases run in a worker process that the runner kills and replaces
+  // when a case hangs (verdict timeout) or crashes it (verdict crash). 0: in this process, no limit.
+  double case_timeout = 60.0;
+  // Called in the runner's process as things happen: the driver once it is known, each result
+  // the moment it exists (to print it, to journal it)
+  std::function<void(const DriverInfo&)> on_driver;
+  std::function<void(const CaseResult&)> on_result;
+  // Set (by a signal handler) to stop: the run in flight is abandoned, the report keeps what is done
+  const volatile std::sig_atomic_t* stop = nullptr;
+};
+
+struct Timings {
+  double reference = 0.0, compile = 0.0, draw = 0.0, compare = 0.0, write = 0.0;
+  [[nodiscard]] double total() const { return reference + compile + draw + compare + write; }
+};
+
+struct CaseResult {
+  std::string id;          // "seed.lighted_cube[rgba8]" or "seed.lighted_cube@mutants.x[rgba8]"
+  std::string case_name;
+  std::string mutant;      // empty for the case's own shaders
+  std::string mistake;
+  std::string case_file, case_hash;
+  std::string shader_hash;  // FNV-1a 64 of the vertex and fragment sources as compiled
+  std::string vertex_path, fragment_path;
+  Target target = Target::rgba32f;
+  std::string effects;
+  Verdict verdict = Verdict::pass;
+  std::string reason;
+  std::string log;         // driver log of a compile or link error
+  bool has_compare = false;
+  CompareResult cmp;
+  Tolerance tolerance;
+  Timings time;
+  std::vector<std::string> images;  // written files, relative to the output folder
+  Image actual;                     // what GL drew, where run_case was asked to keep it
+  std::string image_hash;           // FNV-1a 64 of the drawn pixels as stored: "changed at all"
+  std::string write_error;          // the images could not be written (the verdict stands)
+};
+
+struct MutantSummary {
+  std::string name, mistake, file;
+  int runs = 0, failed = 0;
+  [[nodiscard]] bool caught() const { return failed > 0; }
+};
+
+struct RunReport {
+  DriverInfo driver;
+  std::string lp_num_threads;
+  std::string cpu;
+  std::vector<CaseResult> results;
+  std::vector<MutantSummary> mutants;
+  double wall_seconds = 0.0;
+  double context_seconds = 0.0;  // opening the backend and making the context
+  double load_seconds = 0.0;     // reading and parsing the case files
+  std::vector<std::string> input_errors;  // bad case files and such, each "file:line: message"
+  std::size_t planned = 0;                // runs selected; results.size() == planned unless stopped
+  std::string interrupted;                // "SIGINT" and the like where the run was stopped
+  // 0 all good, 1 a case failed or a mutant was not caught, 2 bad input or environment
+  [[nodiscard]] int exit_code() const;
+};
+
+// Runs one case on one target with the given shaders: the case's own (mutant == nullptr) or a
+// mutant's. `expected` is the reference's image of the case, shared by every run of it.
+CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& expected, const MutantSpec* mutant,
+                    Target t, const std::string& out_dir, const ImageWriter& write_images, bool keep_actual = false);
+
+// Loads the suite and runs it. Throws EnvironmentError when no context can be made; input errors
+// of single files are collected in the report and the rest goes on.
+RunReport run_suite(const RunOptions& options);
+
+std::string cpu_model();
+
+}  // namespace shadecheck

@@ -1,0 +1,497 @@
+#include "shadecheck/runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "shadecheck/golden.h"
+#include "shadecheck/profile.h"
+#include "shadecheck/reference/raster.h"
+#include "shadecheck/process.h"
+#include "worker.h"
+#include "shadecheck/safety.h"
+
+namespace shadecheck {
+
+using namespace detail;  // the worker and its line format (worker.h)
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The line of `uniform ... name` in GLSL text (comments skipped), or 0
+int uniform_declaration_line(const std::string& text, const std::string& name) {
+  const auto word_at = [&](const std::string& line, const std::string& w) {
+    for (std::size_t at = line.find(w); at != std::string::npos; at = line.find(w, at + 1)) {
+      const auto id = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+      if ((at == 0 || !id(line[at - 1])) && (at + w.size() >= line.size() || !id(line[at + w.size()]))) return true;
+    }
+    return false;
+  };
+  int n = 0;
+  bool in_block = false;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(start, end - start);
+    ++n;
+    start = end + 1;
+    // Block and line comments out
+    std::string code;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (in_block) {
+        if (line.compare(i, 2, "*/") == 0) in_block = false, ++i;
+        continue;
+      }
+      if (line.compare(i, 2, "/*") == 0) {
+        in_block = true;
+        ++i;
+        continue;
+      }
+      if (line.compare(i, 2, "//") == 0) break;
+      code += line[i];
+    }
+    if (word_at(code, "uniform") && word_at(code, name)) return n;
+    if (end == text.size()) break;
+  }
+  return 0;
+}
+
+bool has_quantity(const Program& p, const Profile& profile, Quantity q) {
+  for (const ActiveVar& v : p.uniforms)
+    if (const ProfileEntry* e = profile.find(v.name); e && e->quantity == q) return true;
+  return false;
+}
+
+// Where the profile and the uniforms the shader declares cannot express an effect of the case,
+// the case is not applicable to the shader, for this reason (PROFILES.md).
+std::string not_applicable_reason(const Program& p, const Profile& profile, const ref::Scene& s) {
+  const ref::Effects fx = ref::derive_effects(s);
+  if (profile.name == "native") return {};  // every quantity of the model reaches it
+  const bool icg = profile.name == "icg";
+  const auto has = [&](Quantity q) { return has_quantity(p, profile, q); };
+  if (s.lights.size() > 1)
+    return "profile " + profile.name + " takes single-light cases; the case has " + std::to_string(s.lights.size()) + " lights";
+  if (!icg && !s.material.base_from_vertex && s.material.ka != s.material.kd)
+    return "profile webgl-guide gives k_a = k_d = the base colour; the case's k_a and k_d differ";
+  if (!icg && s.model != ref::dmat4(1.0) && !has(Quantity::model_matrix) && !has(Quantity::normal_matrix4))
+    return "the shader declares neither u_ModelMatrix nor u_NormalMatrix, so it takes only scenes whose model "
+           "matrix is the identity; this case's is not";
+  struct Need {
+    bool needed;
+    Quantity webgl, icg_q;
+    const char* what;
+  };
+  const Need needs[] = {
+      {fx.has(ref::kAmbient) || fx.has(ref::kGlobalAmbient), Quantity::ambient_light, Quantity::ambient_product, "ambient light"},
+      {fx.has(ref::kDiffuse), Quantity::light_color, Quantity::diffuse_product, "a diffuse light colour"},
+      {fx.has(ref::kSpecular), Quantity::specular_light, Quantity::specular_product, "a specular term"},
+      {fx.has(ref::kSpecular), Quantity::shininess, Quantity::shininess, "a shininess"},
+      {fx.has(ref::kSpecular) && !icg, Quantity::eye_position, Quantity::eye_position, "the eye position"},
+      {fx.has(ref::kPoint), Quantity::light_position, Quantity::light_position_eye, "a point light's position"},
+      {fx.has(ref::kDirectional) && fx.has(ref::kDiffuse), Quantity::light_direction, Quantity::light_position_eye,
+       "a directional light"},
+      {fx.has(ref::kAttenuation), Quantity::attenuation, Quantity::attenuation, "a distance term"},
+  };
+  for (const Need& n : needs) {
+    if (!n.needed) continue;
+    const Quantity q = icg ? n.icg_q : n.webgl;
+    if (has(q)) continue;
+    std::string name;
+    for (const ProfileEntry& e : profile.entries)
+      if (e.quantity == q) name = e.name;
+    // Declared in the source but not active: the output does not depend on it (read from the
+    // text, not only from GL's active uniforms, so that the reason is true)
+    for (const ShaderFile* f : {&p.vertex, &p.fragment}) {
+      std::vector<std::string> names{name};
+      for (const auto& [alias, canonical] : profile.aliases)
+        if (canonical == name) names.push_back(alias);
+      for (const std::string& nm : names)
+        if (const int line = uniform_declaration_line(f->text, nm); line > 0)
+          return fmt::format("the case calls for {}: {} is declared at {}:{}, but the output does not depend on it (the "
+                             "compiler removed it as unused), so {} is missing from the image",
+                             n.what, nm, f->path, f->lines.to_file(line), n.what);
+    }
+    return "the case calls for " + std::string(n.what) + " but the shader declares no " + name;
+  }
+  return {};
+}
+
+}  // namespace
+
+int RunReport::exit_code() const {
+  if (!input_errors.empty() || !interrupted.empty()) return 2;
+  bool failed = false;
+  for (const CaseResult& r : results) {
+    switch (r.verdict) {
+      case Verdict::compile_error:
+      case Verdict::interface_error:
+      case Verdict::case_error: return 2;
+      default: break;
+    }
+    if (!r.write_error.empty()) return 2;
+    switch (r.verdict) {
+      case Verdict::fail:
+      case Verdict::crash:
+      case Verdict::timeout:
+        if (r.mutant.empty()) failed = true;
+        break;
+      default: break;
+    }
+  }
+  for (const MutantSummary& m : mutants)
+    if (m.runs > 0 && !m.caught()) failed = true;
+  return failed ? 1 : 0;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      return colon == std::string::npos ? line : line.substr(colon + 2);
+    }
+  return "unknown";
+}
+
+CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& ex, const MutantSpec* mutant,
+                    Target t, const std::string& out_dir, const ImageWriter& write_images, bool keep_actual) {
+  ShaderFile vs = mutant ? mutant->vertex : c.vertex;
+  ShaderFile fs = mutant ? mutant->fragment : c.fragment;
+  // Shaders of the native profile (the golden ones and those derived from them) take the case's
+  // effect set as #defines
+  if (c.profile == "native") {
+    const std::string defines =
+        effect_defines(ex.effects) + (c.precision == ref::Precision::mediump ? "#define SHADECHECK_MEDIUMP\n" : "");
+    vs = with_defines(vs, defines);
+    fs = with_defines(fs, defines);
+  }
+  CaseResult r;
+  if (mutant) {
+    r.mutant = mutant->name;
+    r.mistake = mutant->mistake;
+  }
+  r.case_name = c.name;
+  r.case_file = c.file;
+  r.case_hash = c.file_hash;
+  r.shader_hash = fnv1a64_hex(vs.text + std::string(1, '\0') + fs.text);
+  r.vertex_path = vs.path;
+  r.fragment_path = fs.path;
+  r.target = t;
+  r.effects = ex.effects.describe();
+  r.tolerance = c.tolerance(t);
+  const std::string run_name = c.name + (mutant ? "@" + mutant->name : std::string());
+  r.id = run_name + "[" + target_name(t) + "]";
+  const Profile& profile = *builtin_profile(c.profile);
+  try {
+    const auto t0 = Clock::now();
+    const Program& prog = renderer.program(vs, fs);  // compiled once per source text, then cached
+    r.time.compile = since(t0);
+    renderer.check_interface(prog, profile, c.scene, c.file);
+    if (std::string why = not_applicable_reason(prog, profile, c.scene); !why.empty()) {
+      r.verdict = Verdict::not_applicable;
+      r.reason = why;
+      return r;
+    }
+    const auto t1 = Clock::now();
+    const Frame frame = renderer.draw(prog, profile, c.scene, t);
+    r.time.draw = since(t1);
+    const auto t2 = Clock::now();
+    r.cmp = compare(ex, frame.color, frame.covered, t, r.tolerance);
+    r.has_compare = true;
+    r.verdict = r.cmp.verdict;
+    r.reason = r.cmp.reason;
+    r.time.compare = since(t2);
+    if (write_images && !out_dir.empty()) {
+      const auto t3 = Clock::now();
+      const std::string rel = run_name + "/" + target_name(t);
+      try {  // a full disk or a refused path costs this run its images, not its verdict
+        r.images = write_images(confined_path(out_dir, rel), ex, frame.color, r.cmp, t, r.tolerance);
+        for (auto& f : r.images) f = rel + "/" + f;
+      } catch (const std::exception& e) {
+        r.images.clear();
+        r.write_error = e.what();
+      }
+      r.time.write = since(t3);
+    }
+    // The per-pixel error map served the images; results keep only what the reports need
+    std::vector<float>().swap(r.cmp.error_map);
+    if (keep_actual) r.actual = frame.color;
+    r.image_hash = fnv1a64_hex(std::string(reinterpret_cast<const char*>(frame.color.rgba.data()),
+                                           frame.color.rgba.size() * sizeof(float)));
+  } catch (const ShaderError& e) {
+    r.verdict = e.kind() == ShaderError::Kind::interface ? Verdict::interface_error : Verdict::compile_error;
+    r.reason = e.what();
+    r.log = e.log();
+  } catch (const InputError& e) {
+    r.verdict = Verdict::case_error;
+    r.reason = e.what();
+  }
+  return r;
+}
+
+namespace {
+
+// The parent's half of a result: the ids and what the case says, whatever the worker sent
+void fill_from_case(CaseResult& r, const Suite& suite, const Job& job) {
+  const CaseSpec& c = suite.cases[job.c];
+  const MutantSpec* m = job.mutant < 0 ? nullptr : &suite.mutants[static_cast<std::size_t>(job.mutant)];
+  r.case_name = c.name;
+  r.case_file = c.file;
+  r.case_hash = c.file_hash;
+  r.mutant = m ? m->name : std::string();
+  r.mistake = m ? m->mistake : std::string();
+  r.target = job.t;
+  r.effects = ref::derive_effects(c.scene).describe();
+  r.tolerance = c.tolerance(job.t);
+  r.id = c.name + (m ? "@" + m->name : std::string()) + "[" + target_name(job.t) + "]";
+  if (r.vertex_path.empty()) r.vertex_path = m ? m->vertex.path : c.vertex.path;
+  if (r.fragment_path.empty()) r.fragment_path = m ? m->fragment.path : c.fragment.path;
+}
+
+}  // namespace
+
+// Runs jobs [first, end) in this process (worker.h). `emit` gets each result as it is made.
+void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::size_t first, Renderer& renderer,
+                      const RunOptions& opt, const std::function<bool(std::size_t, const CaseResult&)>& emit) {
+  std::size_t cached = SIZE_MAX;
+  ref::Expected ex;
+  double ref_seconds = 0.0;
+  for (std::size_t k = first; k < jobs.size(); ++k) {
+    if (opt.stop && *opt.stop) return;
+    const Job& job = jobs[k];
+    const CaseSpec& c = suite.cases[job.c];
+    CaseResult r;
+    try {
+      if (cached != job.c) {
+        const auto tr = Clock::now();
+        ref::RasterOptions ropt;
+        ropt.precision = c.precision;
+        ex = ref::render(c.scene, ropt);
+        ref_seconds = since(tr);
+        cached = job.c;
+      } else {
+        ref_seconds = 0.0;  // one reference image serves every run of the case: its time goes to the first
+      }
+      r = run_case(renderer, c, ex, job.mutant < 0 ? nullptr : &suite.mutants[static_cast<std::size_t>(job.mutant)], job.t,
+                   opt.out_dir, opt.write_images);
+      r.time.reference = ref_seconds;
+    } catch (const std::bad_alloc&) {
+      cached = SIZE_MAX;
+      r = CaseResult{};
+      r.verdict = Verdict::crash;
+      r.reason = fmt::format("out of memory ({} x {} pixels: the reference holds about {} bytes a pixel)", c.scene.width,
+                             c.scene.height, kReferenceBytesPerPixel);
+    } catch (const std::exception& e) {
+      r = CaseResult{};
+      r.verdict = Verdict::crash;
+      r.reason = std::string("the run failed: ") + e.what();
+    }
+    if (!emit(k, r)) return;
+  }
+}
+
+
+RunReport run_suite(const RunOptions& opt) {
+  const auto t0 = Clock::now();
+  RunReport report;
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  report.lp_num_threads = lp ? lp : "unset";
+  report.cpu = cpu_model();
+
+  Suite suite;
+  for (const std::string& f : list_case_files(opt.paths, &report.input_errors)) {
+    try {
+      load_file(f, suite);
+    } catch (const InputError& e) {
+      report.input_errors.push_back(e.what());
+    }
+  }
+  report.load_seconds = since(t0);
+  for (const MutantSpec& m : suite.mutants) report.mutants.push_back({m.name, m.mistake, m.file, 0, 0});
+
+  // The runs, in order: each case's own on a target, then the mutants that name it there
+  std::vector<Job> jobs;
+  std::size_t selected = 0;
+  for (std::size_t ci = 0; ci < suite.cases.size(); ++ci) {
+    const CaseSpec& c = suite.cases[ci];
+    if (!glob_match(opt.filter, c.name)) continue;
+    // Interleaved shards, so that neighbouring near-duplicates spread over the machines
+    if (selected++ % static_cast<std::size_t>(opt.shards) != static_cast<std::size_t>(opt.shard - 1)) continue;
+    for (Target t : c.targets) {
+      if (std::find(opt.targets.begin(), opt.targets.end(), t) == opt.targets.end()) continue;
+      jobs.push_back({ci, t, -1});
+      for (std::size_t k = 0; k < suite.mutants.size(); ++k) {
+        const MutantSpec& m = suite.mutants[k];
+        if (m.profile == c.profile && std::any_of(m.case_patterns.begin(), m.case_patterns.end(),
+                                                  [&](const std::string& p) { return glob_match(p, c.name); }))
+          jobs.push_back({ci, t, static_cast<int>(k)});
+      }
+    }
+  }
+  report.planned = jobs.size();
+
+  const auto take = [&](std::size_t k, CaseResult r) {
+    const Job& job = jobs[k];
+    fill_from_case(r, suite, job);
+    if (job.mutant >= 0 && r.verdict != Verdict::not_applicable && r.verdict != Verdict::compile_error &&
+        r.verdict != Verdict::interface_error && r.verdict != Verdict::case_error) {
+      MutantSummary& ms = report.mutants[static_cast<std::size_t>(job.mutant)];
+      ++ms.runs;
+      if (r.verdict == Verdict::fail) ++ms.failed;
+    }
+    if (opt.on_result) opt.on_result(r);
+    report.results.push_back(std::move(r));
+  };
+  const auto driver_known = [&](const DriverInfo& d) {
+    if (!report.driver.backend.empty()) return;
+    report.driver = d;
+    if (opt.on_driver) opt.on_driver(d);
+  };
+
+  if (!jobs.empty() && opt.case_timeout <= 0.0) {
+    // In this process: no isolation, no time limit (the API's and the benchmarks' way)
+    const auto tc = Clock::now();
+    std::unique_ptr<Backend> backend = open_backend(opt.backend, opt.backend_options);
+    report.context_seconds = since(tc);
+    driver_known(backend->info());
+    Renderer renderer(*backend);
+    run_jobs(suite, jobs, 0, renderer, opt, [&](std::size_t k, const CaseResult& r) {
+      take(k, r);
+      return true;
+    });
+  }
+  // In worker processes: a hang or a crash costs one run, never the suite
+  std::size_t next = 0;
+  while (opt.case_timeout > 0.0 && next < jobs.size()) {
+    if (opt.stop && *opt.stop) break;
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) throw EnvironmentError("cannot make a pipe for the worker process");
+    std::cout.flush();
+    std::cerr.flush();
+    const pid_t parent = getpid();
+    const auto tc = Clock::now();
+    const pid_t pid = fork();
+    if (pid < 0) throw EnvironmentError("cannot fork the worker process");
+    if (pid == 0) {
+      close(fds[0]);
+      worker(suite, jobs, next, opt, fds[1], parent);
+    }
+    close(fds[1]);
+    std::string buf;
+    bool first = true, ended = false;
+    auto started = Clock::now();
+    const auto finish = [&](bool kill_it) {
+      if (kill_it) kill(pid, SIGKILL);
+      int status = 0;
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      close(fds[0]);
+      return status;
+    };
+    const auto lost = [&](Verdict v, const std::string& why) {
+      CaseResult r;
+      r.verdict = v;
+      r.reason = why;
+      take(next, std::move(r));
+      ++next;
+    };
+    while (!ended) {
+      if (opt.stop && *opt.stop) {
+        finish(true);
+        ended = true;
+        break;
+      }
+      const double budget = opt.case_timeout + (first ? 2.0 : 0.0);
+      const double left = budget - since(started);
+      pollfd pfd{fds[0], POLLIN, 0};
+      const int ready = left > 0.0 ? poll(&pfd, 1, static_cast<int>(std::min(left, 0.25) * 1000.0) + 1) : 0;
+      if (ready < 0 && errno == EINTR) continue;  // a signal: look at `stop` again
+      if (ready == 0) {
+        if (left > 0.0) continue;  // the short slice passed, the budget did not
+        finish(true);
+        lost(Verdict::timeout, fmt::format("no result within {:g} s (--case-timeout): the shader hangs or the driver is "
+                                           "far too slow; the process running it was killed",
+                                           budget));
+        ended = true;
+        break;
+      }
+      char chunk[65536];
+      const ssize_t n = read(fds[0], chunk, sizeof chunk);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {  // the worker ended: done, or died
+        const int status = finish(false);
+        if (next < jobs.size() && !(opt.stop && *opt.stop)) {
+          const std::string how = WIFSIGNALED(status)
+                                      ? fmt::format("died of signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)))
+                                      : fmt::format("exited with status {}", WEXITSTATUS(status));
+          lost(Verdict::crash, "the process running it " + how);
+        }
+        ended = true;
+        break;
+      }
+      buf.append(chunk, static_cast<std::size_t>(n));
+      for (std::size_t nl = buf.find('\n'); nl != std::string::npos; nl = buf.find('\n')) {
+        const nlohmann::json j = nlohmann::json::parse(buf.substr(0, nl), nullptr, false);
+        buf.erase(0, nl + 1);
+        if (j.is_object() && j.contains("error")) {  // no context at all: the environment's fault
+          finish(true);
+          throw EnvironmentError(j["error"].is_string() ? j["error"].get<std::string>() : "the worker could not start");
+        }
+        try {
+          if (j.is_object() && j.contains("driver")) {
+            if (report.context_seconds == 0.0) report.context_seconds = since(tc);
+            driver_known(driver_of(j.at("driver")));
+            continue;
+          }
+          if (!j.is_object() || j.value("job", SIZE_MAX) != next) throw std::runtime_error("out of order");
+          CaseResult r;
+          unwire(j, r);
+          take(next, std::move(r));
+        } catch (const std::exception& e) {  // validated, never trusted
+          CaseResult r;
+          r.verdict = Verdict::crash;
+          r.reason = std::string("the worker process sent an unreadable result: ") + e.what();
+          take(next, std::move(r));
+          finish(true);
+          ++next;
+          ended = true;
+          break;
+        }
+        ++next;
+        first = false;
+        started = Clock::now();
+      }
+    }
+  }
+  if (opt.stop && *opt.stop && report.results.size() < report.planned)
+    report.interrupted = fmt::format("stopped after {} of {} runs", report.results.size(), report.planned);
+  // A run that checks nothing must not look like a green one
+  if (report.results.empty() && report.input_errors.empty() && report.interrupted.empty()) {
+    std::string where;
+    for (const auto& p : opt.paths) where += (where.empty() ? "" : ", ") + p;
+    report.input_errors.push_back(suite.cases.empty() ? "no case files under " + where
+                                                      : "no case under " + where + " matches --filter '" + opt.filter +
+                                                            "' on the chosen targets");
+  }
+  report.wall_seconds = since(t0);
+  return report;
+}
+
+}  // namespace shadecheck

@@ -1,0 +1,454 @@
+#include "shadecheck/grade.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "shadecheck/backend.h"
+#include "shadecheck/case_file.h"
+#include "shadecheck/errors.h"
+#include "shadecheck/profile.h"
+#include "shadecheck/reference/mistakes.h"
+#include "shadecheck/reference/raster.h"
+#include "shadecheck/renderer.h"
+#include "shadecheck/report.h"
+#include "shadecheck/runner.h"
+#include "shadecheck/process.h"
+#include "feedback.h"
+#include "shadecheck/safety.h"
+#include "shadecheck/submission.h"
+
+namespace shadecheck {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+namespace {
+
+// A double that may be NaN or infinite (a shader's output can be): JSON has no such numbers, so
+// those travel as strings.
+nlohmann::json number_json(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
+}
+nlohmann::json to_json(const CaseGrade& g) {
+  return {{"name", g.name},     {"points", g.points},         {"max_points", g.max_points},      {"verdict", g.verdict},
+          {"reason", g.reason}, {"attribution", g.attribution}, {"log", g.log},                  {"max_error", number_json(g.max_error)},
+          {"images", g.images}, {"seconds", g.seconds},       {"mistake", g.mistake},            {"worst", g.worst}};
+}
+// What a child sends as one line; a line that is not such a record is a message of its own,
+// never an exception in the parent.
+std::optional<CaseGrade> from_json(const std::string& line, std::string& why) {
+  nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    why = "not JSON";
+    return std::nullopt;
+  }
+  CaseGrade g;
+  const auto text = [&](const char* k, std::string& out) {
+    if (!j.contains(k)) return true;
+    if (!j[k].is_string()) return false;
+    out = j[k].get<std::string>();
+    return true;
+  };
+  const auto number = [&](const char* k, double& out) {
+    if (!j.contains(k)) return true;
+    const nlohmann::json& v = j[k];
+    if (v.is_number()) out = v.get<double>();
+    else if (v == "nan") out = std::nan("");
+    else if (v == "inf") out = HUGE_VAL;
+    else if (v == "-inf") out = -HUGE_VAL;
+    else if (v.is_null()) out = std::nan("");
+    else return false;
+    return true;
+  };
+  const auto texts = [&](const char* k, std::vector<std::string>& out) {
+    if (!j.contains(k)) return true;
+    if (!j[k].is_array()) return false;
+    for (const auto& e : j[k]) {
+      if (!e.is_string()) return false;
+      out.push_back(e.get<std::string>());
+    }
+    return true;
+  };
+  const bool ok = text("name", g.name) && text("verdict", g.verdict) && text("reason", g.reason) &&
+                  text("attribution", g.attribution) && text("log", g.log) && text("mistake", g.mistake) &&
+                  number("points", g.points) && number("max_points", g.max_points) && number("max_error", g.max_error) &&
+                  number("seconds", g.seconds) && texts("images", g.images) && texts("worst", g.worst);
+  if (!ok || g.verdict.empty() || !std::isfinite(g.points) || !std::isfinite(g.max_points)) {
+    why = "a record with missing or mistyped fields";
+    return std::nullopt;
+  }
+  return g;
+}
+std::string line_of_json(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+
+// In the child: grade cases [first, end) and write one JSON line per case as each finishes.
+[[noreturn]] void child(const Assignment& a, const std::vector<CaseSpec>& cases, const Submission& sub, std::size_t first,
+                        int fd, const GradeOptions& opt, const std::string& sub_dir, pid_t parent) {
+  die_with_parent(parent);
+  const rlim_t limit = static_cast<rlim_t>(a.memory_mb * 1024.0 * 1024.0);
+  const rlimit rl{limit, limit};
+  setrlimit(RLIMIT_AS, &rl);
+  int rc = 0;
+  std::size_t k = first;
+  try {
+    // Textbook shaders in the context they are written for: webgl-guide is GLSL ES 1.00 (GLES 2),
+    // icg GLSL ES 3.00 (GLES 3)
+    BackendOptions bo;
+    if (opt.backend == "egl")
+      bo.api = a.profile == "icg" ? ContextApi::gles3 : a.profile == "webgl-guide" ? ContextApi::gles2 : ContextApi::gl_compat;
+    std::unique_ptr<Backend> backend;
+    try {
+      backend = open_backend(opt.backend, bo);
+    } catch (const std::exception& e) {  // no context: the machine's fault, not the shader's
+      const std::string why = a.memory_mb < 1e6 ? fmt::format("{} (the child's address space is limited to memory_mb = {:g} MiB)",
+                                                              e.what(), a.memory_mb)
+                                                : std::string(e.what());
+      const std::string line = line_of_json({{"error", why}});
+      (void)!write(fd, line.data(), line.size());
+      _exit(3);
+    }
+    Renderer renderer(*backend);
+    for (; k < cases.size(); ++k) {
+      const auto t0 = Clock::now();
+      CaseSpec c = cases[k];
+      c.vertex = sub.vertex;
+      c.fragment = sub.fragment;
+      c.profile = a.profile;
+      const ref::Expected ex = ref::render(c.scene);
+      const std::string img_dir = opt.images ? sub_dir : std::string();
+      CaseResult r = run_case(renderer, c, ex, nullptr, a.target, img_dir, opt.images ? ImageWriter(write_case_images) : ImageWriter(), true);
+      CaseGrade g;
+      g.name = c.name;
+      g.max_points = a.cases[k].points;
+      g.verdict = verdict_name(r.verdict);
+      g.reason = r.reason;
+      g.log = r.log;
+      g.images = r.images;
+      const bool ok = r.verdict == Verdict::pass || r.verdict == Verdict::warn || r.verdict == Verdict::undefined_only;
+      if (r.has_compare) {
+        g.max_error = r.cmp.max_error;
+        static const char* ch = "RGBA";
+        for (const PixelError& w : r.cmp.worst_pixels)
+          if (w.error > 0.0)
+            g.worst.push_back(fmt::format("({}, {}, {}): expected {:.6g}, yours {:.6g}", w.x, w.y, ch[w.channel], w.expected, w.actual));
+        if (r.cmp.nonfinite > 0) {
+          // NaN or Inf: named as what it is, where it is, and what usually makes it
+          g.reason = nonfinite_reason(c.scene, ex, r.actual, r.cmp.nonfinite) + " (" + r.reason + ")";
+        } else {
+          g.attribution = attribute_terms(ex, r.actual).describe();
+          if (!ok) g.mistake = name_the_mistake(c.scene, ex, r.actual, a.target);
+        }
+      }
+      g.points = ok ? g.max_points : 0.0;
+      g.seconds = since(t0);
+      const std::string line = line_of_json(to_json(g));
+      if (write(fd, line.data(), line.size()) < 0) break;
+    }
+  } catch (const std::exception& e) {
+    // The case's run failed inside the driver or for want of memory: a crash of this case; the
+    // parent starts a fresh process for the rest
+    CaseGrade g;
+    g.name = cases[k].name;
+    g.max_points = a.cases[k].points;
+    g.verdict = "crash";
+    g.reason = std::string("the run failed: ") + e.what();
+    const std::string line = line_of_json(to_json(g));
+    (void)!write(fd, line.data(), line.size());
+    rc = 4;
+  }
+  close(fd);
+  _exit(rc);
+}
+
+// A compile or interface error that every case got is said once, for the submission
+void say_once(SubmissionGrade& g) {
+  if (g.cases.size() < 2 || !g.message.empty()) return;
+  const CaseGrade& first = g.cases.front();
+  if (first.verdict != "compile-error" && first.verdict != "interface-error") return;
+  for (const CaseGrade& c : g.cases)
+    if (c.verdict != first.verdict || c.reason != first.reason) return;
+  g.message = first.reason;
+  g.log = first.log;
+  for (CaseGrade& c : g.cases) {
+    c.reason = first.verdict == "compile-error" ? "the shaders do not compile (the error is above, once for every case)"
+                                                : "the shaders' interface does not fit the profile (above, once for every case)";
+    c.log.clear();
+  }
+}
+
+// Written whole or not at all (a temporary beside it, renamed over it)
+void write_file(const std::string& path, const std::string& text) { write_file_atomic(path, text); }
+
+// Gradescope's autograder results.json
+nlohmann::json gradescope(const SubmissionGrade& g) {
+  nlohmann::json tests = nlohmann::json::array();
+  for (const CaseGrade& c : g.cases) {
+    std::string out = c.verdict + ": " + c.reason;
+    if (!c.mistake.empty()) out += "\nThis looks like a known mistake: " + c.mistake;
+    if (c.points < c.max_points && !c.worst.empty()) {
+      out += "\nWorst pixels:";
+      for (const std::string& w : c.worst) out += "\n  " + w;
+    }
+    if (!c.attribution.empty()) out += "\nTerms: " + c.attribution;
+    if (!c.log.empty()) out += "\n" + c.log;
+    tests.push_back({{"name", c.name},
+                     {"score", c.points},
+                     {"max_score", c.max_points},
+                     {"status", c.points >= c.max_points ? "passed" : "failed"},
+                     {"output", out},
+                     {"visibility", "visible"}});
+  }
+  std::string output = g.status == "graded" ? fmt::format("{:g} of {:g} points", g.score, g.max_score) : g.message;
+  if (g.status == "graded" && !g.message.empty()) output += "\n" + g.message;
+  if (!g.log.empty()) output += "\n" + g.log;
+  for (const std::string& n : g.notes) output += "\nNote: " + n;
+  return {{"score", g.score},
+          {"execution_time", static_cast<int>(std::ceil(g.seconds))},
+          {"output", output},
+          {"visibility", "visible"},
+          {"stdout_visibility", "hidden"},
+          {"tests", tests}};
+}
+
+std::string html_report(const Assignment& a, const SubmissionGrade& g, const Submission* sub) {
+  std::string h = "<!doctype html><meta charset=\"utf-8\"><title>" + html_escape(a.title + ": " + g.name) + "</title>\n";
+  h += "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}img{width:256px;image-rendering:pixelated;"
+       "margin-right:6px}pre{background:#f4f4f4;padding:8px;overflow:auto}.pass{color:#070}.fail{color:#a00}</style>\n";
+  h += "<h1>" + html_escape(a.title) + "</h1><h2>" + html_escape(g.name) + ": " +
+       fmt::format("{:g} / {:g}", g.score, g.max_score) + "</h2>\n";
+  if (!g.message.empty()) h += "<p class=\"fail\">" + html_escape(g.message) + "</p>\n";
+  if (!g.log.empty()) h += "<pre>" + html_escape(g.log) + "</pre>\n";
+  for (const std::string& n : g.notes) h += "<p><i>Note:</i> " + html_escape(n) + "</p>\n";
+  for (const CaseGrade& c : g.cases) {
+    const bool ok = c.points >= c.max_points;
+    h += "<h3 class=\"" + std::string(ok ? "pass" : "fail") + "\">" + html_escape(c.name) + ": " + html_escape(c.verdict) +
+         fmt::format(" ({:g} / {:g})", c.points, c.max_points) + "</h3>\n<p>" + html_escape(c.reason) + "</p>\n";
+    if (!c.mistake.empty()) h += "<p><b>This looks like a known mistake:</b> " + html_escape(c.mistake) + "</p>\n";
+    if (!c.attribution.empty()) h += "<p>Terms in your image: " + html_escape(c.attribution) + "</p>\n";
+    std::string imgs;
+    for (const std::string& f : c.images)
+      if (f.size() > 4 && f.compare(f.size() - 4, 4, ".png") == 0)
+        imgs += "<figure style=\"display:inline-block\"><img src=\"" + html_escape(f) + "\"><figcaption>" +
+                html_escape(fs::path(f).stem().string()) + "</figcaption></figure>";
+    if (!imgs.empty()) h += "<div>" + imgs + "</div>\n";
+    if (!ok && !c.worst.empty()) {
+      h += "<p>Worst pixels (image coordinates, origin top-left):</p><ul>";
+      for (const std::string& w : c.worst) h += "<li>" + html_escape(w) + "</li>";
+      h += "</ul>\n";
+    }
+    if (!c.log.empty()) h += "<pre>" + html_escape(c.log) + "</pre>\n";
+  }
+  if (sub) {
+    h += "<h3>Your vertex shader (" + html_escape(sub->vertex.path) + ")</h3><pre>" + html_escape(sub->vertex.text) + "</pre>\n";
+    h += "<h3>Your fragment shader (" + html_escape(sub->fragment.path) + ")</h3><pre>" + html_escape(sub->fragment.text) +
+         "</pre>\n";
+  }
+  return h;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+// Runs the cases of one submission in child processes: one for all while nothing goes wrong; a
+// case that times out or crashes its child gets that verdict, and a fresh child takes the rest.
+void run_isolated(const Assignment& a, const std::vector<CaseSpec>& cases, const Submission& sub, const GradeOptions& opt,
+                  const std::string& sub_dir, SubmissionGrade& g) {
+  std::size_t next = 0;
+  while (next < cases.size()) {
+    int fds[2];
+    if (pipe(fds) != 0) throw EnvironmentError("cannot make a pipe for a child process");
+    std::cout.flush();
+    const pid_t parent = getpid();
+    const pid_t pid = fork();
+    if (pid < 0) throw EnvironmentError("cannot fork a child process");
+    if (pid == 0) {
+      close(fds[0]);
+      child(a, cases, sub, next, fds[1], opt, sub_dir, parent);
+    }
+    close(fds[1]);
+    std::string buf;
+    bool restart = false;
+    // The first case of a child also pays for the context and the compile; allow it 2 s more
+    double budget = a.timeout_seconds + 2.0;
+    auto started = Clock::now();
+    while (next < cases.size() && !restart) {
+      pollfd pfd{fds[0], POLLIN, 0};
+      const double left = budget - since(started);
+      const int ready = left > 0.0 ? poll(&pfd, 1, static_cast<int>(left * 1000.0)) : 0;
+      if (ready == 0) {  // timeout: this case hangs
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+        close(fds[0]);
+        CaseGrade c;
+        c.name = cases[next].name;
+        c.max_points = a.cases[next].points;
+        c.verdict = "timeout";
+        c.reason = fmt::format("no result within {:g} s: the shader hangs or is far too slow (killed)", a.timeout_seconds);
+        c.seconds = since(started);
+        g.cases.push_back(c);
+        ++next;
+        restart = true;
+        break;
+      }
+      std::array<char, 4096> chunk{};
+      const ssize_t n = read(fds[0], chunk.data(), chunk.size());
+      if (n <= 0) {  // the child ended: done, or crashed
+        int status = 0;
+        waitpid(pid, &status, 0);
+        // Status 4: the child reported its failed case itself and ended; the rest goes on
+        const bool reported = WIFEXITED(status) && WEXITSTATUS(status) == 4;
+        if (next < cases.size() && !reported) {
+          CaseGrade c;
+          c.name = cases[next].name;
+          c.max_points = a.cases[next].points;
+          c.verdict = "crash";
+          c.reason = WIFSIGNALED(status)
+                         ? fmt::format("the process running it died of signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)))
+                         : fmt::format("the process running it exited with status {}", WEXITSTATUS(status));
+          g.cases.push_back(c);
+          ++next;
+        }
+        restart = true;
+        close(fds[0]);
+        break;
+      }
+      buf.append(chunk.data(), static_cast<std::size_t>(n));
+      for (std::size_t nl = buf.find('\n'); nl != std::string::npos && next < cases.size(); nl = buf.find('\n')) {
+        const std::string line = buf.substr(0, nl);
+        buf.erase(0, nl + 1);
+        const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+        if (j.is_object() && j.contains("error") && j["error"].is_string()) {
+          // the child could not run at all (no context): the environment's fault
+          kill(pid, SIGKILL);
+          waitpid(pid, nullptr, 0);
+          close(fds[0]);
+          throw EnvironmentError(j["error"].get<std::string>());
+        }
+        std::string why;
+        std::optional<CaseGrade> c = from_json(line, why);
+        if (!c) {  // validated, never trusted: a garbled record is this case's crash
+          c = CaseGrade{};
+          c->verdict = "crash";
+          c->reason = "the process grading it sent an unreadable result (" + why + ")";
+        }
+        // The parent's own names and points, whatever the child said
+        c->name = cases[next].name;
+        c->max_points = a.cases[next].points;
+        c->points = std::clamp(c->points, 0.0, c->max_points);
+        g.cases.push_back(*c);
+        ++next;
+        budget = a.timeout_seconds;
+        started = Clock::now();
+      }
+    }
+    // A child that timed out or ended has been reaped and its pipe closed above
+    if (!restart) {
+      close(fds[0]);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::string>& paths, const GradeOptions& opt) {
+  // The assignment's cases, from the library, with the model it requires
+  const Suite suite = load_suite({a.cases_dir});
+  std::vector<CaseSpec> cases;
+  for (const AssignmentCase& ac : a.cases) {
+    const auto it = std::find_if(suite.cases.begin(), suite.cases.end(), [&](const CaseSpec& c) { return c.name == ac.name; });
+    if (it == suite.cases.end())
+      throw InputError(a.file, 0, "case '" + ac.name + "' is not in the library " + a.cases_dir);
+    CaseSpec c = *it;
+    if (a.specular) c.scene.specular_model = *a.specular;
+    if (a.frequency) c.scene.frequency = *a.frequency;
+    cases.push_back(c);
+  }
+  std::vector<std::string> subs;
+  for (const std::string& p : paths)
+    for (const std::string& s : list_submissions(p, opt.single)) subs.push_back(s);
+  std::vector<SubmissionGrade> grades;
+  // Folder names unique in the batch and safe (bob.js, bob.html and a folder bob are three
+  // submissions: bob, bob-2, bob-3); the gradebook's own file name is taken
+  std::set<std::string> taken{"gradebook.csv"};
+  const auto gradebook = [&] {
+    std::string csv = "submission,score,max_score,status";
+    for (const CaseSpec& c : cases) csv += "," + csv_field(c.name);
+    csv += "\n";
+    for (const SubmissionGrade& g : grades) {
+      csv += fmt::format("{},{:g},{:g},{}", csv_field(g.name), g.score, g.max_score, g.status);
+      for (const CaseGrade& c : g.cases) csv += fmt::format(",{:g}", c.points);
+      csv += "\n";
+    }
+    write_file(opt.out_dir + "/gradebook.csv", csv);
+  };
+  for (const std::string& path : subs) {
+    const auto t0 = Clock::now();
+    SubmissionGrade g;
+    g.path = path;
+    g.name = unique_folder_name(fs::path(path).stem().string(), taken);
+    for (const AssignmentCase& ac : a.cases) g.max_score += ac.points;
+    std::optional<Submission> sub;
+    try {
+      sub = load_submission(path);
+      g.notes = sub->notes;
+    } catch (const InputError& e) {
+      g.status = std::string(e.what()).find("no shaders") != std::string::npos ? "no-shaders" : "input-error";
+      g.message = e.what();
+      for (std::size_t k = 0; k < cases.size(); ++k)
+      {
+        CaseGrade c;
+        c.name = cases[k].name;
+        c.max_points = a.cases[k].points;
+        c.verdict = g.status;
+        c.reason = "not graded: the submission's shaders were not found (why is said above, once)";
+        g.cases.push_back(c);
+      }
+    }
+    const std::string sub_dir = confined_path(opt.out_dir, g.name);
+    if (sub) run_isolated(a, cases, *sub, opt, sub_dir, g);
+    say_once(g);
+    for (const CaseGrade& c : g.cases) g.score += c.points;
+    g.seconds = since(t0);
+    // On disk the moment it exists: a killed batch keeps every finished submission
+    write_file(sub_dir + "/results.json", gradescope(g).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    write_file(sub_dir + "/report.html", utf8_clean(html_report(a, g, sub ? &*sub : nullptr)));
+    grades.push_back(std::move(g));
+    gradebook();
+  }
+  if (grades.empty()) gradebook();
+  return grades;
+}
+
+}  // namespace shadecheck
