@@ -230,6 +230,7 @@ TEST(IntakeFaults, NanPowOfANegativeBaseAndACrashingChildGetTheirOwnStatusesAndT
   const std::string nan = read(t.str() + "/g/b_nan/results.json"), pow = read(t.str() + "/g/c_pow/results.json"),
                     crash = read(t.str() + "/g/d_crash/results.json");
   EXPECT_NE(nan.find("your shader outputs NaN at "), std::string::npos) << nan;
+  EXPECT_NE(nan.find(", yours NaN"), std::string::npos) << nan;  // not "-nan"
   EXPECT_NE(pow.find("pow() of a negative number: is r.v (or n.h) clamped at 0"), std::string::npos) << pow;
   EXPECT_NE(crash.find("crash: the process running it died of signal 11 (Segmentation fault)"), std::string::npos) << crash;
 }

@@ -157,7 +157,10 @@ std::string line_of_json(const nlohmann::json& j) {
         static const char* ch = "RGBA";
         for (const PixelError& w : r.cmp.worst_pixels)
           if (w.error > 0.0)
-            g.worst.push_back(fmt::format("({}, {}, {}): expected {:.6g}, yours {:.6g}", w.x, w.y, ch[w.channel], w.expected, w.actual));
+            g.worst.push_back(fmt::format("({}, {}, {}): expected {:.6g}, yours {}", w.x, w.y, ch[w.channel], w.expected,
+                                          std::isnan(w.actual)   ? std::string("NaN")
+                                          : std::isinf(w.actual) ? std::string(w.actual > 0 ? "Inf" : "-Inf")
+                                                                 : fmt::format("{:.6g}", w.actual)));
         if (r.cmp.nonfinite > 0) {
           // NaN or Inf: named as what it is, where it is, and what usually makes it
           g.reason = nonfinite_reason(c.scene, ex, r.actual, r.cmp.nonfinite) + " (" + r.reason + ")";
