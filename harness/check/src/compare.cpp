@@ -72,7 +72,7 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
     for (int c = 0; c < 4; ++c) {
       double e = ex.value[4 * i + static_cast<std::size_t>(c)];
       if (unorm) e = std::clamp(e, 0.0, 1.0);
-      const double a = act.rgba[4 * i + static_cast<std::size_t>(c)];
+      const double a = static_cast<double>(act.rgba[4 * i + static_cast<std::size_t>(c)]);
       double err;
       if (!std::isfinite(a)) {
         err = std::numeric_limits<double>::infinity();

@@ -32,7 +32,7 @@ Attribution attribute_terms(const ref::Expected& ex, const Image& act) {
     if (ex.coverage[i] != ref::Coverage::full || ex.undefined[i]) continue;
     for (std::size_t c = 0; c < 3; ++c) {
       const double x[3] = {ex.ambient[3 * i + c], ex.diffuse[3 * i + c], ex.specular[3 * i + c]};
-      const double y = act.rgba[4 * i + c];
+      const double y = static_cast<double>(act.rgba[4 * i + c]);
       for (int j = 0; j < 3; ++j) {
         b[j] += x[j] * y;
         for (int k = 0; k < 3; ++k) M[j][k] += x[j] * x[k];
