@@ -19,7 +19,6 @@ using testing::case_text;
 using testing::TempDir;
 namespace fs = std::filesystem;
 
-
 std::string case_error(const TempDir& dir, const std::string& text) {
   dir.write("cube.vert", testing::kCubeVert);
   dir.write("cube.frag", testing::kCubeFrag);

@@ -26,13 +26,11 @@ using shadecheck::testing::read;
 using shadecheck::testing::shadecheck;
 using shadecheck::testing::TempDir;
 
-
 const std::string kCases = SHADECHECK_SOURCE_DIR "/cases";
 
 std::string fmt_count(const std::string& before, std::size_t n, const std::string& after) {
   return before + std::to_string(n) + after;
 }
-
 
 TEST(Cli, SeedCasesPassAndLeaveResultsAndImages) {
   TempDir out;

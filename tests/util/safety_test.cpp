@@ -12,7 +12,6 @@ namespace {
 
 using testing::error_of;
 
-
 TEST(Safety, OutputPathsStayUnderTheOutputFolder) {
   EXPECT_EQ(confined_path("out", "seed.cube/rgba8"), "out/seed.cube/rgba8");
   for (const char* bad : {"..", "../x", "a/../../x", "/etc/passwd", "a//b", "./a", ""})

@@ -85,8 +85,6 @@ namespace {
 
 using namespace detail;  // the Reader and the readers of a scene's parts (case_reader.h)
 
-
-
 void load_case(const Reader& r, const toml::table& doc, const std::string& text, Suite& suite) {
   r.only(doc, "the case file", {"case", "shader", "image", "mesh", "transform", "camera", "material", "lighting",
                                 "light", "tolerance"});

@@ -89,7 +89,6 @@ tinyobj::ObjReaderConfig obj_config() {
   return cfg;
 }
 
-
 ref::Mesh load_obj(const std::string& path, const Reader& r, const toml::node* where) {
   tinyobj::ObjReader obj;
   std::error_code ec;

@@ -307,7 +307,6 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
   }
 }
 
-
 RunReport run_suite(const RunOptions& opt) {
   const auto t0 = Clock::now();
   RunReport report;

@@ -2,7 +2,6 @@
 
 #include "shadecheck/golden.h"
 
-
 #include <algorithm>
 #include <cstdio>
 #include <cstring>

@@ -107,7 +107,6 @@ std::string line_of_json(const nlohmann::json& j) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-
 // In the child: grade cases [first, end) and write one JSON line per case as each finishes.
 [[noreturn]] void child(const Assignment& a, const std::vector<CaseSpec>& cases, const Submission& sub, std::size_t first,
                         int fd, const GradeOptions& opt, const std::string& sub_dir, pid_t parent) {

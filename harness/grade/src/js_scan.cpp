@@ -154,7 +154,6 @@ std::optional<Stage> stage_by_name(const std::string& name) {
 
 namespace detail {
 
-
 // Scans JavaScript (or TypeScript) text for string expressions: literals joined by '+',
 // ['...', '...'].join('\n') arrays, template literals (a ${...} interpolation reads as empty).
 // Comments and regular-expression literals are skipped. Plain loops: no input recurses.

@@ -157,8 +157,6 @@ class Transaction {
   bool done_ = false;
 };
 
-
-
 constexpr const char* kRunColumns =
     "run_id, started_utc, label, source, shadecheck_version, backend, context, gl_renderer, gl_version, mesa_version, "
     "cpu, lp_num_threads, wall_seconds, exit_code, passed, failed, other, selection";
