@@ -58,7 +58,8 @@ foreach(_inc IN LISTS _osmesa_inc _egl_inc)
 endforeach()
 
 shadecheck_layer(check
-  SOURCES check/src/case_file.cpp check/src/case_reader.cpp check/src/compare.cpp check/src/runner.cpp check/src/worker.cpp
+  SOURCES check/src/case_file.cpp check/src/case_reader.cpp check/src/compare.cpp check/src/precision.cpp check/src/runner.cpp
+          check/src/worker.cpp
   PUBLIC shadecheck::gl nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader)
 

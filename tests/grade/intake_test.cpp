@@ -417,3 +417,51 @@ TEST(Intake, TwoHundredSubmissionsLeaveNoProcessAndNoDescriptorBehind) {
 }
 
 }  // namespace
+
+namespace {
+
+// The Guide's per-fragment program with `precision mediump float` (PointLightedCube_perFragment's
+// convention): judged as declared on EGL (GLES 2), where llvmpipe really computes it in fp16
+TEST(Precision, MediumpShadersAreJudgedAsDeclaredAndMistakesStillLosePoints) {
+  TempDir t;
+  const std::string med = "precision mediump float;";
+  edited_reference(t, "batch/a_mediump", "precision highp float;", med);
+  const auto variant = [&](const std::string& name, const std::string& find, const std::string& replace) {
+    edited_reference(t, "batch/" + name, find, replace);
+    std::string f = read(t.str() + "/batch/" + name + "/shader.frag");
+    f.replace(f.find("precision highp float;"), 22, med);
+    t.write("batch/" + name + "/shader.frag", f);
+  };
+  variant("b_unclamped", "max(nDotL, 0.0)", "nDotL");
+  variant("c_reversed", "vec3 l = toLight / d;", "vec3 l = -toLight / d;");
+  variant("d_rounded", "gl_FragColor = vec4(ambient + f * (diffuse + specular), v_Color.a);",
+          "gl_FragColor = vec4(floor((ambient + f * (diffuse + specular)) * 64.0) / 64.0, v_Color.a);");
+  const Outcome r = shadecheck("grade --assignment '" + lab8(t) + "' '" + t.str() + "/batch' --no-images --out '" + t.str() + "/g'");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const std::map<std::string, double> s = scores(t.str() + "/g/gradebook.csv");
+  EXPECT_EQ(s.at("a_mediump"), 5.0) << r.out;  // 0 of 5 before: judged by highp's bands
+  EXPECT_LT(s.at("b_unclamped"), 5.0);
+  EXPECT_LT(s.at("c_reversed"), 5.0);
+  EXPECT_LT(s.at("d_rounded"), 5.0);  // rounded far beyond what mediump allows
+  EXPECT_NE(r.out.find("note: your fragment shader computes in mediump (shader.frag:2: precision mediump float;): it is "
+                       "compared within what mediump allows"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("looks like: n.l is not clamped at 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("looks like: the light direction is negated"), std::string::npos) << r.out;
+  // A teacher who wants highp says so
+  const Outcome h = shadecheck("grade --assignment '" + lab8(t, "precision = \"highp-required\"") + "' '" + t.str() +
+                               "/batch/a_mediump' --no-images --out '" + t.str() + "/h'");
+  ASSERT_EQ(h.rc, 0) << h.out;
+  EXPECT_EQ(scores(t.str() + "/h/gradebook.csv").at("a_mediump"), 0.0) << h.out;
+  EXPECT_NE(h.out.find("the assignment requires highp, and your fragment shader computes in mediump (shader.frag:2"),
+            std::string::npos)
+      << h.out;
+  // A desktop context ignores precision qualifiers: no mediump there
+  const Outcome d = shadecheck("grade --backend osmesa --assignment '" + lab8(t) + "' '" + t.str() +
+                               "/batch/a_mediump' --no-images --out '" + t.str() + "/d'");
+  EXPECT_EQ(d.out.find("computes in mediump"), std::string::npos) << d.out;
+  EXPECT_EQ(scores(t.str() + "/d/gradebook.csv").at("a_mediump"), 5.0) << d.out;
+}
+
+}  // namespace

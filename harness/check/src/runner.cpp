@@ -281,9 +281,7 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
     try {
       if (cached != job.c) {
         const auto tr = Clock::now();
-        ref::RasterOptions ropt;
-        ropt.precision = c.precision;
-        ex = ref::render(c.scene, ropt);
+        ex = expected_image(c);
         ref_seconds = since(tr);
         cached = job.c;
       } else {
@@ -305,6 +303,12 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
     }
     if (!emit(k, r)) return;
   }
+}
+
+ref::Expected expected_image(const CaseSpec& c, bool mediump_shader) {
+  ref::RasterOptions ropt;
+  ropt.precision = mediump_shader ? ref::Precision::mediump : c.precision;
+  return ref::render(c.scene, ropt);
 }
 
 RunReport run_suite(const RunOptions& opt) {

@@ -61,7 +61,7 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
   if (!t) throw InputError(path, 1, "an assignment file needs an [assignment] table");
   for (const auto& [k, v] : *t) {
     static const char* known[] = {"title", "profile", "profile_file", "specular", "frequency", "cases_dir", "target",
-                                  "timeout", "memory_mb"};
+                                  "timeout", "memory_mb", "precision"};
     const std::string_view key = k.str();
     if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return key == x; }))
       throw InputError(path, line_of(&v), fmt::format("unknown key '{}' in [assignment]", k.str()));
@@ -82,6 +82,11 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
     if (*fr != "per-vertex" && *fr != "per-fragment")
       throw InputError(path, line_of(t->get("frequency")), "'frequency' is per-vertex or per-fragment");
     a.frequency = *fr == "per-vertex" ? ref::Frequency::per_vertex : ref::Frequency::per_fragment;
+  }
+  if (auto pr = str(*t, "precision")) {
+    if (*pr != "as-declared" && *pr != "highp-required")
+      throw InputError(path, line_of(t->get("precision")), "'precision' is as-declared or highp-required");
+    a.highp_required = *pr == "highp-required";
   }
   if (auto tg = str(*t, "target")) {
     if (*tg != "rgba8" && *tg != "rgba32f") throw InputError(path, line_of(t->get("target")), "'target' is rgba8 or rgba32f");

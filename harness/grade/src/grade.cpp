@@ -30,6 +30,7 @@
 #include "shadecheck/renderer.h"
 #include "shadecheck/report.h"
 #include "shadecheck/runner.h"
+#include "shadecheck/precision.h"
 #include "shadecheck/process.h"
 #include "feedback.h"
 #include "shadecheck/safety.h"
@@ -107,6 +108,28 @@ std::string line_of_json(const nlohmann::json& j) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
+// Textbook shaders in the context they are written for: webgl-guide is GLSL ES 1.00 (GLES 2),
+// icg GLSL ES 3.00 (GLES 3); OSMesa makes desktop contexts only
+ContextApi grading_api(const Assignment& a, const GradeOptions& opt) {
+  if (opt.backend != "egl") return ContextApi::gl_compat;
+  return a.profile == "icg" ? ContextApi::gles3 : a.profile == "webgl-guide" ? ContextApi::gles2 : ContextApi::gl_compat;
+}
+
+// "your fragment shader computes in mediump (shader.frag:2: precision mediump float;)", where a
+// stage does and the context honours precision qualifiers (ES); empty otherwise
+std::string mediump_stage(const Assignment& a, const GradeOptions& opt, const Submission& sub) {
+  const ContextApi api = grading_api(a, opt);
+  if (api != ContextApi::gles2 && api != ContextApi::gles3) return {};
+  for (const bool fragment : {true, false}) {
+    const ShaderFile& f = fragment ? sub.fragment : sub.vertex;
+    const DeclaredPrecision p = declared_precision(f, fragment);
+    if (p.mediump)
+      return fmt::format("your {} shader computes in mediump ({}:{}: {})", fragment ? "fragment" : "vertex", f.path, p.line,
+                         p.what);
+  }
+  return {};
+}
+
 // In the child: grade cases [first, end) and write one JSON line per case as each finishes.
 [[noreturn]] void child(const Assignment& a, const std::vector<CaseSpec>& cases, const Submission& sub, std::size_t first,
                         int fd, const GradeOptions& opt, const std::string& sub_dir, pid_t parent) {
@@ -120,8 +143,8 @@ std::string line_of_json(const nlohmann::json& j) {
     // Textbook shaders in the context they are written for: webgl-guide is GLSL ES 1.00 (GLES 2),
     // icg GLSL ES 3.00 (GLES 3)
     BackendOptions bo;
-    if (opt.backend == "egl")
-      bo.api = a.profile == "icg" ? ContextApi::gles3 : a.profile == "webgl-guide" ? ContextApi::gles2 : ContextApi::gl_compat;
+    bo.api = grading_api(a, opt);
+    const std::string mediump = mediump_stage(a, opt, sub);
     std::unique_ptr<Backend> backend;
     try {
       backend = open_backend(opt.backend, bo);
@@ -140,7 +163,18 @@ std::string line_of_json(const nlohmann::json& j) {
       c.vertex = sub.vertex;
       c.fragment = sub.fragment;
       c.profile = a.profile;
-      const ref::Expected ex = ref::render(c.scene);
+      if (a.highp_required && !mediump.empty()) {
+        CaseGrade g;
+        g.name = c.name;
+        g.max_points = a.cases[k].points;
+        g.verdict = "fail";
+        g.reason = "the assignment requires highp, and " + mediump;
+        g.seconds = since(t0);
+        const std::string line = line_of_json(to_json(g));
+        if (write(fd, line.data(), line.size()) < 0) break;
+        continue;
+      }
+      const ref::Expected ex = expected_image(c, !mediump.empty());
       const std::string img_dir = opt.images ? sub_dir : std::string();
       CaseResult r = run_case(renderer, c, ex, nullptr, a.target, img_dir, opt.images ? ImageWriter(write_case_images) : ImageWriter(), true);
       CaseGrade g;
@@ -425,6 +459,10 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
     try {
       sub = load_submission(path);
       g.notes = sub->notes;
+      if (const std::string m = mediump_stage(a, opt, *sub); !m.empty())
+        g.notes.push_back(m + (a.highp_required ? ": the assignment requires highp"
+                                                : ": it is compared within what mediump allows (relative error 2^-10 per "
+                                                  "operation, ESSL 3.20 section 4.7.3), not highp's"));
     } catch (const InputError& e) {
       g.status = std::string(e.what()).find("no shaders") != std::string::npos ? "no-shaders" : "input-error";
       g.message = e.what();

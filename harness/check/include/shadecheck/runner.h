@@ -102,6 +102,11 @@ struct RunReport {
 CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& expected, const MutantSpec* mutant,
                     Target t, const std::string& out_dir, const ImageWriter& write_images, bool keep_actual = false);
 
+// The expected image of a case (value, bands, coverage): what `run` and `grade` both judge
+// against. Mediump bands where the case asks for them ([shader] precision = "mediump") or where
+// the shader computes in mediump in an ES context (precision.h).
+ref::Expected expected_image(const CaseSpec& c, bool mediump_shader = false);
+
 // Loads the suite and runs it. Throws EnvironmentError when no context can be made; input errors
 // of single files are collected in the report and the rest goes on.
 RunReport run_suite(const RunOptions& options);

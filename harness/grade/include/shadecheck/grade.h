@@ -29,6 +29,7 @@ struct Assignment {
   Target target = Target::rgba32f;
   double timeout_seconds = 5.0;                // per case, wall clock
   double memory_mb = 2048.0;                   // address-space limit of each child
+  bool highp_required = false;                 // precision = "highp-required": a mediump shader fails
 };
 
 // A child process needs this much address space for llvmpipe's context and JIT before any shader
