@@ -465,3 +465,36 @@ TEST(Precision, MediumpShadersAreJudgedAsDeclaredAndMistakesStillLosePoints) {
 }
 
 }  // namespace
+
+namespace {
+
+// The context follows the shader's dialect, not the profile's name
+TEST(Dialect, TheContextIsTheOneTheShadersAreWrittenFor) {
+  TempDir t;
+  // A course's own names (a user profile) with an unguarded precision statement: ESSL 1.00, so
+  // GLES 2 (in a desktop context, as before, line 1 did not compile)
+  const std::string course = kSrc + "/tests/data/grading/course_submissions/good_course_names/";
+  std::string frag = read(course + "lab8.frag");
+  frag.replace(frag.find("#ifdef GL_ES\nprecision highp float;\n#endif\n"), 43, "precision highp float;\n");
+  t.write("unguarded/lab8.frag", frag);
+  t.write("unguarded/lab8.vert", read(course + "lab8.vert"));
+  const Outcome u = shadecheck("grade --assignment '" + kSrc + "/tests/data/grading/assignment_course.toml' '" + t.str() +
+                               "/unguarded' --no-images --out '" + t.str() + "/u'");
+  ASSERT_EQ(u.rc, 0) << u.out;
+  EXPECT_EQ(scores(t.str() + "/u/gradebook.csv").at("unguarded"), 14.0) << u.out;
+  // The Guide's names written in GLSL ES 3.00 (in / out, #version 300 es): GLES 3, not GLES 2
+  std::string vs = "#version 300 es\n" + read(kRef + "shader.vert"), fs = read(kRef + "shader.frag");
+  for (auto at = vs.find("attribute "); at != std::string::npos; at = vs.find("attribute ")) vs.replace(at, 10, "in ");
+  for (auto at = vs.find("varying "); at != std::string::npos; at = vs.find("varying ")) vs.replace(at, 8, "out ");
+  for (auto at = fs.find("varying "); at != std::string::npos; at = fs.find("varying ")) fs.replace(at, 8, "in ");
+  fs.replace(fs.find("gl_FragColor"), 12, "fragColor");
+  fs = "#version 300 es\n" + fs;
+  fs.insert(fs.find("void main()"), "out vec4 fragColor;\n");
+  t.write("es3/shader.vert", vs);
+  t.write("es3/shader.frag", fs);
+  const Outcome e = shadecheck("grade --assignment '" + lab8(t) + "' '" + t.str() + "/es3' --no-images --out '" + t.str() + "/e'");
+  ASSERT_EQ(e.rc, 0) << e.out;
+  EXPECT_EQ(scores(t.str() + "/e/gradebook.csv").at("es3"), 5.0) << e.out;
+}
+
+}  // namespace
