@@ -25,9 +25,10 @@ seed fuzz_case_file cases -- '*.toml'
 seed fuzz_obj cases/meshes -- '*.obj'
 seed fuzz_submission tests/data/grading cases -- '*.js' '*.html' '*.vert' '*.frag'
 seed fuzz_assignment tests/data/grading -- '*.toml'
+seed fuzz_profile tests/data/grading -- '*profile*.toml'
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-for t in fuzz_case_file fuzz_obj fuzz_submission fuzz_assignment; do
+for t in fuzz_case_file fuzz_obj fuzz_submission fuzz_assignment fuzz_profile; do
   corpus="$root/corpus/$t"
   mkdir -p "$corpus"
   echo "== $t: $runs inputs (seeds: $(ls "$root/seeds/$t" | wc -l) files)"
@@ -41,4 +42,4 @@ for t in fuzz_case_file fuzz_obj fuzz_submission fuzz_assignment; do
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$root/$t.log" | tr '\n' ' '
   echo "($(($(date +%s) - start)) s, 0 crashes)"
 done
-echo "fuzz: 4 targets, $runs inputs each, 0 crashes"
+echo "fuzz: 5 targets, $runs inputs each, 0 crashes"

@@ -2,6 +2,8 @@
 
 #include <deque>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <mutex>
 
 #include <toml++/toml.h>
@@ -249,11 +251,23 @@ const char* quantity_name(Quantity q) {
 }
 
 std::string load_profile_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "no such profile file");
+  if (std::filesystem::file_size(path, ec) > (4u << 20)) throw InputError(path, 0, "a profile file over 4 MiB");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  Profile p = parse_profile_text(text.str(), path);
+  const std::lock_guard<std::mutex> lock(registry_mutex);
+  registry().push_back(p);
+  return p.name;
+}
+
+Profile parse_profile_text(const std::string& text, const std::string& path) {
   toml::table doc;
   try {
-    doc = toml::parse_file(path);
+    doc = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    if (!std::filesystem::exists(path)) throw InputError(path, 0, "no such profile file");
     throw InputError(path, static_cast<int>(e.source().begin.line), "syntax error: " + std::string(e.description()));
   }
   const auto line = [](const toml::node* n) { return n ? static_cast<int>(n->source().begin.line) : 0; };
@@ -261,6 +275,9 @@ std::string load_profile_file(const std::string& path) {
   const toml::table* names = doc["names"].as_table();
   if (!head || !names) throw InputError(path, 1, "a profile file needs a [profile] table (name, description) and a [names] table");
   Profile p;
+  for (const char* key : {"name", "description"})
+    if (const toml::node* n = head->get(key); n && !n->is_string())
+      throw InputError(path, line(n), std::string("'") + key + "' must be a string");
   p.name = (*head)["name"].value_or(std::string());
   p.description = (*head)["description"].value_or(std::string("user profile from ") + path);
   if (p.name.empty()) throw InputError(path, line(head), "[profile] needs a 'name'");
@@ -286,11 +303,18 @@ std::string load_profile_file(const std::string& path) {
     e.name = std::string(k.str());
     p.entries.push_back(e);
   }
-  if (const toml::table* al = doc["aliases"].as_table())
-    for (const auto& [k, v] : *al) p.aliases.emplace_back(std::string(k.str()), v.value_or(std::string()));
-  const std::lock_guard<std::mutex> lock(registry_mutex);
-  registry().push_back(p);
-  return p.name;
+  if (const toml::node* an = doc.get("aliases")) {
+    const toml::table* al = an->as_table();
+    if (!al) throw InputError(path, line(an), "'aliases' must be a table of alias = \"name\"");
+    for (const auto& [k, v] : *al) {
+      const auto target = v.value_exact<std::string>();
+      const std::string canonical = target ? *target : std::string();
+      if (!target || std::none_of(p.entries.begin(), p.entries.end(), [&](const ProfileEntry& e) { return e.name == canonical; }))
+        throw InputError(path, line(&v), "alias '" + std::string(k.str()) + "' must name one of the profile's [names]");
+      p.aliases.emplace_back(std::string(k.str()), canonical);
+    }
+  }
+  return p;
 }
 
 const char* gl_type_name(unsigned t) {

@@ -59,6 +59,9 @@ std::vector<std::string> builtin_profile_names();
 // takes the type and the supply of the built-in entry of that quantity. Registers the profile
 // (so builtin_profile finds it) and returns its name. Throws InputError naming the file and line.
 std::string load_profile_file(const std::string& path);
+// The parse alone, from text already read (`path` names it in errors); registers nothing: what
+// load_profile_file does before registering, and what the fuzz target drives.
+Profile parse_profile_text(const std::string& text, const std::string& path);
 const char* quantity_name(Quantity q);
 
 // The value of a uniform quantity for a scene, as floats (matrices column-major), or the reason
