@@ -33,45 +33,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// The line of `uniform ... name` in GLSL text (comments skipped), or 0
-int uniform_declaration_line(const std::string& text, const std::string& name) {
-  const auto word_at = [&](const std::string& line, const std::string& w) {
-    for (std::size_t at = line.find(w); at != std::string::npos; at = line.find(w, at + 1)) {
-      const auto id = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
-      if ((at == 0 || !id(line[at - 1])) && (at + w.size() >= line.size() || !id(line[at + w.size()]))) return true;
-    }
-    return false;
-  };
-  int n = 0;
-  bool in_block = false;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(start, end - start);
-    ++n;
-    start = end + 1;
-    // Block and line comments out
-    std::string code;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-      if (in_block) {
-        if (line.compare(i, 2, "*/") == 0) in_block = false, ++i;
-        continue;
-      }
-      if (line.compare(i, 2, "/*") == 0) {
-        in_block = true;
-        ++i;
-        continue;
-      }
-      if (line.compare(i, 2, "//") == 0) break;
-      code += line[i];
-    }
-    if (word_at(code, "uniform") && word_at(code, name)) return n;
-    if (end == text.size()) break;
-  }
-  return 0;
-}
-
 bool has_quantity(const Program& p, const Profile& profile, Quantity q) {
   for (const ActiveVar& v : p.uniforms)
     if (const ProfileEntry* e = profile.find(v.name); e && e->quantity == q) return true;
@@ -122,7 +83,7 @@ std::string not_applicable_reason(const Program& p, const Profile& profile, cons
       for (const auto& [alias, canonical] : profile.aliases)
         if (canonical == name) names.push_back(alias);
       for (const std::string& nm : names)
-        if (const int line = uniform_declaration_line(f->text, nm); line > 0)
+        if (const int line = declaration_line(f->text, nm, true); line > 0)
           return fmt::format("the case calls for {}: {} is declared at {}:{}, but the output does not depend on it (the "
                              "compiler removed it as unused), so {} is missing from the image",
                              n.what, nm, f->path, f->lines.to_file(line), n.what);

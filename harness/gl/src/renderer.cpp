@@ -14,18 +14,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The line on which `name` is declared (as a whole word on a line that declares a variable).
-int declaration_line(const std::string& text, const std::string& name) {
-  std::istringstream in(text);
-  std::string line;
-  const std::regex word("\\b" + name + "\\b");
-  for (int n = 1; std::getline(in, line); ++n)
-    if (std::regex_search(line, word) &&
-        std::regex_search(line, std::regex(R"(\b(uniform|attribute|in)\b)")))
-      return n;
-  return 0;
-}
-
 std::string join(const std::vector<std::string>& v) {
   std::string out;
   for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
@@ -38,6 +26,45 @@ std::string strip_array_suffix(std::string name) {
 }
 
 }  // namespace
+
+int declaration_line(const std::string& text, const std::string& name, bool uniforms_only) {
+  const auto word_at = [&](const std::string& line, const std::string& w) {
+    for (std::size_t at = line.find(w); at != std::string::npos; at = line.find(w, at + 1)) {
+      const auto id = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+      if ((at == 0 || !id(line[at - 1])) && (at + w.size() >= line.size() || !id(line[at + w.size()]))) return true;
+    }
+    return false;
+  };
+  int n = 0;
+  bool in_block = false;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(start, end - start);
+    ++n;
+    start = end + 1;
+    // Block and line comments out
+    std::string code;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (in_block) {
+        if (line.compare(i, 2, "*/") == 0) in_block = false, ++i;
+        continue;
+      }
+      if (line.compare(i, 2, "/*") == 0) {
+        in_block = true;
+        ++i;
+        continue;
+      }
+      if (line.compare(i, 2, "//") == 0) break;
+      code += line[i];
+    }
+    const bool declares = word_at(code, "uniform") || (!uniforms_only && (word_at(code, "attribute") || word_at(code, "in")));
+    if (declares && word_at(code, name)) return n;
+    if (end == text.size()) break;
+  }
+  return 0;
+}
 
 std::string rewrite_info_log(const std::string& log, const std::string& path, const LineMap& lines) {
   // Mesa: "0:12(5): error: ..."; other drivers: "ERROR: 0:12: ..."

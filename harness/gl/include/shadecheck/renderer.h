@@ -73,6 +73,10 @@ struct Program {
   ShaderFile vertex, fragment;  // kept for declaration lines in messages
 };
 
+// The line of the text on which `name` is declared (a whole word on a line, comments skipped,
+// that has `uniform`, or also `attribute` / `in` unless `uniforms_only`); 0 where none is.
+int declaration_line(const std::string& text, const std::string& name, bool uniforms_only = false);
+
 // Rewrites a driver's info log so that "0:12(5): error: ..." reads "shader.vert:12:5: error: ...".
 std::string rewrite_info_log(const std::string& log, const std::string& path, const LineMap& lines = {});
 
