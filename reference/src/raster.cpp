@@ -183,6 +183,9 @@ class Rasterizer {
       const dvec3& d = s_.lights[i].direction;
       Lt_.lights[i].direction = {unit_input<TR>(d.x), unit_input<TR>(d.y), unit_input<TR>(d.z)};
       Ll_.lights[i].direction = {unit_input<LR>(d.x), unit_input<LR>(d.y), unit_input<LR>(d.z)};
+      // A unit vector rounded to binary32, perhaps normalised again by the shader
+      mark_unit(Lt_.lights[i].direction, 12.0 * unit_rounding<TR>());
+      mark_unit(Ll_.lights[i].direction, 12.0 * unit_rounding<LR>());
     }
     heads_.assign(static_cast<std::size_t>(s_.width) * static_cast<std::size_t>(s_.height), -1);
   }

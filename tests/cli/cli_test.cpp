@@ -111,6 +111,20 @@ TEST(Cli, WholeSuiteCatchesEveryMutant) {
   for (const auto& m : j["mutants"]) EXPECT_TRUE(m["caught"].get<bool>()) << m["name"];
 }
 
+// At a pinpoint highlight the tight band knows that unit vectors are unit (band.h): a shininess
+// 10% off fails on RGBA32F, not merely warns; the golden shaders themselves pass there.
+TEST(Cli, ShininessTenPercentOffFailsAtAlpha1e4) {
+  TempDir dir;
+  const Outcome r = shadecheck("run '" + kCases + "/hard/alpha_1e4.toml' '" + kCases +
+                               "/mutants/golden_shininess_10_percent.toml' --target rgba32f --no-images --no-history --out '" +
+                               dir.str() + "'");
+  EXPECT_EQ(r.rc, 0) << r.out;  // the case passes; the mutant is caught
+  EXPECT_NE(r.out.find("PASS            hard.alpha_1e4[rgba32f]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("CAUGHT          hard.alpha_1e4@mutants.golden_shininess_10_percent[rgba32f]"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("beyond the loose band"), std::string::npos) << r.out;
+}
+
 TEST(Cli, MutantAsACasesOwnShaderFailsWithItsWorstPixelNamed) {
   TempDir dir;
   std::string text = read(kCases + "/seed/lighted_cube.toml");

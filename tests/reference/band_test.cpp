@@ -184,3 +184,92 @@ TEST(Band, RenderedBandsHoldTheValueAndNest) {
 
 }  // namespace
 }  // namespace shadecheck::ref
+
+namespace shadecheck::ref {
+namespace {
+
+// An adversarial conforming implementation: every operation's exact result moved by up to the
+// ULPs HighpRules allows it (+ - *: 1, inversesqrt: 2), in a random direction.
+struct Adversary {
+  std::mt19937 rng{777};
+  double off(double x, double ulps) {
+    std::uniform_real_distribution<double> u(-ulps, ulps);
+    return x + u(rng) * ulp32(std::abs(x));
+  }
+  double dot(const double a[3], const double b[3]) {
+    double s = off(a[0] * b[0], 1.0);
+    s = off(s + off(a[1] * b[1], 1.0), 1.0);
+    return off(s + off(a[2] * b[2], 1.0), 1.0);
+  }
+  void normalize(const double x[3], double out[3]) {
+    const double s = off(1.0 / std::sqrt(dot(x, x)), 2.0);
+    for (int k = 0; k < 3; ++k) out[k] = off(x[k] * s, 1.0);
+  }
+  void reflect(const double i[3], const double n[3], double out[3]) {
+    const double d = 2.0 * dot(n, i);
+    for (int k = 0; k < 3; ++k) out[k] = off(i[k] - off(n[k] * d, 1.0), 1.0);
+  }
+};
+
+// Unit vectors carry their length and direction (band.h): the dot of two is bounded by the angle
+// between them, so near alignment it is second order in their direction errors, and every value
+// a conforming implementation computes from inputs in the boxes still lies inside.
+TEST(Band, DotsOfUnitVectorsHoldEveryConformingResultAndStayTightNearAlignment) {
+  Adversary adv;
+  std::mt19937 rng(99);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double widths[] = {0.0, 1e-7, 1e-5, 1e-3};
+  int checked = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    double ca[3], cb[3];
+    for (int k = 0; k < 3; ++k) ca[k] = g(rng), cb[k] = g(rng);
+    if (trial % 3 == 0)  // nearly aligned, where the interval arithmetic used to lose most
+      for (int k = 0; k < 3; ++k) cb[k] = ca[k] * 2.0 + 1e-3 * g(rng);
+    const double wa = widths[trial % 4], wb = widths[(trial / 4) % 4];
+    const auto box = [](const double c[3], double w) {
+      const auto b = [&](double x) { return B(double(float(x - w * std::abs(x))), double(float(x + w * std::abs(x)))); };
+      return Vec3<B>(b(c[0]), b(c[1]), b(c[2]));
+    };
+    const Vec3<B> A = box(ca, wa), Bv = box(cb, wb);
+    Vec3<B> na, nb;
+    if (!normalize_checked(A, na) || !normalize_checked(Bv, nb)) continue;
+    const B d = dot(na, nb);
+    const Vec3<B> r = reflect(-na, nb);
+    const B rv = dot(r, na);
+    for (int s = 0; s < 20; ++s) {
+      double xa[3], xb[3], ua[3], ub[3], ia[3], rr[3];
+      const Vec3<B>* boxes[2] = {&A, &Bv};
+      double* xs[2] = {xa, xb};
+      for (int v = 0; v < 2; ++v) {
+        const B* c[3] = {&boxes[v]->x, &boxes[v]->y, &boxes[v]->z};
+        for (int k = 0; k < 3; ++k) xs[v][k] = double(float(c[k]->lo + u(rng) * c[k]->width()));
+      }
+      adv.normalize(xa, ua);
+      adv.normalize(xb, ub);
+      EXPECT_TRUE(na.x.contains(ua[0]) && na.y.contains(ua[1]) && na.z.contains(ua[2]));
+      const double dd = adv.dot(ua, ub);
+      ASSERT_TRUE(d.contains(dd)) << dd << " not in [" << d.lo << ", " << d.hi << "] (trial " << trial << ")";
+      for (int k = 0; k < 3; ++k) ia[k] = -ua[k];
+      adv.reflect(ia, ub, rr);
+      ASSERT_TRUE(r.x.contains(rr[0]) && r.y.contains(rr[1]) && r.z.contains(rr[2]));
+      const double dr = adv.dot(rr, ua);
+      ASSERT_TRUE(rv.contains(dr)) << dr << " not in [" << rv.lo << ", " << rv.hi << "] (trial " << trial << ")";
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 40000);
+  // Tight: a vector 1e-4 uncertain per component, dotted with itself normalised, is 1 within
+  // a few dozen ULPs (the components alone allowed about 1e-4)
+  const Vec3<B> a(B(0.3 - 3e-5, 0.3 + 3e-5), B(0.4 - 4e-5, 0.4 + 4e-5), B(1.2 - 1.2e-4, 1.2 + 1.2e-4));
+  Vec3<B> n;
+  ASSERT_TRUE(normalize_checked(a, n));
+  const B self = dot(n, n);
+  EXPECT_GT(self.lo, 1.0 - 32 * 0x1p-23);
+  EXPECT_LT(self.hi, 1.0 + 32 * 0x1p-23);
+  B plain = n.x * n.x + n.y * n.y + n.z * n.z;
+  EXPECT_GT(plain.width(), 1e-5);  // what the components alone give
+}
+
+}  // namespace
+}  // namespace shadecheck::ref

@@ -14,8 +14,8 @@
 //   dot          any summation order: the exact sum widened by one rounding per addition at
 //                the magnitude of the sum of |terms|;
 // and every result may be flushed to zero below 2^-126 (2^-126 absolute).
-// The Rules type scales these: `HighpRules` is the specification; `LooseRules` allows eight
-// times the error of every rounded operation and 2^-16 on exp2/log2, the quality-warning band
+// The Rules type scales these: `HighpRules` is the specification; `LooseRules` allows twice
+// the error of every rounded operation and 2^-20 more on exp2/log2, the quality-warning band
 // (dEQP's QualityWarning): a driver outside the specification but inside this one is suspect,
 // not wrong.
 #pragma once
@@ -36,8 +36,8 @@ struct HighpRules {
   static constexpr double transcendental_rel = 0.0;  // extra relative error on exp2/log2
 };
 struct LooseRules : HighpRules {
-  static constexpr double scale = 8.0;
-  static constexpr double transcendental_rel = 0x1p-16;
+  static constexpr double scale = 2.0;
+  static constexpr double transcendental_rel = 0x1p-20;
 };
 // ESSL mediump: relative 2^-10 for every operation (ESSL 3.20 section 4.7.3), exp2 and log2
 // included; an implementation may still compute it in binary32.
@@ -65,10 +65,22 @@ inline double ulp32(double m) {
 // One rounding of rules R at magnitude m: a binary32 ULP, or the relative precision.
 template <typename R> double rounding(double m) { return R::relative > 0.0 ? R::relative * m : ulp32(m); }
 
+// The largest relative size of one rounding of rules R (a binary32 ULP is at most 2^-23 of the
+// value it is a ULP of).
+template <typename R> constexpr double unit_rounding() { return R::scale * (R::relative > 0.0 ? R::relative : 0x1p-23); }
+
 template <typename R>
 struct Band {
   double lo = 0.0, hi = 0.0;
   bool undef = false;  // an operation GLSL leaves undefined may have been reached
+  // Set on the three components of a vector that is unit up to rounding (the result of normalize,
+  // of reflect on such vectors, or a unit input): every value the vector may take has a length in
+  // [1 - slack, 1 + slack] and a direction within `radius` radians of the direction of the
+  // components' midpoints. slack < 0: nothing known. Only negation keeps it; every other
+  // operation builds a new band without it. The dot product of two such vectors is then bounded
+  // by the angle between them (unit_dot below), which the components alone cannot express:
+  // near alignment a dot product of unit vectors moves with the square of a direction error.
+  double slack = -1.0, radius = 0.0;
 
   constexpr Band() = default;
   // A constant or an input that is exactly a binary32 value (a uniform, an attribute).
@@ -108,7 +120,12 @@ template <typename R> Band<R> operator+(const Band<R>& a, const Band<R>& b) {
 template <typename R> Band<R> operator-(const Band<R>& a, const Band<R>& b) {
   return Band<R>(a.lo - b.hi, a.hi - b.lo, a.undef || b.undef).widened(R::add);
 }
-template <typename R> Band<R> operator-(const Band<R>& a) { return {-a.hi, -a.lo, a.undef}; }
+template <typename R> Band<R> operator-(const Band<R>& a) {
+  Band<R> r(-a.hi, -a.lo, a.undef);  // an isometry: a unit vector's marks stay true
+  r.slack = a.slack;
+  r.radius = a.radius;
+  return r;
+}
 template <typename R> Band<R> operator*(const Band<R>& a, const Band<R>& b) {
   const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
   return Band<R>(*std::min_element(p, p + 4), *std::max_element(p, p + 4), a.undef || b.undef).widened(R::mul);
@@ -132,12 +149,66 @@ template <typename R> Band<R> sqrt(const Band<R>& x) {
   return Band<R>(std::sqrt(std::max(x.lo, 0.0)), std::sqrt(x.hi), x.undef || x.lo < 0.0).widened(R::isqrt + R::div);
 }
 
-// dot in any summation order: one rounding per addition at the magnitude of sum |a_i b_i|
+namespace detail {
+inline double norm3(double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); }
+inline double angle3(const double a[3], const double b[3]) {
+  const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  return std::atan2(norm3(c[0], c[1], c[2]), a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+}
+template <typename R> void mids(const Vec3<Band<R>>& v, double m[3]) { m[0] = v.x.mid(), m[1] = v.y.mid(), m[2] = v.z.mid(); }
+// The angular radius, about the midpoints' direction, of every vector in the components' box
+// (pi where the box may hold the zero vector).
+template <typename R> double box_radius(const Vec3<Band<R>>& v) {
+  double m[3];
+  mids(v, m);
+  const double h = 0.5 * norm3(v.x.width(), v.y.width(), v.z.width()), c = norm3(m[0], m[1], m[2]);
+  return h < c ? std::asin(h / c) : M_PI;
+}
+template <typename R> bool marked(const Vec3<Band<R>>& v) { return v.x.slack >= 0.0 && v.y.slack >= 0.0 && v.z.slack >= 0.0; }
+template <typename R> double slack_of(const Vec3<Band<R>>& v) { return std::max({v.x.slack, v.y.slack, v.z.slack}); }
+template <typename R> double radius_of(const Vec3<Band<R>>& v) { return std::max({v.x.radius, v.y.radius, v.z.radius}); }
+}  // namespace detail
+
+// Marks v as unit up to `slack`, with a direction radius of at most `radius` (taking the box's own
+// radius where that is smaller).
+template <typename R> void mark_unit(Vec3<Band<R>>& v, double slack, double radius = M_PI) {
+  const double r = std::min({radius, detail::box_radius(v), M_PI});
+  for (Band<R>* c : {&v.x, &v.y, &v.z}) c->slack = slack, c->radius = r;
+}
+
+// The dot product of two unit vectors from what is known of their lengths and directions:
+// |a||b| cos(angle), the angle within the sum of the radii of the angle between the midpoints,
+// widened by the dot's own roundings.
+template <typename R> Band<R> unit_dot(const Vec3<Band<R>>& a, const Vec3<Band<R>>& b) {
+  double ca[3], cb[3];
+  detail::mids(a, ca);
+  detail::mids(b, cb);
+  const double theta = detail::angle3(ca, cb), rho = detail::radius_of(a) + detail::radius_of(b);
+  const double c_hi = std::cos(std::max(0.0, theta - rho)), c_lo = std::cos(std::min(M_PI, theta + rho));
+  const double sa = detail::slack_of(a), sb = detail::slack_of(b);
+  const double l_lo = std::max(0.0, (1.0 - sa) * (1.0 - sb)), l_hi = (1.0 + sa) * (1.0 + sb);
+  const double p[4] = {l_lo * c_lo, l_lo * c_hi, l_hi * c_lo, l_hi * c_hi};
+  // the cosines' own rounding in double, far below a binary32 rounding, is covered by 1e-15
+  return Band<R>(*std::min_element(p, p + 4) - 1e-15, *std::max_element(p, p + 4) + 1e-15)
+      .widened(2.0 * (2.0 * R::add + R::mul), l_hi);  // a ULP at m is at least m 2^-24
+}
+
+template <typename R> Band<R> intersect(const Band<R>& a, const Band<R>& b) {
+  return {std::max(a.lo, b.lo), std::min(a.hi, b.hi), a.undef || b.undef};
+}
+
+// dot in any summation order: one rounding per addition at the magnitude of sum |a_i b_i|; for
+// two unit vectors, also within unit_dot (both hold every value, so their intersection does).
 template <typename R> Band<R> dot(const Vec3<Band<R>>& a, const Vec3<Band<R>>& b) {
   const Band<R> t[3] = {a.x * b.x, a.y * b.y, a.z * b.z};
   const double m = t[0].mag() + t[1].mag() + t[2].mag();
-  return Band<R>(t[0].lo + t[1].lo + t[2].lo, t[0].hi + t[1].hi + t[2].hi, t[0].undef || t[1].undef || t[2].undef)
-      .widened(2.0 * R::add, m);
+  const Band<R> d =
+      Band<R>(t[0].lo + t[1].lo + t[2].lo, t[0].hi + t[1].hi + t[2].hi, t[0].undef || t[1].undef || t[2].undef)
+          .widened(2.0 * R::add, m);
+  if (!detail::marked(a) || !detail::marked(b)) return d;
+  const Band<R> u = unit_dot(a, b);
+  if (u.lo > d.hi || u.hi < d.lo) return d;  // cannot happen for sound bands; keep the plain one
+  return intersect(d, u);
 }
 
 template <typename R> bool normalize_checked(const Vec3<Band<R>>& v, Vec3<Band<R>>& out) {
@@ -148,7 +219,52 @@ template <typename R> bool normalize_checked(const Vec3<Band<R>>& v, Vec3<Band<R
     return false;
   }
   out = v * inversesqrt(len2);
+  // The length: dot(v, v) within 3 roundings of |v|^2, inversesqrt within its own, each component's
+  // product within one; the direction: that of some v in its box, turned by the products' roundings
+  const double u = unit_rounding<R>();
+  const double d_prod = R::mul * u, slack = (0.5 * (2.0 * R::add + R::mul) + R::isqrt) * u * 1.01 + d_prod + 1e-12;
+  double cv[3], co[3];
+  detail::mids(v, cv);
+  detail::mids(out, co);
+  const double hv = 0.5 * detail::norm3(v.x.width(), v.y.width(), v.z.width()), nv = detail::norm3(cv[0], cv[1], cv[2]);
+  const double radius = hv < nv ? std::asin(hv / nv) + 1.01 * d_prod + detail::angle3(cv, co) + 1e-12 : M_PI;
+  mark_unit(out, slack, radius);
   return true;
+}
+
+// reflect(I, N) = I - 2 dot(N, I) N, and for unit I and N its marks. For the exact reflection r*
+// of the computed I and N, |r*|^2 = |I|^2 + 4 (N.I)^2 (|N|^2 - 1) exactly; the computed r differs
+// from r* by twice the dot's rounding (3 roundings at |N||I|) and one rounding of each product and
+// difference (at most 2 and 1 of |r|): 9 roundings. Its direction turns from the reflection of the
+// midpoints' directions by at most the radius of I plus twice that of N, and by |r - r*| and the
+// part of r* that N's length error adds (2 |N.I| (|N|^2 - 1)).
+template <typename R> Vec3<Band<R>> reflect(const Vec3<Band<R>>& i, const Vec3<Band<R>>& n) {
+  const Band<R> d = dot(n, i);
+  Vec3<Band<R>> r = i - n * (Band<R>(2.0) * d);
+  if (!detail::marked(i) || !detail::marked(n)) return r;
+  const double si = detail::slack_of(i), sn = detail::slack_of(n), u = unit_rounding<R>();
+  const double ni = std::min(d.mag(), (1.0 + si) * (1.0 + sn));  // |N.I| at most
+  const double n2 = 2.0 * sn + sn * sn;                           // | |N|^2 - 1 | at most
+  const double spread = 4.0 * ni * ni * n2;
+  const double e = (2.0 * (2.0 * R::add + R::mul) * (1.0 + sn) * (1.0 + si) + 2.0 * R::mul + R::add) * u * (1.0 + sn) * 1.01;
+  const double len_lo = std::sqrt(std::max(0.0, (1.0 - si) * (1.0 - si) - spread)) - e;
+  const double len_hi = std::sqrt((1.0 + si) * (1.0 + si) + spread) + e;
+  if (!(len_lo > 0.5)) return r;
+  double ci[3], cn[3], cr[3];
+  detail::mids(i, ci);
+  detail::mids(n, cn);
+  detail::mids(r, cr);
+  const double li = detail::norm3(ci[0], ci[1], ci[2]), ln = detail::norm3(cn[0], cn[1], cn[2]);
+  if (!(li > 0.0) || !(ln > 0.0)) return r;
+  double ui[3], un[3], ex[3];
+  for (int k = 0; k < 3; ++k) ui[k] = ci[k] / li, un[k] = cn[k] / ln;
+  const double c = ui[0] * un[0] + ui[1] * un[1] + ui[2] * un[2];
+  for (int k = 0; k < 3; ++k) ex[k] = ui[k] - 2.0 * c * un[k];
+  const double dev = 2.0 * ni * n2 * (1.0 + sn) + e;  // |computed r - reflection of I by N's direction|
+  const double radius = detail::radius_of(i) + 2.0 * detail::radius_of(n) + std::asin(std::min(1.0, dev / len_lo)) +
+                        detail::angle3(ex, cr) + 1e-12;
+  mark_unit(r, std::max(1.0 - len_lo, len_hi - 1.0), radius);
+  return r;
 }
 
 // The specular gate: where l.n may be either side of 0, both the lit value and 0 are allowed.
