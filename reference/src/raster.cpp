@@ -167,20 +167,54 @@ double base_alpha(const Scene& s, const dvec4& color) {
   return s.material.base_from_vertex ? color.a : s.material.alpha;
 }
 
+// The lights, eye and model matrix the bands are built from: the scene's own, or those an
+// eye-space profile uploads (no mesh: the scene's is used).
+Scene band_frame(const Scene& s, bool eye_space) {
+  Scene f;
+  f.model = s.model;
+  f.camera = s.camera;
+  f.lights = s.lights;
+  f.material = s.material;
+  f.global_ambient = s.global_ambient;
+  f.attenuation = s.attenuation;
+  if (!eye_space) return f;
+  const dmat4& V = s.camera.view;
+  f.model = V * s.model;
+  f.camera.eye = dvec3(0.0);
+  f.camera.view = dmat4(1.0);
+  for (Light& l : f.lights) {
+    l.position = dvec3(V * dvec4(l.position, 1.0));
+    l.direction = glm::normalize(dmat3(V) * l.direction);
+  }
+  return f;
+}
+
+// A world-space shader may form positions relative to the eye ((L - e) - (p - e) for L - p): one
+// more rounding of each component at its distance from the eye.
+template <typename R> Vec3<Band<R>> eye_relative(const Vec3<Band<R>>& x, const dvec3& eye) {
+  return {x.x.widened(R::add, std::abs(x.x.mid() - eye.x)), x.y.widened(R::add, std::abs(x.y.mid() - eye.y)),
+          x.z.widened(R::add, std::abs(x.z.mid() - eye.z))};
+}
+
 // TR, LR: the rules of the tight and the loose band (highp or mediump).
 template <typename TR, typename LR>
 class Rasterizer {
  public:
   Rasterizer(const Scene& scene, const RasterOptions& opt, bool shade)
       : s_(scene), opt_(opt), shade_(shade), bands_(shade && opt.bands), fx_(derive_effects(scene)),
+        frame_(band_frame(scene, opt.eye_space)),
         L_(lighting_for<double>(scene, exact)),
-        Lt_(lighting_for<Band<TR>>(scene, Band<TR>::input)),
-        Ll_(lighting_for<Band<LR>>(scene, Band<LR>::input)),
+        Lt_(lighting_for<Band<TR>>(frame_, Band<TR>::input)),
+        Ll_(lighting_for<Band<LR>>(frame_, Band<LR>::input)),
         kernel_(opt.value_kernel ? opt.value_kernel : kernel_for<double>(opt.kernel_mask ? opt.kernel_mask : fx_.mask)),
         kernel_t_(kernel_for<Band<TR>>(fx_.mask)),
         kernel_l_(kernel_for<Band<LR>>(fx_.mask)) {
-    for (std::size_t i = 0; i < s_.lights.size(); ++i) {
-      const dvec3& d = s_.lights[i].direction;
+    for (std::size_t i = 0; i < frame_.lights.size(); ++i) {
+      if (!opt.eye_space) {
+        Lt_.lights[i].position = eye_relative(Lt_.lights[i].position, frame_.camera.eye);
+        Ll_.lights[i].position = eye_relative(Ll_.lights[i].position, frame_.camera.eye);
+      }
+      const dvec3& d = frame_.lights[i].direction;
       Lt_.lights[i].direction = {unit_input<TR>(d.x), unit_input<TR>(d.y), unit_input<TR>(d.z)};
       Ll_.lights[i].direction = {unit_input<LR>(d.x), unit_input<LR>(d.y), unit_input<LR>(d.z)};
       // A unit vector rounded to binary32, perhaps normalised again by the shader
@@ -243,13 +277,14 @@ class Rasterizer {
   void vertex_bands(std::vector<VertexBand<R>>& out, const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel) {
     using B = Band<R>;
     const Mesh& m = s_.mesh;
-    const dmat3 nm = opt_.normals_by_model ? dmat3(s_.model) : normal_matrix(s_.model);
+    const dmat3 nm = opt_.normals_by_model ? dmat3(frame_.model) : normal_matrix(frame_.model);
     const bool per_vertex = !fx_.has(kPerFragment);
     out.resize(m.positions.size());
     for (std::size_t i = 0; i < m.positions.size(); ++i) {
       VertexBand<R>& v = out[i];
       const auto in3 = [](const dvec3& x) { return Vec3<B>(B::input(x.x), B::input(x.y), B::input(x.z)); };
-      v.world_pos = transform(s_.model, in3(m.positions[i]), 1.0, B::input);
+      v.world_pos = transform(frame_.model, in3(m.positions[i]), 1.0, B::input);
+      if (!opt_.eye_space) v.world_pos = eye_relative(v.world_pos, frame_.camera.eye);
       const Vec3<B> raw = transform(nm, in3(i < m.normals.size() ? m.normals[i] : dvec3(0.0)), 0.0, B::input);
       v.world_normal_raw = raw;
       normalize_checked(raw, v.world_normal);
@@ -625,6 +660,7 @@ class Rasterizer {
   bool shade_, bands_;
   bool raw_normals_differ_ = false;
   Effects fx_;
+  Scene frame_;  // band_frame: declared before the band lightings built from it
   LightingT<double> L_;
   LightingT<Band<TR>> Lt_;
   LightingT<Band<LR>> Ll_;

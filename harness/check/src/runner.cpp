@@ -269,6 +269,9 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
 ref::Expected expected_image(const CaseSpec& c, bool mediump_shader) {
   ref::RasterOptions ropt;
   ropt.precision = mediump_shader ? ref::Precision::mediump : c.precision;
+  // Built from what the case's profile uploads: eye-space inputs for an eye-space profile
+  const Profile* p = builtin_profile(c.profile.empty() ? "native" : c.profile);
+  ropt.eye_space = p && p->eye_space();
   return ref::render(c.scene, ropt);
 }
 

@@ -34,6 +34,14 @@ const ProfileEntry* Profile::find(std::string_view declared) const {
   return nullptr;
 }
 
+bool Profile::eye_space() const {
+  for (const ProfileEntry& e : entries)
+    if (e.quantity == Quantity::model_view_matrix || e.quantity == Quantity::normal_matrix3_eye ||
+        e.quantity == Quantity::light_position_eye)
+      return true;
+  return false;
+}
+
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;

@@ -47,6 +47,9 @@ struct Profile {
   // Up to three known names of the same kind (attribute or uniform) closest to `declared`
   // (edit distance), for interface errors.
   [[nodiscard]] std::vector<std::string> nearest(std::string_view declared, bool attribute) const;
+  // Whether the profile hands the shader eye-space inputs (a model-view matrix, an eye-space
+  // normal matrix or light): the bands are then built from those, in the eye's frame.
+  [[nodiscard]] bool eye_space() const;
 };
 
 // "webgl-guide" | "icg" | "native", or a user profile loaded with load_profile_file; nullptr for

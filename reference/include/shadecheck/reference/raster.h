@@ -44,6 +44,12 @@ struct RasterOptions {
   // mask (kAllEffects) to measure what specialisation saves; the image is the same.
   std::uint32_t kernel_mask = 0;
   Precision precision = Precision::highp;
+  // The frame the shader's inputs arrive in. World (false): the bands are built from world-space
+  // inputs, and allow a shader to form positions relative to the eye (one rounding at each
+  // position's distance from the eye). Eye (true): from the inputs an eye-space profile uploads,
+  // V M as the model matrix, its normal matrix, lights carried by V, the eye at the origin. The
+  // value is the same in both; the roundings are not.
+  bool eye_space = false;
   // Threads for the per-pixel resolve (values and bands); 0: one per hardware thread.
   int threads = 0;
   // The catalogue of mistakes (mistakes.h) draws what a wrong shader would: another value
