@@ -434,21 +434,29 @@ TEST(Precision, MediumpShadersAreJudgedAsDeclaredAndMistakesStillLosePoints) {
   };
   variant("b_unclamped", "max(nDotL, 0.0)", "nDotL");
   variant("c_reversed", "vec3 l = toLight / d;", "vec3 l = -toLight / d;");
+  variant("e_not_renormalised", "vec3 normal = normalize(v_Normal);", "vec3 normal = v_Normal;");
   variant("d_rounded", "gl_FragColor = vec4(ambient + f * (diffuse + specular), v_Color.a);",
           "gl_FragColor = vec4(floor((ambient + f * (diffuse + specular)) * 64.0) / 64.0, v_Color.a);");
-  const Outcome r = shadecheck("grade --assignment '" + lab8(t) + "' '" + t.str() + "/batch' --no-images --out '" + t.str() + "/g'");
+  // Lab 8 and a low-poly sphere, where an unrenormalised normal is 10% short: more than even
+  // mediump's band allows (on the finer spheres, mediump's few percent hide it)
+  const std::string low_poly = "\n[[case]]\nname = \"sphere.low_poly_point_per_fragment\"\npoints = 1\n";
+  std::string lab = read(lab8(t));
+  const std::string assignment = t.write("lab8_low_poly.toml", lab + low_poly);
+  const Outcome r = shadecheck("grade --assignment '" + assignment + "' '" + t.str() + "/batch' --no-images --out '" + t.str() + "/g'");
   ASSERT_EQ(r.rc, 0) << r.out;
   const std::map<std::string, double> s = scores(t.str() + "/g/gradebook.csv");
-  EXPECT_EQ(s.at("a_mediump"), 5.0) << r.out;  // 0 of 5 before: judged by highp's bands
-  EXPECT_LT(s.at("b_unclamped"), 5.0);
-  EXPECT_LT(s.at("c_reversed"), 5.0);
-  EXPECT_LT(s.at("d_rounded"), 5.0);  // rounded far beyond what mediump allows
+  EXPECT_EQ(s.at("a_mediump"), 6.0) << r.out;  // 0 of 5 before: judged by highp's bands
+  EXPECT_LT(s.at("b_unclamped"), 6.0);
+  EXPECT_LT(s.at("c_reversed"), 6.0);
+  EXPECT_LT(s.at("d_rounded"), 6.0);  // rounded far beyond what mediump allows
+  EXPECT_LT(s.at("e_not_renormalised"), 6.0) << r.out;
   EXPECT_NE(r.out.find("note: your fragment shader computes in mediump (shader.frag:2: precision mediump float;): it is "
                        "compared within what mediump allows"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("looks like: n.l is not clamped at 0"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("looks like: the light direction is negated"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("looks like: the interpolated normal is not renormalised"), std::string::npos) << r.out;
   // A teacher who wants highp says so
   const Outcome h = shadecheck("grade --assignment '" + lab8(t, "precision = \"highp-required\"") + "' '" + t.str() +
                                "/batch/a_mediump' --no-images --out '" + t.str() + "/h'");

@@ -46,8 +46,8 @@ struct MediumpRules : HighpRules {
   static constexpr double transcendental_rel = 0x1p-10;
 };
 struct MediumpLooseRules : MediumpRules {
-  static constexpr double scale = 4.0;
-  static constexpr double transcendental_rel = 0x1p-8;
+  static constexpr double scale = 2.0;
+  static constexpr double transcendental_rel = 0x1p-9;
 };
 
 inline constexpr double kMinNormal32 = 0x1p-126;
