@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "shadecheck/reference/band.h"
+#include "shadecheck/reference/first_order.h"
 #include "shadecheck/reference/kernel_inputs.h"
 #include "shadecheck/reference/model.h"
 
@@ -532,6 +533,83 @@ class Rasterizer {
     return {rgb.x, rgb.y, rgb.z, alpha};
   }
 
+  // The first-order bound (first_order.h) of one surface at one pixel, per RGB channel: the
+  // same computation as evaluate_band's, from the same inputs and error allowances, linearised.
+  void evaluate_lin(const Entry& en, Tape& tape, dvec3& lo, dvec3& hi, bool first) const {
+    using L = Lin;
+    tape.clear();
+    const Tape::Scope scope(tape);
+    const auto in = [](double x) { return L(static_cast<double>(static_cast<float>(x))); };
+    const auto in3 = [&](const dvec3& x) { return Vec3<L>(in(x.x), in(x.y), in(x.z)); };
+    const dvec3 eye = frame_.camera.eye;
+    const auto eye_rel = [&](const Vec3<L>& x) {
+      if (opt_.eye_space) return x;
+      const auto one = [&](const L& c, double e) {
+        return L::moved(c, 1.0, L::source(0.0, HighpRules::add * ulp32(std::abs(c.v - e))));
+      };
+      return Vec3<L>(one(x.x, eye.x), one(x.y, eye.y), one(x.z, eye.z));
+    };
+    LightingT<L> Lk = lighting_for<L>(frame_, in);
+    for (std::size_t i = 0; i < frame_.lights.size(); ++i) {
+      Lk.lights[i].position = eye_rel(Lk.lights[i].position);
+      Vec3<L>& d = Lk.lights[i].direction;
+      const auto unit = [](const L& c) { return L::moved(c, 1.0, L::source(0.0, 4.0 * ulp32(1.0))); };
+      d = Vec3<L>(unit(d.x), unit(d.y), unit(d.z));
+    }
+    const KernelFn<L> kernel = kernel_for<L>(fx_.mask);
+    const Mesh& m = s_.mesh;
+    const dmat3 nm = opt_.normals_by_model ? dmat3(frame_.model) : normal_matrix(frame_.model);
+    const auto& idx = s_.mesh.indices;
+    const bool per_fragment = fx_.has(kPerFragment), back = fx_.has(kTwoSided) && !en.front;
+    struct V {
+      Vec3<L> pos, n, raw, color, lit;
+    } v[3];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t i = idx[3 * en.prim + static_cast<std::uint32_t>(k)];
+      v[k].pos = eye_rel(transform(frame_.model, in3(m.positions[i]), 1.0, in));
+      v[k].raw = transform(nm, in3(i < m.normals.size() ? m.normals[i] : dvec3(0.0)), 0.0, in);
+      normalize_checked(v[k].raw, v[k].n);
+      v[k].color = in3(dvec3(verts_[i].color));
+      if (!per_fragment)
+        v[k].lit = kernel(Lk, material_for(s_, v[k].color, in), v[k].pos, back ? -v[k].n : v[k].n).total();
+    }
+    // Where the pixel lies: two barycentric shifts of size db, shared by every attribute
+    const L s1 = L::source(0.0, en.db), s2 = L::source(0.0, en.db);
+    const auto interp1 = [&](const L& a, const L& b, const L& c) {
+      const double vmin = std::min({a.v, b.v, c.v}), vmax = std::max({a.v, b.v, c.v});
+      const double mag = std::max(std::abs(vmin), std::abs(vmax)), spread = vmax - vmin;
+      L x(en.bary[0] * a.v + en.bary[1] * b.v + en.bary[2] * c.v,
+          tape.add(tape.add(a.id, en.bary[0], b.id, en.bary[1], 0.0), 1.0, c.id, en.bary[2], 0.0));
+      x = L::moved(L::moved(x, b.v - a.v, s1), c.v - a.v, s2);
+      return L::moved(x, 1.0, L::source(0.0, 16.0 * ulp32(mag * en.kappa + spread * en.reach)));
+    };
+    const auto interp = [&](Vec3<L> V::*f) {
+      return Vec3<L>(interp1((v[0].*f).x, (v[1].*f).x, (v[2].*f).x), interp1((v[0].*f).y, (v[1].*f).y, (v[2].*f).y),
+                     interp1((v[0].*f).z, (v[1].*f).z, (v[2].*f).z));
+    };
+    const auto widen = [&](const Vec3<L>& rgb, bool first_reading) {
+      const L c[3] = {rgb.x, rgb.y, rgb.z};
+      for (int k = 0; k < 3; ++k) {
+        const double f = tape.bound(c[k].id);
+        lo[k] = first && first_reading ? c[k].v - f : std::min(lo[k], c[k].v - f);
+        hi[k] = first && first_reading ? c[k].v + f : std::max(hi[k], c[k].v + f);
+      }
+    };
+    if (!per_fragment) {
+      widen(interp(&V::lit), true);
+      return;
+    }
+    const Vec3<L> p = interp(&V::pos), color = interp(&V::color);
+    Vec3<L> n = interp(&V::n);
+    if (back) n = -n;
+    widen(kernel(Lk, material_for(s_, color, in), p, n).total(), true);
+    if (raw_normals_differ_) {
+      Vec3<L> nr = interp(&V::raw);
+      if (back) nr = -nr;
+      widen(kernel(Lk, material_for(s_, color, in), p, nr).total(), false);
+    }
+  }
+
   // The band over every candidate surface of a pixel, written into `lo` and `hi`.
   template <typename R>
   void pixel_band(const std::vector<const Entry*>& cand, const std::vector<VertexBand<R>>& vb,
@@ -571,8 +649,14 @@ class Rasterizer {
     }
     // Rows in bands over threads: each pixel is resolved from read-only entry lists and
     // written once, so the bands need no locking.
+    if (opt_.first_order && shade_) {
+      ex.fo_lo = ex.value;
+      ex.fo_hi = ex.value;
+      ex.fo_kink.assign(n, 0);
+    }
     const auto rows = [&](int row0, int row1) {
     std::vector<const Entry*> cand;
+    Tape tape;
     for (int py = row0; py < row1; ++py) {
       for (int px = 0; px < s_.width; ++px) {
         const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
@@ -636,6 +720,19 @@ class Rasterizer {
         if (bands_ && ex.coverage[out_pix] == Coverage::full) {
           pixel_band(cand, vt_, Lt_, kernel_t_, out_pix, ex.lo, ex.hi, undefined);
           pixel_band(cand, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, undefined);
+          if (opt_.first_order) {
+            dvec3 flo(0.0), fhi(0.0);
+            bool kink = false;
+            for (std::size_t k = 0; k < cand.size(); ++k) {
+              evaluate_lin(*cand[k], tape, flo, fhi, k == 0);
+              kink = kink || tape.kink;
+            }
+            for (int c = 0; c < 3; ++c) {
+              ex.fo_lo[4 * out_pix + static_cast<std::size_t>(c)] = flo[c];
+              ex.fo_hi[4 * out_pix + static_cast<std::size_t>(c)] = fhi[c];
+            }
+            ex.fo_kink[out_pix] = kink ? 1 : 0;
+          }
         }
         for (int c = 0; c < 3; ++c) {
           ex.ambient[3 * out_pix + static_cast<std::size_t>(c)] = wv.ambient[c];
@@ -690,6 +787,35 @@ Expected render(const Scene& scene, const RasterOptions& options) {
 
 std::vector<Coverage> coverage_only(const Scene& scene, const RasterOptions& options) {
   return Rasterizer<HighpRules, LooseRules>(scene, options, false).run().coverage;
+}
+
+BandRatio band_ratio(const Expected& ex) {
+  BandRatio r;
+  if (ex.fo_lo.empty()) return r;
+  double sum = 0.0;
+  for (int y = 0; y < ex.height; ++y) {
+    for (int x = 0; x < ex.width; ++x) {
+      const std::size_t i = ex.index(x, y);
+      if (ex.coverage[i] != Coverage::full || ex.undefined[i]) continue;
+      if (ex.fo_kink[i]) {
+        ++r.kinks;
+        continue;
+      }
+      ++r.pixels;
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t k = 4 * i + static_cast<std::size_t>(c);
+        // below one binary32 rounding of the value, widths are not compared
+        const double t = 0x1p-24 * std::abs(ex.value[k]) + 1e-30;
+        const double q = (ex.hi[k] - ex.lo[k] + t) / (ex.fo_hi[k] - ex.fo_lo[k] + t);
+        sum += q;
+        if (q > r.max) r.max = q, r.x = x, r.y = y, r.channel = c;
+        r.min = std::min(r.min, q);
+      }
+    }
+  }
+  r.mean = r.pixels ? sum / (3.0 * static_cast<double>(r.pixels)) : 0.0;
+  if (!r.pixels) r.min = 0.0;
+  return r;
 }
 
 }  // namespace shadecheck::ref

@@ -156,3 +156,48 @@ TEST(HardCases, MediumpBandsAreWiderThanHighp) {
 
 }  // namespace
 }  // namespace shadecheck
+
+namespace shadecheck {
+namespace {
+
+// The tight band against the first-order bound of the same arithmetic (first_order.h): at most
+// the case's limit (4 unless it says why) wider at every full pixel, and never narrower, which
+// would mean the band misses an error the rules allow.
+TEST(HardCases, TightBandsStayWithinTheirLimitOfTheFirstOrderBound) {
+  int measured = 0;
+  for (const CaseSpec& c : load_suite({kHard}).cases) {
+    if (c.precision != ref::Precision::highp) continue;
+    ref::RasterOptions o;
+    o.first_order = true;
+    const ref::BandRatio r = ref::band_ratio(ref::render(c.scene, o));
+    if (r.pixels == 0) continue;  // every pixel undefined, or at a kink (light_at_the_surface)
+    ++measured;
+    EXPECT_LE(r.max, c.band_ratio_limit) << c.name << " at (" << r.x << ", " << r.y << ", " << r.channel << ")";
+    EXPECT_GE(r.min, 0.999) << c.name;
+    if (c.band_ratio_limit > 4.0) EXPECT_FALSE(c.band_ratio_why.empty()) << c.name;
+  }
+  EXPECT_GE(measured, 18);
+}
+
+// band_ratio itself: a band ten times the bound reads 10, a pixel at a kink is left out
+TEST(HardCases, BandRatioMeasuresWidthsAndLeavesKinksOut) {
+  ref::Expected ex;
+  ex.width = 2, ex.height = 1;
+  ex.coverage = {ref::Coverage::full, ref::Coverage::full};
+  ex.undefined = {0, 0};
+  ex.value = {0.5, 0.5, 0.5, 1.0, 0.5, 0.5, 0.5, 1.0};
+  ex.lo = {0.4, 0.49, 0.49, 1.0, 0.0, 0.0, 0.0, 1.0};
+  ex.hi = {0.6, 0.51, 0.51, 1.0, 1.0, 1.0, 1.0, 1.0};
+  ex.fo_lo = {0.49, 0.49, 0.49, 1.0, 0.49, 0.49, 0.49, 1.0};
+  ex.fo_hi = {0.51, 0.51, 0.51, 1.0, 0.51, 0.51, 0.51, 1.0};
+  ex.fo_kink = {0, 1};
+  const ref::BandRatio r = ref::band_ratio(ex);
+  EXPECT_EQ(r.pixels, 1u);
+  EXPECT_EQ(r.kinks, 1u);
+  EXPECT_NEAR(r.max, 10.0, 1e-4);  // (0.2 + t) / (0.02 + t), t one binary32 rounding of 0.5
+  EXPECT_EQ(r.channel, 0);
+  EXPECT_NEAR(r.min, 1.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace shadecheck

@@ -50,6 +50,22 @@ TEST(HostileCase, NamesOutsideTheDottedGrammarAreRefusedWithTheirLine) {
   EXPECT_EQ(case_error(dir, with_name("seed.lighted_cube-2")), "no error");
 }
 
+// A case may allow its tight band more than 4 first-order bounds only by saying why
+TEST(HostileCase, BandRatioLimitNeedsAReasonAndASaneValue) {
+  TempDir dir;
+  const auto with = [](const std::string& keys) {
+    std::string t = case_text();
+    const auto at = t.find("\n", t.find("name = "));
+    return t.insert(at + 1, keys);
+  };
+  EXPECT_EQ(case_error(dir, with("band_ratio_limit = 9.0\n")),
+            "case.toml:3: 'band_ratio_limit' needs 'band_ratio_why': why the band may be that much wider");
+  EXPECT_EQ(case_error(dir, with("band_ratio_limit = 0.5\nband_ratio_why = \"x\"\n")),
+            "case.toml:3: 'band_ratio_limit' must be a number in [1, 1e6]");
+  EXPECT_EQ(case_error(dir, with("band_ratio_why = \"x\"\n")), "case.toml:3: 'band_ratio_why' without 'band_ratio_limit'");
+  EXPECT_EQ(case_error(dir, with("band_ratio_limit = 9.0\nband_ratio_why = \"eight lights\"\n")), "no error");
+}
+
 TEST(HostileCase, MutantNamesFollowTheSameGrammar) {
   TempDir dir;
   const std::string path = dir.write("m.toml", "[mutant]\nname = \"../../evil\"\nmistake = \"x\"\ncases = [\"*\"]\n");

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <functional>
 #include <random>
 
 #include <fmt/format.h>
@@ -13,6 +14,7 @@
 
 #include "shadecheck/backend.h"
 #include "shadecheck/case_file.h"
+#include "shadecheck/compare.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/golden.h"
 #include "shadecheck/profile.h"
@@ -262,6 +264,123 @@ std::string svg_plot(const std::vector<Row>& rows) {
   return s;
 }
 
+// Every highp hard case: how much wider its tight band is than the first-order bound of the
+// same arithmetic (ref::band_ratio), against the case's limit. `over` counts cases beyond it.
+std::string band_ratio_table(const Suite& suite, int& over) {
+  std::string md =
+      "| case | max ratio | at (x, y, channel) | mean | min | pixels | left out (kink) | limit | why |\n"
+      "|---|---:|---|---:|---:|---:|---:|---:|---|\n";
+  std::cout << fmt::format("\n{:<36} {:>9} {:>18} {:>6} {:>6} {:>7} {:>6} {:>6}\n", "tight band / first-order bound",
+                           "max", "at", "mean", "min", "pixels", "kinks", "limit");
+  for (const CaseSpec& c : suite.cases) {
+    if (c.name.rfind("hard.", 0) != 0 || c.precision != ref::Precision::highp) continue;
+    ref::RasterOptions o;
+    o.first_order = true;
+    const ref::BandRatio r = ref::band_ratio(ref::render(c.scene, o));
+    const bool bad = r.max > c.band_ratio_limit;
+    over += bad ? 1 : 0;
+    const std::string at = r.pixels ? fmt::format("({}, {}, {})", r.x, r.y, "RGB"[r.channel]) : "-";
+    const std::string why = r.pixels ? c.band_ratio_why
+                                     : (r.kinks ? "every defined pixel lies at a kink of the model" : "every pixel undefined");
+    std::cout << fmt::format("{:<36} {:>9.3f} {:>18} {:>6.3f} {:>6.3f} {:>7} {:>6} {:>6.1f}{}\n", c.name, r.max, at, r.mean,
+                             r.min, r.pixels, r.kinks, c.band_ratio_limit, bad ? "  OVER ITS LIMIT" : "");
+    md += fmt::format("| {} | {:.3f} | {} | {:.3f} | {:.3f} | {} | {} | {:.1f}{} | {} |\n", c.name, r.max, at, r.mean, r.min,
+                      r.pixels, r.kinks, c.band_ratio_limit, bad ? " (over)" : "", why);
+  }
+  return md;
+}
+
+// The sensitivity of the verdict: each parameter of a library scene perturbed by relative sizes
+// 1e-1 .. 1e-6, the perturbed model computed exactly (what a shader with that one mistake and no
+// rounding error would draw; RGBA8: rounded to the nearest code), compared with the unperturbed
+// case's bands. The smallest size that fails, and the smallest that warns (or fails), per target.
+std::string sensitivity_table(const Suite& suite) {
+  using Apply = std::function<bool(ref::Scene&, double)>;
+  const auto rotate = [](ref::dvec3 v, double angle) {
+    ref::dvec3 axis = glm::cross(v, ref::dvec3(0.0, 1.0, 0.0));
+    if (glm::length(axis) < 1e-6 * glm::length(v)) axis = glm::cross(v, ref::dvec3(1.0, 0.0, 0.0));
+    return ref::dvec3(glm::rotate(ref::dmat4(1.0), angle, glm::normalize(axis)) * ref::dvec4(v, 0.0));
+  };
+  const std::vector<std::pair<std::string, Apply>> params = {
+      {"shininess", [](ref::Scene& s, double e) {
+         s.material.shininess *= 1.0 + e;
+         return glm::length(s.material.ks) > 0.0;
+       }},
+      {"k_a (the ambient term)", [](ref::Scene& s, double e) {
+         bool any = glm::length(s.global_ambient) > 0.0;
+         s.global_ambient *= 1.0 + e;
+         for (ref::Light& l : s.lights) any = any || glm::length(l.ambient) > 0.0, l.ambient *= 1.0 + e;
+         return any;
+       }},
+      {"k_d (the diffuse term)", [](ref::Scene& s, double e) {
+         bool any = false;
+         for (ref::Light& l : s.lights) any = any || glm::length(l.diffuse) > 0.0, l.diffuse *= 1.0 + e;
+         return any;
+       }},
+      {"light direction (radians)", [&](ref::Scene& s, double e) {
+         for (ref::Light& l : s.lights) {
+           if (l.kind == ref::LightKind::directional) l.direction = rotate(l.direction, e);
+           else l.position = rotate(l.position, e);
+         }
+         return !s.lights.empty();
+       }},
+      {"normal matrix", [](ref::Scene& s, double e) {
+         for (ref::dvec3& n : s.mesh.normals) n += e * ref::dvec3(n.y, n.z, n.x);
+         return !s.mesh.normals.empty();
+       }},
+      {"distance coefficients", [](ref::Scene& s, double e) {
+         s.attenuation.a *= 1.0 + e, s.attenuation.b *= 1.0 + e, s.attenuation.c *= 1.0 + e;
+         return s.attenuation.enabled;
+       }},
+  };
+  const double sizes[] = {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
+  std::string md =
+      "| case | parameter | RGBA32F fails from | RGBA32F warns from | RGBA8 fails from | RGBA8 warns from |\n"
+      "|---|---|---:|---:|---:|---:|\n";
+  std::cout << fmt::format("\n{:<36} {:<26} {:>12} {:>12} {:>12} {:>12}\n", "sensitivity (smallest size)", "parameter",
+                           "f32 fail", "f32 warn", "u8 fail", "u8 warn");
+  for (const char* name : {"sphere.phong_point_per_fragment", "sphere.phong_directional", "sphere.phong_point_per_vertex",
+                           "sphere.quadratic_attenuation", "hard.alpha_1e4"}) {
+    const auto it = std::find_if(suite.cases.begin(), suite.cases.end(), [&](const CaseSpec& c) { return c.name == name; });
+    if (it == suite.cases.end()) continue;
+    ref::RasterOptions o;
+    o.precision = it->precision;
+    const ref::Expected ex = ref::render(it->scene, o);
+    std::vector<std::uint8_t> covered(ex.coverage.size());
+    for (std::size_t i = 0; i < covered.size(); ++i) covered[i] = ex.coverage[i] != ref::Coverage::none;
+    for (const auto& [pname, apply] : params) {
+      std::string cells[4] = {"-", "-", "-", "-"};  // f32 fail, f32 warn, u8 fail, u8 warn
+      bool applies = true;
+      for (double e : sizes) {
+        ref::Scene s = it->scene;
+        if (!apply(s, e)) {
+          applies = false;
+          break;
+        }
+        ref::RasterOptions vo;
+        vo.bands = false;
+        const ref::Expected px = ref::render(s, vo);
+        for (int t = 0; t < 2; ++t) {
+          const Target target = t == 0 ? Target::rgba32f : Target::rgba8;
+          Image img(ex.width, ex.height);
+          for (std::size_t k = 0; k < img.rgba.size(); ++k) {
+            const double v = px.value[k];
+            img.rgba[k] = t == 0 ? static_cast<float>(v) : static_cast<float>(std::nearbyint(std::clamp(v, 0.0, 1.0) * 255.0) / 255.0);
+          }
+          const Verdict v = compare(ex, img, covered, target, Tolerance{}).verdict;
+          const std::string size = fmt::format("{:g}", e);
+          if (v == Verdict::fail) cells[2 * t] = size;
+          if (v == Verdict::fail || v == Verdict::warn) cells[2 * t + 1] = size;
+        }
+      }
+      if (!applies) cells[0] = cells[1] = cells[2] = cells[3] = "n/a";
+      std::cout << fmt::format("{:<36} {:<26} {:>12} {:>12} {:>12} {:>12}\n", name, pname, cells[0], cells[1], cells[2], cells[3]);
+      md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", name, pname, cells[0], cells[1], cells[2], cells[3]);
+    }
+  }
+  return md;
+}
+
 }  // namespace
 
 int bench_accuracy(const AccuracyOptions& opt) {
@@ -356,7 +475,24 @@ int bench_accuracy(const AccuracyOptions& opt) {
       return 2;
     }
   }
-  std::cout << "Written: " << opt.out_dir << "/accuracy.md, accuracy.csv, accuracy.svg\n";
+  // The bands themselves: against a first-order bound, and what they let through
+  int over = 0;
+  const std::string bands_md = "## Tight band against the first-order bound (highp hard cases)\n\n" +
+                               band_ratio_table(suite, over) +
+                               "\n## Sensitivity: the smallest perturbation that fails and warns\n\n" + sensitivity_table(suite);
+  {
+    std::ofstream out(opt.out_dir + "/bands.md");
+    out << bands_md;
+    if (!out) {
+      std::cerr << "shadecheck: cannot write " << opt.out_dir << "/bands.md\n";
+      return 2;
+    }
+  }
+  std::cout << "Written: " << opt.out_dir << "/accuracy.md, accuracy.csv, accuracy.svg, bands.md\n";
+  if (over) {
+    std::cout << over << " hard case(s) with a tight band more than its limit wider than the first-order bound\n";
+    return 1;
+  }
   return 0;
 }
 

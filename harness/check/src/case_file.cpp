@@ -92,10 +92,20 @@ void load_case(const Reader& r, const toml::table& doc, const std::string& text,
   c.file = r.file();
   c.file_hash = fnv1a64_hex(text);
   const toml::table& head = *r.table(doc, "case", true, "");
-  r.only(head, "[case]", {"name", "description", "targets"});
+  r.only(head, "[case]", {"name", "description", "targets", "band_ratio_limit", "band_ratio_why"});
   c.name = r.req_string(head, "name", "[case]");
   if (const std::string why = name_problem(c.name); !why.empty()) r.fail(head.get("name"), "bad case 'name': " + why);
   c.description = r.opt_string(head, "description").value_or("");
+  if (const auto limit = r.opt_number(head, "band_ratio_limit")) {
+    if (!(*limit >= 1.0 && *limit <= 1e6))
+      r.fail(head.get("band_ratio_limit"), "'band_ratio_limit' must be a number in [1, 1e6]");
+    c.band_ratio_limit = *limit;
+    c.band_ratio_why = r.opt_string(head, "band_ratio_why").value_or("");
+    if (c.band_ratio_why.empty())
+      r.fail(head.get("band_ratio_limit"), "'band_ratio_limit' needs 'band_ratio_why': why the band may be that much wider");
+  } else if (head.get("band_ratio_why")) {
+    r.fail(head.get("band_ratio_why"), "'band_ratio_why' without 'band_ratio_limit'");
+  }
   c.targets = {Target::rgba32f, Target::rgba8};
   if (const toml::node* n = head.get("targets")) {
     const toml::array* a = n->as_array();

@@ -26,6 +26,11 @@ struct CaseSpec {
   ref::Scene scene;
   std::vector<Target> targets;  // which targets the case runs on (default: both)
   Tolerance tolerance_rgba32f, tolerance_rgba8;
+  // How much wider than the first-order bound of its arithmetic the tight band may be at any
+  // full pixel (ref::band_ratio; `bench accuracy` prints it, a test holds it), and why, where a
+  // case needs more than the default 4.
+  double band_ratio_limit = 4.0;
+  std::string band_ratio_why;
 
   [[nodiscard]] const Tolerance& tolerance(Target t) const {
     return t == Target::rgba8 ? tolerance_rgba8 : tolerance_rgba32f;

@@ -50,6 +50,10 @@ struct RasterOptions {
   // V M as the model matrix, its normal matrix, lights carried by V, the eye at the origin. The
   // value is the same in both; the roundings are not.
   bool eye_space = false;
+  // Also compute, at every full pixel, the first-order bound of the tight band's arithmetic
+  // (first_order.h): Expected::fo_lo, fo_hi, fo_kink. For the benchmark and the tests that keep
+  // the bands honest; highp only; several times the cost of the bands.
+  bool first_order = false;
   // Threads for the per-pixel resolve (values and bands); 0: one per hardware thread.
   int threads = 0;
   // The catalogue of mistakes (mistakes.h) draws what a wrong shader would: another value
@@ -71,6 +75,11 @@ struct Expected {
   std::vector<double> loose_lo, loose_hi;
   std::vector<Coverage> coverage;
   std::vector<std::uint8_t> undefined;  // 1 where GLSL leaves the result open
+  // RasterOptions::first_order: per full pixel, RGBA (alpha: the value), value +- the
+  // first-order bound over every surface and reading the tight band allows, and 1 where a kink
+  // of the model lies within that bound (the linearisation does not hold there). Empty otherwise.
+  std::vector<double> fo_lo, fo_hi;
+  std::vector<std::uint8_t> fo_kink;
   // Per-term images (RGB), for attribution of a student's image to terms.
   std::vector<double> ambient, diffuse, specular;
   Effects effects;
@@ -87,6 +96,17 @@ MaterialT<double> scene_material(const Scene& scene, const dvec4& color);
 
 // Renders the scene with the model evaluated in double precision.
 Expected render(const Scene& scene, const RasterOptions& options = {});
+
+// How much wider the tight band is than the first-order bound of its arithmetic
+// (RasterOptions::first_order), over the full, defined pixels where no kink of the model lies
+// within the bound: the largest ratio of widths (and where: image coordinates, RGB channel), the
+// mean, and how many pixels were compared and how many left out for a kink.
+struct BandRatio {
+  double max = 0.0, mean = 0.0, min = 1e300;
+  std::size_t pixels = 0, kinks = 0;
+  int x = 0, y = 0, channel = 0;
+};
+BandRatio band_ratio(const Expected& ex);
 
 // The coverage classes alone (no shading), for tests of the rasterizer against GL.
 std::vector<Coverage> coverage_only(const Scene& scene, const RasterOptions& options = {});
