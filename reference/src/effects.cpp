@@ -33,6 +33,7 @@ std::string Effects::describe() const {
   }
   if (!has(kPerFragment)) out += out.empty() ? "per-vertex" : "+per-vertex";
   out += ", " + std::to_string(light_count) + (light_count == 1 ? " light" : " lights");
+  if (infinite_viewer) out += ", viewer at infinity";
   return out;
 }
 
@@ -57,6 +58,7 @@ Effects derive_effects(const Scene& scene) {
   if (scene.two_sided) fx.mask |= kTwoSided;
   if (scene.frequency == Frequency::per_fragment) fx.mask |= kPerFragment;
   if (vertex_color) fx.mask |= kVertexColor;
+  fx.infinite_viewer = scene.camera.infinite_viewer && (fx.mask & kSpecular);
   return fx;
 }
 

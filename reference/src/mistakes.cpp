@@ -81,7 +81,8 @@ Shade<double> illuminate_with(Mistake mk, std::uint32_t mask, const LightingT<do
   out.ambient = out.diffuse = out.specular = V(0.0);
   V n = n_raw, v;
   if (mk != Mistake::normal_not_renormalised && !normalize_checked(n_raw, n)) out.undefined = true;
-  if (!normalize_checked(L.eye - p, v)) out.undefined = true;
+  if (L.infinite_viewer) v = L.view_dir;
+  else if (!normalize_checked(L.eye - p, v)) out.undefined = true;
   if (mk == Mistake::view_reversed) v = -v;
   const bool blinn = (mask & kBlinn) != 0;
   if (mask & kGlobalAmbient) out.ambient = m.ka * L.global_ambient;

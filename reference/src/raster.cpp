@@ -187,7 +187,7 @@ Scene band_frame(const Scene& s, bool eye_space) {
     l.position = dvec3(V * dvec4(l.position, 1.0));
     l.direction = glm::normalize(dmat3(V) * l.direction);
   }
-  return f;
+  return f;  // (an infinite viewer's direction is then the eye's +z: view_direction of view = I)
 }
 
 // A world-space shader may form positions relative to the eye ((L - e) - (p - e) for L - p): one
@@ -221,6 +221,13 @@ class Rasterizer {
       // A unit vector rounded to binary32, perhaps normalised again by the shader
       mark_unit(Lt_.lights[i].direction, 12.0 * unit_rounding<TR>());
       mark_unit(Ll_.lights[i].direction, 12.0 * unit_rounding<LR>());
+    }
+    if (frame_.camera.infinite_viewer) {
+      const dvec3 d = view_direction(frame_.camera);
+      Lt_.view_dir = {unit_input<TR>(d.x), unit_input<TR>(d.y), unit_input<TR>(d.z)};
+      Ll_.view_dir = {unit_input<LR>(d.x), unit_input<LR>(d.y), unit_input<LR>(d.z)};
+      mark_unit(Lt_.view_dir, 12.0 * unit_rounding<TR>());
+      mark_unit(Ll_.view_dir, 12.0 * unit_rounding<LR>());
     }
     heads_.assign(static_cast<std::size_t>(s_.width) * static_cast<std::size_t>(s_.height), -1);
   }
@@ -555,6 +562,10 @@ class Rasterizer {
       Vec3<L>& d = Lk.lights[i].direction;
       const auto unit = [](const L& c) { return L::moved(c, 1.0, L::source(0.0, 4.0 * ulp32(1.0))); };
       d = Vec3<L>(unit(d.x), unit(d.y), unit(d.z));
+    }
+    if (Lk.infinite_viewer) {
+      const auto unit = [](const L& c) { return L::moved(c, 1.0, L::source(0.0, 4.0 * ulp32(1.0))); };
+      Lk.view_dir = Vec3<L>(unit(Lk.view_dir.x), unit(Lk.view_dir.y), unit(Lk.view_dir.z));
     }
     const KernelFn<L> kernel = kernel_for<L>(fx_.mask);
     const Mesh& m = s_.mesh;

@@ -66,6 +66,19 @@ TEST(HostileCase, BandRatioLimitNeedsAReasonAndASaneValue) {
   EXPECT_EQ(case_error(dir, with("band_ratio_limit = 9.0\nband_ratio_why = \"eight lights\"\n")), "no error");
 }
 
+// The viewer is "local" or "infinite"; anything else names the key, the file and the line
+TEST(HostileCase, ViewerIsLocalOrInfinite) {
+  TempDir dir;
+  std::string t = case_text();
+  t.insert(t.find("eye = [3.0, 3.0, 7.0]\n") + 22, "viewer = \"near\"\n");
+  const std::string e = case_error(dir, t);
+  EXPECT_NE(e.find("case.toml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("'viewer' must be one of local, infinite, not 'near'"), std::string::npos) << e;
+  std::string ok = case_text();
+  ok.insert(ok.find("eye = [3.0, 3.0, 7.0]\n") + 22, "viewer = \"infinite\"\n");
+  EXPECT_EQ(case_error(dir, ok), "no error");
+}
+
 TEST(HostileCase, MutantNamesFollowTheSameGrammar) {
   TempDir dir;
   const std::string path = dir.write("m.toml", "[mutant]\nname = \"../../evil\"\nmistake = \"x\"\ncases = [\"*\"]\n");

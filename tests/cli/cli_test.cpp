@@ -125,6 +125,27 @@ TEST(Cli, ShininessTenPercentOffFailsAtAlpha1e4) {
   EXPECT_NE(r.out.find("beyond the loose band"), std::string::npos) << r.out;
 }
 
+// A viewer at infinity: the golden shaders take u_ViewDirection and pass (the library's
+// mutants of either reading fail the other's case); a profile with no view direction cannot
+// express it, and says so rather than failing the shader
+TEST(Cli, AnInfiniteViewerIsNotApplicableToAProfileWithoutAViewDirection) {
+  TempDir dir;
+  std::string text = read(kCases + "/sphere/coarse_point_per_fragment.toml");
+  text.replace(text.find("eye = [0.0, 1.5, 7.0]"), 21, "eye = [0.0, 1.5, 7.0]\nviewer = \"infinite\"");
+  text.replace(text.find("shaders/phong_point.vert"), 24, kCases + "/sphere/shaders/phong_point.vert");
+  text.replace(text.find("shaders/phong_point.frag"), 24, kCases + "/sphere/shaders/phong_point.frag");
+  const Outcome r = shadecheck("run '" + dir.write("infinite.toml", text) + "' --target rgba8 --no-images --no-history --out '" +
+                               dir.str() + "/o'");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("NOT-APPLICABLE  sphere.coarse_point_per_fragment[rgba8]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("one view direction for every point, which profile webgl-guide has no input for"), std::string::npos)
+      << r.out;
+  const Outcome g = shadecheck("run '" + kCases + "/sphere/orthographic_infinite_viewer.toml' --no-images --no-history --out '" +
+                               dir.str() + "/g'");
+  EXPECT_EQ(g.rc, 0) << g.out;
+  EXPECT_NE(g.out.find("PASS            sphere.orthographic_infinite_viewer[rgba32f]"), std::string::npos) << g.out;
+}
+
 TEST(Cli, MutantAsACasesOwnShaderFailsWithItsWorstPixelNamed) {
   TempDir dir;
   std::string text = read(kCases + "/seed/lighted_cube.toml");

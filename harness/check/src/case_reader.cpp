@@ -180,7 +180,7 @@ ref::dmat4 read_model(const Reader& r, const toml::table& t) {
 
 ref::Camera read_camera(const Reader& r, const toml::table& t, double aspect_default) {
   r.only(t, "[camera]", {"projection", "fovy", "aspect", "near", "far", "left", "right", "bottom", "top", "eye",
-                         "target", "up"});
+                         "target", "up", "viewer"});
   ref::Camera c;
   const std::string proj = r.choice(t, "projection", {"perspective", "orthographic"}, "perspective");
   const double near = r.number(t, "near", 1.0), far = r.number(t, "far", 100.0);
@@ -204,6 +204,7 @@ ref::Camera read_camera(const Reader& r, const toml::table& t, double aspect_def
   if (glm::length(glm::cross(target - c.eye, up)) == 0.0)
     r.fail_line(Reader::line_of(t), "[camera] 'up' must not be parallel to the view direction (or eye equal to target)");
   c.view = glm::lookAt(c.eye, target, up);
+  c.infinite_viewer = r.choice(t, "viewer", {"local", "infinite"}, "local") == "infinite";
   return c;
 }
 

@@ -43,9 +43,16 @@ bool has_quantity(const Program& p, const Profile& profile, Quantity q) {
 // the case is not applicable to the shader, for this reason (PROFILES.md).
 std::string not_applicable_reason(const Program& p, const Profile& profile, const ref::Scene& s) {
   const ref::Effects fx = ref::derive_effects(s);
+  const auto has = [&](Quantity q) { return has_quantity(p, profile, q); };
+  // A profile without a view direction cannot express a viewer at infinity (its shaders aim v
+  // at the eye); a native shader that ignores u_ViewDirection is judged, and fails
+  const bool has_view = std::any_of(profile.entries.begin(), profile.entries.end(),
+                                    [](const ProfileEntry& e) { return e.quantity == Quantity::view_direction; });
+  if (fx.infinite_viewer && !has_view)
+    return "the case's viewer is at infinity (viewer = \"infinite\"): one view direction for every point, which "
+           "profile " + profile.name + " has no input for (its shaders aim the view vector at the eye)";
   if (profile.name == "native") return {};  // every quantity of the model reaches it
   const bool icg = profile.name == "icg";
-  const auto has = [&](Quantity q) { return has_quantity(p, profile, q); };
   if (s.lights.size() > 1)
     return "profile " + profile.name + " takes single-light cases; the case has " + std::to_string(s.lights.size()) + " lights";
   if (!icg && !s.material.base_from_vertex && s.material.ka != s.material.kd)

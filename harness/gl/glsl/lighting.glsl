@@ -9,6 +9,9 @@
 #define SHADECHECK_HIGHP
 #endif
 uniform SHADECHECK_HIGHP vec3 u_EyePosition;
+#ifdef VIEWER_INFINITE
+uniform SHADECHECK_HIGHP vec3 u_ViewDirection;
+#endif
 uniform SHADECHECK_HIGHP vec3 u_Ka;
 uniform SHADECHECK_HIGHP vec3 u_Kd;
 uniform SHADECHECK_HIGHP vec3 u_Ks;
@@ -36,7 +39,11 @@ vec3 illuminate(vec3 p, vec3 n_raw, vec3 base) {
   vec3 diffuse = vec3(0.0);
   vec3 specular = vec3(0.0);
 #ifdef SPECULAR
+#ifdef VIEWER_INFINITE
+  vec3 v = u_ViewDirection;
+#else
   vec3 v = normalize(u_EyePosition - p);
+#endif
 #endif
 #ifdef GLOBAL_AMBIENT
   ambient = ka * u_GlobalAmbient;

@@ -42,6 +42,7 @@ std::string effect_defines(const ref::Effects& fx) {
       {kPerFragment, "PER_FRAGMENT"}, {kVertexColor, "VERTEX_COLOR"}};
   for (const auto& [e, name] : names)
     if (fx.has(e)) d += std::string("#define ") + name + "\n";
+  if (fx.infinite_viewer) d += "#define VIEWER_INFINITE\n";
   return d;
 }
 

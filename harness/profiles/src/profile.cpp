@@ -144,6 +144,8 @@ Profile make_native() {
       {"u_NormalMatrix", Quantity::normal_matrix3, false, GL_FLOAT_MAT3, 0, 1.0f,
        "transpose(inverse(upper 3x3 of model))"},
       {"u_EyePosition", Quantity::eye_position, false, GL_FLOAT_VEC3, 0, 1.0f, "world-space eye position"},
+      {"u_ViewDirection", Quantity::view_direction, false, GL_FLOAT_VEC3, 0, 1.0f,
+       "world-space unit vector toward a viewer at infinity (cases with viewer = \"infinite\")"},
       {"u_Ka", Quantity::material_ka, false, GL_FLOAT_VEC3, 0, 1.0f, "ambient reflection k_a"},
       {"u_Kd", Quantity::material_kd, false, GL_FLOAT_VEC3, 0, 1.0f, "diffuse reflection k_d"},
       {"u_Ks", Quantity::material_ks, false, GL_FLOAT_VEC3, 0, 1.0f, "specular reflection k_s"},
@@ -235,6 +237,7 @@ const char* quantity_name(Quantity q) {
     case Quantity::specular_light: return "specular_light";
     case Quantity::shininess: return "shininess";
     case Quantity::eye_position: return "eye_position";
+    case Quantity::view_direction: return "view_direction";
     case Quantity::attenuation: return "attenuation";
     case Quantity::model_view_matrix: return "model_view_matrix";
     case Quantity::projection_matrix: return "projection_matrix";
@@ -381,6 +384,10 @@ Supplied supply_uniform(Quantity q, const ref::Scene& s) {
     }
     case Quantity::shininess: return ok({static_cast<float>(s.material.shininess)});
     case Quantity::eye_position: return ok(floats(s.camera.eye));
+    case Quantity::view_direction:
+      if (!s.camera.infinite_viewer)
+        return no("the case's viewer is local (viewer = \"local\"): there is no one view direction; v points to u_EyePosition");
+      return ok(floats(ref::view_direction(s.camera)));
     case Quantity::attenuation:
       if (!s.attenuation.enabled) return ok({1.0f, 0.0f, 0.0f});
       return ok(floats(dvec3(s.attenuation.a, s.attenuation.b, s.attenuation.c)));

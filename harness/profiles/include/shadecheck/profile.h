@@ -22,7 +22,7 @@ enum class Quantity {
   diffuse_product, specular_product,
   // native (world space, any number of lights)
   normal_matrix3, material_ka, material_kd, material_ks, material_alpha, global_ambient, light_count,
-  lights_position, lights_ambient, lights_diffuse, lights_specular,
+  lights_position, lights_ambient, lights_diffuse, lights_specular, view_direction,
 };
 
 struct ProfileEntry {

@@ -27,6 +27,7 @@ inline constexpr int kEffectCount = 11;
 struct Effects {
   std::uint32_t mask = 0;
   int light_count = 0;
+  bool infinite_viewer = false;  // the viewer at infinity (a specular scene only): VIEWER_INFINITE
 
   [[nodiscard]] bool has(Effect e) const { return (mask & e) != 0; }
   // "ambient+diffuse+directional+per-vertex+vertex-color, 1 light"

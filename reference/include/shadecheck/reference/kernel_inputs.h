@@ -40,6 +40,8 @@ LightingT<U> convert_lighting(const LightingT<T>& from, F f) {
   }
   L.global_ambient = v3(from.global_ambient);
   L.eye = v3(from.eye);
+  L.infinite_viewer = from.infinite_viewer;
+  L.view_dir = v3(from.view_dir);
   L.att_a = f(from.att_a);
   L.att_b = f(from.att_b);
   L.att_c = f(from.att_c);
@@ -63,6 +65,9 @@ LightingT<T> lighting_for(const Scene& s, In in) {
   }
   L.global_ambient = {s.global_ambient.x, s.global_ambient.y, s.global_ambient.z};
   L.eye = {s.camera.eye.x, s.camera.eye.y, s.camera.eye.z};
+  L.infinite_viewer = s.camera.infinite_viewer;
+  const dvec3 vd = s.camera.infinite_viewer ? view_direction(s.camera) : dvec3(0.0, 0.0, 1.0);
+  L.view_dir = {vd.x, vd.y, vd.z};
   L.att_a = s.attenuation.a;
   L.att_b = s.attenuation.b;
   L.att_c = s.attenuation.c;

@@ -133,6 +133,8 @@ struct LightingT {
   std::vector<LightT<T>> lights;
   Vec3<T> global_ambient;
   Vec3<T> eye;
+  bool infinite_viewer = false;  // v is view_dir everywhere, not toward eye
+  Vec3<T> view_dir;
   T att_a{1}, att_b{0}, att_c{0};
 };
 
@@ -153,7 +155,8 @@ Shade<T> illuminate(const LightingT<T>& L, const MaterialT<T>& m, const Vec3<T>&
   Vec3<T> n, v;
   if (!normalize_checked(n_raw, n)) out.undefined = true;
   if constexpr (kSpec) {
-    if (!normalize_checked(L.eye - p, v)) out.undefined = true;
+    if (L.infinite_viewer) v = L.view_dir;
+    else if (!normalize_checked(L.eye - p, v)) out.undefined = true;
   }
   if constexpr (kGlob) out.ambient = m.ka * L.global_ambient;
   for (const LightT<T>& light : L.lights) {

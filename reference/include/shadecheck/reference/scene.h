@@ -2,6 +2,8 @@
 // Plain data in double precision; world space throughout (MODEL.md "Quantities").
 #pragma once
 
+#include <cmath>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -66,7 +68,18 @@ struct Camera {
   dmat4 projection{1.0};
   dvec3 eye{0.0};  // world-space centre of projection (for v)
   bool orthographic = false;
+  // The viewer (case key `viewer`): local (false), the view vector toward `eye` at every point;
+  // at infinity (true), the one direction toward the viewer, as GL's non-local viewer, which
+  // view_direction gives.
+  bool infinite_viewer = false;
 };
+
+// The world-space unit vector toward a viewer at infinity: the camera's backward axis (the third
+// row of the view matrix's rotation).
+inline dvec3 view_direction(const Camera& c) {
+  const dvec3 d(c.view[0][2], c.view[1][2], c.view[2][2]);
+  return d / std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+}
 
 struct Scene {
   Mesh mesh;
