@@ -154,6 +154,26 @@ TEST(HardCases, MediumpBandsAreWiderThanHighp) {
   EXPECT_EQ(h.value, m.value);  // the same scene
 }
 
+// ESSL's mediump range is (-2^14, 2^14): where 1/d^2 may pass it (d < 2^-7 at the pixels right
+// under the light, a little farther with mediump's uncertainty in the positions), the pixel is
+// undefined in mediump, not failed; highp defines it
+TEST(HardCases, MediumpBeyondItsRangeIsUndefined) {
+  const ref::Expected& h = get("hard.light_very_near").ex;
+  const ref::Expected& m = get("hard.mediump.light_very_near").ex;
+  std::size_t undefined = 0;
+  for (int y = 0; y < m.height; ++y) {
+    for (int x = 0; x < m.width; ++x) {
+      const std::size_t i = m.index(x, y);
+      if (m.coverage[i] != ref::Coverage::full || !m.undefined[i]) continue;
+      ++undefined;
+      EXPECT_LE(std::hypot(x + 0.5 - m.width / 2.0, y + 0.5 - m.height / 2.0), 3.0) << x << ", " << y;
+      EXPECT_EQ(h.undefined[i], 0) << x << ", " << y;
+    }
+  }
+  EXPECT_GE(undefined, 1u);
+  EXPECT_LE(undefined, 36u);
+}
+
 }  // namespace
 }  // namespace shadecheck
 

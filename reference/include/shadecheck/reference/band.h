@@ -34,6 +34,7 @@ struct HighpRules {
   static constexpr double exp2_ulp = 3.0, exp2_ulp_per_x = 2.0;
   static constexpr double log2_ulp = 3.0, log2_abs = 0x1p-21;
   static constexpr double transcendental_rel = 0.0;  // extra relative error on exp2/log2
+  static constexpr double range = 3.40282346638528859812e+38;  // beyond it a result is undefined
 };
 struct LooseRules : HighpRules {
   static constexpr double scale = 2.0;
@@ -44,6 +45,7 @@ struct LooseRules : HighpRules {
 struct MediumpRules : HighpRules {
   static constexpr double relative = 0x1p-10;
   static constexpr double transcendental_rel = 0x1p-10;
+  static constexpr double range = 0x1p14;  // ESSL's mediump range: a value beyond it is undefined, not wrong
 };
 struct MediumpLooseRules : MediumpRules {
   static constexpr double scale = 2.0;
@@ -104,7 +106,7 @@ struct Band {
   [[nodiscard]] Band widened(double ulps, double at = -1.0) const {
     const double m = at >= 0.0 ? at : mag();
     const double d = ulps * R::scale * rounding<R>(m) + kMinNormal32;
-    if (!(mag() <= kMaxFloat32))  // kept finite: the value no longer matters, the mark does
+    if (!(mag() <= R::range))  // kept finite: the value no longer matters, the mark does
       return {std::max(lo - d, -kMaxFloat32), std::min(hi + d, kMaxFloat32), true};
     return {lo - d, hi + d, undef};
   }
