@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
+#include <tuple>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -188,6 +190,68 @@ TEST(Grade, ABadAssignmentExits2NamingTheLine) {
   const Outcome m = shadecheck("grade --assignment '" + missing + "' '" + kData + "/submissions/good_reference'");
   EXPECT_EQ(m.rc, 2) << m.out;
   EXPECT_NE(m.out.find("case 'no.such_case' is not in the library"), std::string::npos) << m.out;
+}
+
+}  // namespace
+
+namespace {
+
+// `run` and `grade` take a case to its expected image by one path (expected_image): every
+// library case that carries its own shaders, graded with exactly those shaders as the
+// submission, gets the verdict `run` gives it, on both targets.
+TEST(RunAndGrade, AgreeOnEveryLibraryCaseWithItsOwnShaders) {
+  const std::string cases = SHADECHECK_SOURCE_DIR "/cases";
+  const std::regex name_re(R"re(\nname = "([^"]+)")re"), profile_re(R"re(\[shader\][^\[]*profile = "([^"]+)")re"),
+      vert_re(R"re(\nvertex = "([^"]+)")re"), frag_re(R"re(\nfragment = "([^"]+)")re");
+  // (profile, vertex, fragment) -> the cases and their files
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::pair<std::string, std::string>>> groups;
+  for (const auto& e : fs::recursive_directory_iterator(cases)) {
+    if (e.path().extension() != ".toml") continue;
+    const std::string text = read(e.path().string());
+    std::smatch n, p, v, f;
+    if (text.find("[mutant]") != std::string::npos || !std::regex_search(text, n, name_re) ||
+        !std::regex_search(text, p, profile_re) || !std::regex_search(text, v, vert_re) || !std::regex_search(text, f, frag_re))
+      continue;
+    const fs::path dir = e.path().parent_path();
+    groups[{p[1], fs::weakly_canonical(dir / v[1].str()).string(), fs::weakly_canonical(dir / f[1].str()).string()}]
+        .emplace_back(n[1], e.path().string());
+  }
+  ASSERT_GE(groups.size(), 3u);
+  int compared = 0;
+  for (const char* target : {"rgba32f", "rgba8"}) {
+    int g = 0;
+    for (const auto& [key, members] : groups) {
+      const auto& [profile, vert, frag] = key;
+      TempDir t;
+      t.write("sub/shader.vert", read(vert));
+      t.write("sub/shader.frag", read(frag));
+      std::string a = "[assignment]\ntitle = \"agree\"\nprofile = \"" + profile + "\"\ncases_dir = \"" + cases +
+                      "\"\ntarget = \"" + target + "\"\ntimeout = 20\n";
+      std::string files;
+      for (const auto& [name, file] : members) {
+        a += "\n[[case]]\nname = \"" + name + "\"\npoints = 1\n";
+        files += " '" + file + "'";
+      }
+      const Outcome gr = shadecheck("grade --assignment '" + t.write("a.toml", a) + "' '" + t.str() +
+                                    "/sub' --no-images --out '" + t.str() + "/g'");
+      ASSERT_EQ(gr.rc, 0) << gr.out;
+      const Outcome ru = shadecheck("run" + files + " --target " + target + " --no-images --no-history --out '" + t.str() + "/r'");
+      std::map<std::string, std::string> by_run, by_grade;
+      const nlohmann::json rj = nlohmann::json::parse(read(t.str() + "/r/results.json"));
+      for (const auto& r : rj["results"]) by_run[r["case"].get<std::string>()] = r["verdict"].get<std::string>();
+      const nlohmann::json gj = nlohmann::json::parse(read(t.str() + "/g/sub/results.json"));
+      for (const auto& c : gj["tests"]) {
+        const std::string out = c["output"].get<std::string>();
+        by_grade[c["name"].get<std::string>()] = out.substr(0, out.find(':'));
+      }
+      for (const auto& [name, file] : members) {
+        EXPECT_EQ(by_grade[name], by_run[name]) << name << " [" << target << "]\nrun:\n" << ru.out << "\ngrade:\n" << gr.out;
+        ++compared;
+      }
+      ++g;
+    }
+  }
+  EXPECT_GE(compared, 12);
 }
 
 }  // namespace
