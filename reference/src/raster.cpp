@@ -114,6 +114,19 @@ double exact(double v) { return v; }
 // rounding of a normalize.
 template <typename R> Band<R> unit_input(double v) { return Band<R>::input(v).widened(4.0, 1.0); }
 
+// A unit direction given to the shader (a directional light, an infinite viewer's direction),
+// marked as a unit vector (band.h): rounded to binary32, perhaps normalised again by the shader.
+template <typename R> Vec3<Band<R>> unit_direction_input(const dvec3& d) {
+  Vec3<Band<R>> v(unit_input<R>(d.x), unit_input<R>(d.y), unit_input<R>(d.z));
+  mark_unit(v, 12.0 * unit_rounding<R>());
+  return v;
+}
+// The same in the first-order bound: each component one source of unit_input's 4 ULPs
+Vec3<Lin> unit_direction_input(const Vec3<Lin>& d) {
+  const auto unit = [](const Lin& c) { return Lin::moved(c, 1.0, Lin::source(0.0, 4.0 * ulp32(1.0))); };
+  return {unit(d.x), unit(d.y), unit(d.z)};
+}
+
 // y = M x (+ the translation column where `w` is 1), in the scalar T, with M's entries converted
 // by `in`.
 template <typename T, typename M, typename In>
@@ -215,19 +228,12 @@ class Rasterizer {
         Lt_.lights[i].position = eye_relative(Lt_.lights[i].position, frame_.camera.eye);
         Ll_.lights[i].position = eye_relative(Ll_.lights[i].position, frame_.camera.eye);
       }
-      const dvec3& d = frame_.lights[i].direction;
-      Lt_.lights[i].direction = {unit_input<TR>(d.x), unit_input<TR>(d.y), unit_input<TR>(d.z)};
-      Ll_.lights[i].direction = {unit_input<LR>(d.x), unit_input<LR>(d.y), unit_input<LR>(d.z)};
-      // A unit vector rounded to binary32, perhaps normalised again by the shader
-      mark_unit(Lt_.lights[i].direction, 12.0 * unit_rounding<TR>());
-      mark_unit(Ll_.lights[i].direction, 12.0 * unit_rounding<LR>());
+      Lt_.lights[i].direction = unit_direction_input<TR>(frame_.lights[i].direction);
+      Ll_.lights[i].direction = unit_direction_input<LR>(frame_.lights[i].direction);
     }
     if (frame_.camera.infinite_viewer) {
-      const dvec3 d = view_direction(frame_.camera);
-      Lt_.view_dir = {unit_input<TR>(d.x), unit_input<TR>(d.y), unit_input<TR>(d.z)};
-      Ll_.view_dir = {unit_input<LR>(d.x), unit_input<LR>(d.y), unit_input<LR>(d.z)};
-      mark_unit(Lt_.view_dir, 12.0 * unit_rounding<TR>());
-      mark_unit(Ll_.view_dir, 12.0 * unit_rounding<LR>());
+      Lt_.view_dir = unit_direction_input<TR>(view_direction(frame_.camera));
+      Ll_.view_dir = unit_direction_input<LR>(view_direction(frame_.camera));
     }
     heads_.assign(static_cast<std::size_t>(s_.width) * static_cast<std::size_t>(s_.height), -1);
   }
@@ -541,8 +547,9 @@ class Rasterizer {
   }
 
   // The first-order bound (first_order.h) of one surface at one pixel, per RGB channel: the
-  // same computation as evaluate_band's, from the same inputs and error allowances, linearised.
-  void evaluate_lin(const Entry& en, Tape& tape, dvec3& lo, dvec3& hi, bool first) const {
+  // same computation as evaluate_band's, from the same inputs and error allowances, linearised;
+  // [value - bound, value + bound] of every reading is hulled into lo, hi.
+  void evaluate_lin(const Entry& en, Tape& tape, dvec3& lo, dvec3& hi) const {
     using L = Lin;
     tape.clear();
     const Tape::Scope scope(tape);
@@ -557,16 +564,11 @@ class Rasterizer {
       return Vec3<L>(one(x.x, eye.x), one(x.y, eye.y), one(x.z, eye.z));
     };
     LightingT<L> Lk = lighting_for<L>(frame_, in);
-    for (std::size_t i = 0; i < frame_.lights.size(); ++i) {
-      Lk.lights[i].position = eye_rel(Lk.lights[i].position);
-      Vec3<L>& d = Lk.lights[i].direction;
-      const auto unit = [](const L& c) { return L::moved(c, 1.0, L::source(0.0, 4.0 * ulp32(1.0))); };
-      d = Vec3<L>(unit(d.x), unit(d.y), unit(d.z));
+    for (LightT<L>& l : Lk.lights) {
+      l.position = eye_rel(l.position);
+      l.direction = unit_direction_input(l.direction);
     }
-    if (Lk.infinite_viewer) {
-      const auto unit = [](const L& c) { return L::moved(c, 1.0, L::source(0.0, 4.0 * ulp32(1.0))); };
-      Lk.view_dir = Vec3<L>(unit(Lk.view_dir.x), unit(Lk.view_dir.y), unit(Lk.view_dir.z));
-    }
+    if (Lk.infinite_viewer) Lk.view_dir = unit_direction_input(Lk.view_dir);
     const KernelFn<L> kernel = kernel_for<L>(fx_.mask);
     const Mesh& m = s_.mesh;
     const dmat3 nm = opt_.normals_by_model ? dmat3(frame_.model) : normal_matrix(frame_.model);
@@ -598,26 +600,26 @@ class Rasterizer {
       return Vec3<L>(interp1((v[0].*f).x, (v[1].*f).x, (v[2].*f).x), interp1((v[0].*f).y, (v[1].*f).y, (v[2].*f).y),
                      interp1((v[0].*f).z, (v[1].*f).z, (v[2].*f).z));
     };
-    const auto widen = [&](const Vec3<L>& rgb, bool first_reading) {
+    const auto widen = [&](const Vec3<L>& rgb) {
       const L c[3] = {rgb.x, rgb.y, rgb.z};
       for (int k = 0; k < 3; ++k) {
         const double f = tape.bound(c[k].id);
-        lo[k] = first && first_reading ? c[k].v - f : std::min(lo[k], c[k].v - f);
-        hi[k] = first && first_reading ? c[k].v + f : std::max(hi[k], c[k].v + f);
+        lo[k] = std::min(lo[k], c[k].v - f);
+        hi[k] = std::max(hi[k], c[k].v + f);
       }
     };
     if (!per_fragment) {
-      widen(interp(&V::lit), true);
+      widen(interp(&V::lit));
       return;
     }
     const Vec3<L> p = interp(&V::pos), color = interp(&V::color);
     Vec3<L> n = interp(&V::n);
     if (back) n = -n;
-    widen(kernel(Lk, material_for(s_, color, in), p, n).total(), true);
+    widen(kernel(Lk, material_for(s_, color, in), p, n).total());
     if (raw_normals_differ_) {
       Vec3<L> nr = interp(&V::raw);
       if (back) nr = -nr;
-      widen(kernel(Lk, material_for(s_, color, in), p, nr).total(), false);
+      widen(kernel(Lk, material_for(s_, color, in), p, nr).total());
     }
   }
 
@@ -732,10 +734,10 @@ class Rasterizer {
           pixel_band(cand, vt_, Lt_, kernel_t_, out_pix, ex.lo, ex.hi, undefined);
           pixel_band(cand, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, undefined);
           if (opt_.first_order) {
-            dvec3 flo(0.0), fhi(0.0);
+            dvec3 flo(HUGE_VAL), fhi(-HUGE_VAL);
             bool kink = false;
-            for (std::size_t k = 0; k < cand.size(); ++k) {
-              evaluate_lin(*cand[k], tape, flo, fhi, k == 0);
+            for (const Entry* en : cand) {
+              evaluate_lin(*en, tape, flo, fhi);
               kink = kink || tape.kink;
             }
             for (int c = 0; c < 3; ++c) {
