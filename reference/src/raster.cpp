@@ -79,6 +79,15 @@ struct VertexOut {
   Shade<double> front, back;  // lit colour (per-vertex frequency only)
 };
 
+// The normal matrix a vertex stage uses: the model's, or a mistaken one (in the world's frame:
+// an eye-space shader's untransformed normal is the object's normal read in the eye's frame,
+// which the inverse of the view's rotation carries back)
+dmat3 normal_matrix_for(const dmat4& model, VertexMistake mk, const dmat4& view, bool eye_space) {
+  if (mk == VertexMistake::normals_by_model) return dmat3(model);
+  if (mk == VertexMistake::normals_untransformed) return eye_space ? glm::inverse(dmat3(view)) : dmat3(1.0);
+  return normal_matrix(model);
+}
+
 // The vertex stage again, in the band type of rules R: what a binary32 vertex shader may have
 // produced from the binary32 inputs it was given.
 template <typename R>
@@ -250,18 +259,30 @@ class Rasterizer {
   void vertex_stage() {
     const Mesh& m = s_.mesh;
     const dmat4 mvp = s_.camera.projection * s_.camera.view * s_.model;
-    const dmat3 nm = opt_.normals_by_model ? dmat3(s_.model) : normal_matrix(s_.model);
+    const VertexMistake mk = opt_.vertex_mistake;
+    const dmat3 nm = normal_matrix_for(s_.model, mk, s_.camera.view, opt_.eye_space);
+    // An eye-space shader's mistakes with the position and the normal: what it computes in the
+    // eye's frame, carried back to the world's
+    const dmat4 to_world = opt_.eye_space ? glm::inverse(s_.camera.view) : dmat4(1.0);
+    const dmat4 carry = opt_.eye_space ? s_.camera.view * s_.model : s_.model;
     const bool per_vertex = shade_ && !fx_.has(kPerFragment);
     verts_.resize(m.positions.size());
+    if (mk == VertexMistake::light_vector_per_vertex) light_vecs_.assign(m.positions.size() * L_.lights.size(), dvec3(0.0));
     for (std::size_t i = 0; i < m.positions.size(); ++i) {
       VertexOut& v = verts_[i];
       const dvec4 p(m.positions[i], 1.0);
       v.clip = mvp * p;
-      v.world_pos = dvec3(s_.model * p);
-      const dvec3 raw = i < m.normals.size() ? nm * m.normals[i] : dvec3(0.0);
+      v.world_pos = mk == VertexMistake::positions_untransformed ? dvec3(to_world * p) : dvec3(s_.model * p);
+      const dvec3 n_obj = i < m.normals.size() ? m.normals[i] : dvec3(0.0);
+      const dvec3 raw = mk == VertexMistake::normals_as_points ? dmat3(to_world) * dvec3(carry * dvec4(n_obj, 1.0)) : nm * n_obj;
+      for (std::size_t k = 0; k < light_vecs_.size() / m.positions.size(); ++k) {
+        const LightT<double>& l = L_.lights[k];
+        const dvec3 to = l.point ? to_glm(l.position) - v.world_pos : to_glm(l.direction);
+        light_vecs_[i * L_.lights.size() + k] = glm::length(to) > 0.0 ? glm::normalize(to) : to;
+      }
       V3 unit;
       v.normal_undefined = !normalize_checked(to_v3(raw), unit);
-      v.world_normal = to_glm(unit);
+      v.world_normal = mk == VertexMistake::normals_unnormalised || opt_.raw_normals ? raw : to_glm(unit);
       v.color = i < m.colors.size() ? m.colors[i] : dvec4(1.0);
       if (per_vertex) {
         v.front = shade(v.color, to_v3(v.world_pos), to_v3(v.world_normal));
@@ -287,11 +308,29 @@ class Rasterizer {
     return kernel_(L_, material_for(s_, V3(color.r, color.g, color.b), exact), p, n);
   }
 
+  // The light vector computed per vertex and interpolated (VertexMistake::light_vector_per_vertex):
+  // each light moved to where, seen from p at its own distance, it lies along the interpolated
+  // and renormalised vector, so that the distance term stays what the shader computes
+  Shade<double> shade_per_vertex_l(const Entry& en, const dvec4& color, const dvec3& p, const dvec3& n) const {
+    LightingT<double> L = L_;
+    const auto& idx = s_.mesh.indices;
+    const std::size_t nl = L.lights.size();
+    for (std::size_t k = 0; k < nl; ++k) {
+      dvec3 l(0.0);
+      for (int c = 0; c < 3; ++c) l += light_vecs_[idx[3 * en.prim + static_cast<std::uint32_t>(c)] * nl + k] * en.bary[c];
+      if (glm::length(l) > 0.0) l = glm::normalize(l);
+      LightT<double>& light = L.lights[k];
+      if (light.point) light.position = to_v3(p + l * glm::length(to_glm(light.position) - p));
+      else light.direction = to_v3(l);
+    }
+    return kernel_(L, material_for(s_, V3(color.r, color.g, color.b), exact), to_v3(p), to_v3(n));
+  }
+
   template <typename R>
   void vertex_bands(std::vector<VertexBand<R>>& out, const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel) {
     using B = Band<R>;
     const Mesh& m = s_.mesh;
-    const dmat3 nm = opt_.normals_by_model ? dmat3(frame_.model) : normal_matrix(frame_.model);
+    const dmat3 nm = normal_matrix(frame_.model);
     const bool per_vertex = !fx_.has(kPerFragment);
     out.resize(m.positions.size());
     for (std::size_t i = 0; i < m.positions.size(); ++i) {
@@ -498,7 +537,7 @@ class Rasterizer {
       const dvec3 p = v[0]->world_pos * b[0] + v[1]->world_pos * b[1] + v[2]->world_pos * b[2];
       dvec3 n = v[0]->world_normal * b[0] + v[1]->world_normal * b[1] + v[2]->world_normal * b[2];
       if (back) n = -n;
-      const Shade<double> sh = shade(color, to_v3(p), to_v3(n));
+      const Shade<double> sh = light_vecs_.empty() ? shade(color, to_v3(p), to_v3(n)) : shade_per_vertex_l(en, color, p, n);
       out.ambient = to_glm(sh.ambient);
       out.diffuse = to_glm(sh.diffuse);
       out.specular = to_glm(sh.specular);
@@ -571,7 +610,7 @@ class Rasterizer {
     if (Lk.infinite_viewer) Lk.view_dir = unit_direction_input(Lk.view_dir);
     const KernelFn<L> kernel = kernel_for<L>(fx_.mask);
     const Mesh& m = s_.mesh;
-    const dmat3 nm = opt_.normals_by_model ? dmat3(frame_.model) : normal_matrix(frame_.model);
+    const dmat3 nm = normal_matrix(frame_.model);
     const auto& idx = s_.mesh.indices;
     const bool per_fragment = fx_.has(kPerFragment), back = fx_.has(kTwoSided) && !en.front;
     struct V {
@@ -778,6 +817,7 @@ class Rasterizer {
   KernelFn<Band<TR>> kernel_t_;
   KernelFn<Band<LR>> kernel_l_;
   std::vector<VertexOut> verts_;
+  std::vector<dvec3> light_vecs_;  // VertexMistake::light_vector_per_vertex: per vertex, per light
   std::vector<VertexBand<TR>> vt_;
   std::vector<VertexBand<LR>> vl_;
   std::vector<Entry> entries_;

@@ -28,6 +28,17 @@ enum class Coverage : std::uint8_t { none = 0, partial = 1, full = 2 };
 // The precision the bands assume: GLSL highp (binary32), or ESSL mediump (relative 2^-10).
 enum class Precision { highp, mediump };
 
+// A vertex stage that hands the lighting the wrong geometry (the catalogue's mistakes, value only)
+enum class VertexMistake {
+  none,
+  normals_by_model,         // n' = mat3(M) n, not the normal matrix
+  normals_untransformed,    // n' = n, the object-space normal
+  normals_as_points,        // n' = (M vec4(n, 1)).xyz: the translation leaks in
+  normals_unnormalised,     // n' = N n, its length kept (with a kernel that does not normalise)
+  positions_untransformed,  // the lighting's point is the object-space position
+  light_vector_per_vertex,  // l = normalize(light - p) per vertex, interpolated, renormalised
+};
+
 struct RasterOptions {
   // A pixel centre closer than this to an edge may fall either side in GL: 1/64 pixel, four
   // times llvmpipe's sub-pixel step of 1/256, to absorb single-precision vertex transforms.
@@ -57,9 +68,14 @@ struct RasterOptions {
   // Threads for the per-pixel resolve (values and bands); 0: one per hardware thread.
   int threads = 0;
   // The catalogue of mistakes (mistakes.h) draws what a wrong shader would: another value
-  // kernel, or normals carried by the model matrix. Off for everything else.
+  // kernel, or a wrong vertex stage (VertexMistake). Off for everything else; the value only.
   KernelFn<double> value_kernel = nullptr;
-  bool normals_by_model = false;
+  VertexMistake vertex_mistake = VertexMistake::none;
+  // The value with the transformed normal interpolated as it is (renormalised per fragment), not
+  // normalised per vertex first: a conforming shader may do either, and where the normals' lengths
+  // differ (a non-uniform scale) the two differ within the band. The catalogue draws a mistake
+  // both ways to match a shader's image.
+  bool raw_normals = false;
 };
 
 // The expected image. Images are stored top row first (as written to files); x right, y down.
