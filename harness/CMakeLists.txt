@@ -59,7 +59,7 @@ endforeach()
 
 shadecheck_layer(check
   SOURCES check/src/case_file.cpp check/src/case_reader.cpp check/src/compare.cpp check/src/precision.cpp check/src/runner.cpp
-          check/src/worker.cpp
+          check/src/worker.cpp check/src/sensitivity.cpp
   PUBLIC shadecheck::gl nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader)
 

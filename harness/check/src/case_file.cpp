@@ -92,7 +92,7 @@ void load_case(const Reader& r, const toml::table& doc, const std::string& text,
   c.file = r.file();
   c.file_hash = fnv1a64_hex(text);
   const toml::table& head = *r.table(doc, "case", true, "");
-  r.only(head, "[case]", {"name", "description", "targets", "band_ratio_limit", "band_ratio_why"});
+  r.only(head, "[case]", {"name", "description", "targets", "band_ratio_limit", "band_ratio_why", "detects", "blind_to", "blind_why"});
   c.name = r.req_string(head, "name", "[case]");
   if (const std::string why = name_problem(c.name); !why.empty()) r.fail(head.get("name"), "bad case 'name': " + why);
   c.description = r.opt_string(head, "description").value_or("");
@@ -106,6 +106,34 @@ void load_case(const Reader& r, const toml::table& doc, const std::string& text,
   } else if (head.get("band_ratio_why")) {
     r.fail(head.get("band_ratio_why"), "'band_ratio_why' without 'band_ratio_limit'");
   }
+  // The catalogued mistakes the case is meant to expose: checked against the computed
+  // sensitivity matrix by the tests (sensitivity.h)
+  // The catalogued mistakes the case is meant to expose, and those its effects would imply but
+  // it cannot show (with why): checked against the computed sensitivity matrix (sensitivity.h)
+  const auto mistakes = [&](const char* key, std::vector<ref::Mistake>& out) {
+    const toml::node* n = head.get(key);
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a || a->empty())
+      r.fail(n, fmt::format("'{}' must be a non-empty array of mistake names (shadecheck cases --sensitivity lists them)", key));
+    const std::vector<ref::Mistake> all = ref::all_mistakes();
+    for (const toml::node& e : *a) {
+      const auto s = e.value_exact<std::string>();
+      const auto it = std::find_if(all.begin(), all.end(), [&](ref::Mistake m) { return s && *s == ref::mistake_name(m); });
+      if (it == all.end()) {
+        std::string names;
+        for (ref::Mistake m : all) names += std::string(names.empty() ? "" : ", ") + ref::mistake_name(m);
+        r.fail(&e, fmt::format("'{}' entries are names of the mistake catalogue: {}", key, names));
+      }
+      out.push_back(*it);
+    }
+  };
+  mistakes("detects", c.detects);
+  mistakes("blind_to", c.blind_to);
+  c.blind_why = r.opt_string(head, "blind_why").value_or("");
+  if (!c.blind_to.empty() && c.blind_why.empty())
+    r.fail(head.get("blind_to"), "'blind_to' needs 'blind_why': why the case cannot show those mistakes");
+  if (c.blind_to.empty() && head.get("blind_why")) r.fail(head.get("blind_why"), "'blind_why' without 'blind_to'");
   c.targets = {Target::rgba32f, Target::rgba8};
   if (const toml::node* n = head.get("targets")) {
     const toml::array* a = n->as_array();

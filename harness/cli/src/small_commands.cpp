@@ -17,6 +17,7 @@
 #include "shadecheck/merge.h"
 #include "shadecheck/process.h"
 #include "shadecheck/report.h"
+#include "shadecheck/sensitivity.h"
 
 namespace shadecheck::cli {
 
@@ -24,11 +25,19 @@ namespace shadecheck::cli {
 struct CasesCommand {
   std::vector<std::string> list_paths;
   bool markdown = false;
+  bool sensitivity = false;
+  std::string target = "rgba32f";
 
   CLI::App* add(CLI::App& app) {
     CLI::App* cases = app.add_subcommand("cases", "List cases and mutants with their effect sets");
     cases->add_option("paths", list_paths, "case files or folders")->default_str("cases");
     cases->add_flag("--markdown", markdown, "print the cases x effects matrix as a Markdown table");
+    cases->add_flag("--sensitivity", sensitivity,
+                    "print the cases x mistakes matrix (Markdown): which catalogued mistakes each case's band tells "
+                    "from the correct shader, and the claims it does not bear out (exit 1)");
+    cases->add_option("--target", target, "--sensitivity: the target judged on")
+        ->check(CLI::IsMember({"rgba32f", "rgba8"}))
+        ->capture_default_str();
 
     return cases;
   }
@@ -37,6 +46,18 @@ struct CasesCommand {
     if (list_paths.empty()) list_paths = {"cases"};
     return guarded([&] {
       const Suite suite = load_suite(list_paths);
+      if (sensitivity) {
+        const std::vector<CaseSensitivity> rows =
+            suite_sensitivity(suite, target == "rgba8" ? Target::rgba8 : Target::rgba32f);
+        std::cout << sensitivity_markdown(rows);
+        int rc = 0;
+        for (std::size_t k = 0; k < rows.size(); ++k)
+          for (const std::string& why : unshown_claims(suite.cases[k], rows[k])) {
+            std::cerr << "shadecheck: " << suite.cases[k].file << ": " << why << "\n";
+            rc = 1;
+          }
+        return rc;
+      }
       std::cout << (markdown ? effects_matrix_markdown(suite) : case_list(suite));
       return 0;
     });

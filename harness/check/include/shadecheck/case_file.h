@@ -10,6 +10,7 @@
 #include "shadecheck/compare.h"
 #include "shadecheck/image.h"
 #include "shadecheck/reference/raster.h"
+#include "shadecheck/reference/mistakes.h"
 #include "shadecheck/reference/scene.h"
 #include "shadecheck/renderer.h"
 
@@ -31,6 +32,17 @@ struct CaseSpec {
   // case needs more than the default 4.
   double band_ratio_limit = 4.0;
   std::string band_ratio_why;
+  // [case] detects: the catalogued mistakes (reference/mistakes.h) the case is there to expose;
+  // a test holds each to the computed sensitivity matrix (sensitivity.h)
+  std::vector<ref::Mistake> detects;
+  // [case] blind_to / blind_why: mistakes its effects imply it shows but it cannot, and why (the
+  // book's per-vertex cube misses its own highlight at the vertices)
+  std::vector<ref::Mistake> blind_to;
+  std::string blind_why;
+  // Quantities the shader fixes in its own GLSL (an assignment's [assignment.constants], by
+  // quantity_name: "specular_light", "shininess", ...): the scene already holds the shader's
+  // values, and a shader that declares no uniform for them is not thereby not-applicable
+  std::vector<std::string> fixed_in_shader;
 
   [[nodiscard]] const Tolerance& tolerance(Target t) const {
     return t == Target::rgba8 ? tolerance_rgba8 : tolerance_rgba32f;
