@@ -189,9 +189,10 @@ TEST(Cli, CaseMatrixInTheDocsMatchesTheLibrary) {
   const Outcome r = shadecheck("cases '" + kCases + "' --markdown");
   EXPECT_EQ(r.rc, 0) << r.out;
   const std::string doc = read(kCases + "/../docs/case-matrix.md");
-  const auto table = doc.find("| case |");
+  const auto table = doc.find("| case |"), end = doc.find("\n# Cases x mistakes");
   ASSERT_NE(table, std::string::npos);
-  EXPECT_EQ(doc.substr(table), r.out) << "regenerate docs/case-matrix.md with: shadecheck cases cases --markdown";
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_EQ(doc.substr(table, end - table), r.out) << "regenerate docs/case-matrix.md with: shadecheck cases cases --markdown";
   EXPECT_NE(r.out.find("| `sphere.eight_lights_per_fragment` | 8 |"), std::string::npos) << r.out;
 }
 
@@ -204,6 +205,41 @@ TEST(Cli, CasesListsEffectsAndABadFileExits2) {
   const Outcome bad = shadecheck("cases '" + dir.write("bad.toml", "[case]\nname = 1\n") + "'");
   EXPECT_EQ(bad.rc, 2);
   EXPECT_NE(bad.out.find("bad.toml:2: 'name' must be a string"), std::string::npos) << bad.out;
+}
+
+// `cases --sensitivity`: the matrix for the cases given, and exit 1 naming the file where a case
+// claims what its matrix row does not show
+TEST(Cli, SensitivityPrintsTheMatrixAndAnUnshownClaimExits1) {
+  const Outcome ok = shadecheck("cases '" + kCases + "/books/guide_lighted_translated_rotated_cube.toml' --sensitivity");
+  EXPECT_EQ(ok.rc, 0) << ok.out;
+  EXPECT_NE(ok.out.find("| books.guide_lighted_translated_rotated_cube | x |"), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("| `normal_as_point` |"), std::string::npos) << ok.out;
+  TempDir dir;
+  std::string text = read(kCases + "/sphere/diffuse_per_vertex.toml");  // the golden shaders: no files beside it
+  text.insert(text.find("\n", text.find("name = ")) + 1, "detects = [\"model_matrix_for_normals\"]\n");
+  const std::string f = dir.write("claims.toml", text);
+  const Outcome bad = shadecheck("cases '" + f + "' --sensitivity");
+  EXPECT_EQ(bad.rc, 1) << bad.out;
+  EXPECT_NE(bad.out.find("claims.toml: sphere.diffuse_per_vertex: its 'detects' key claims it detects model_matrix_for_normals"),
+            std::string::npos)
+      << bad.out;
+}
+
+// `grade --check`: an assignment whose cases all have an identity model matrix cannot tell the
+// model matrix from the normal matrix, and its author is told so; a ready one is told nothing
+TEST(Cli, GradeCheckWarnsOfWhatAnAssignmentCannotTell) {
+  TempDir dir;
+  const std::string a = dir.write("lab.toml", "[assignment]\ntitle = \"lab\"\nfrequency = \"per-vertex\"\ncases_dir = \"" + kCases +
+                                                  "\"\n[[case]]\nname = \"seed.lighted_cube_ambient\"\npoints = 1\n");
+  const Outcome warn = shadecheck("grade --assignment '" + a + "' --check");
+  EXPECT_EQ(warn.rc, 1) << warn.out;
+  EXPECT_NE(warn.out.find("no case of this assignment can tell a shader where normals are transformed by the model matrix "
+                          "instead of the normal matrix (model_matrix_for_normals) from a correct one"),
+            std::string::npos)
+      << warn.out;
+  const Outcome ready = shadecheck("grade --assignment '" + kCases + "/../assignments/guide-ch08-directional-per-vertex.toml' --check");
+  EXPECT_EQ(ready.rc, 0) << ready.out;
+  EXPECT_NE(ready.out.find("4 case(s); 0 catalogued mistake(s) no case can detect"), std::string::npos) << ready.out;
 }
 
 TEST(Cli, BenchAccuracyPrintsItsTableAndWritesThePlot) {

@@ -87,14 +87,20 @@ TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
       {"wrong_reflect_sign", "reflect(l, n) is used for reflect(-l, n)"},
   };
   for (const auto& [sub, mistake] : named) {
+    // Said once, for the submission, with what to change; the cases that show it refer to it
     const nlohmann::json j = nlohmann::json::parse(read(out + "/" + sub + "/results.json"));
-    bool found = false;
+    const std::string o = j["output"].get<std::string>();
+    const auto at = o.find("Your images look like a known mistake (");
+    EXPECT_TRUE(at != std::string::npos && o.find(mistake, at) != std::string::npos) << sub << " not told: " << mistake << "\n" << o;
+    EXPECT_NE(o.find("What to change: "), std::string::npos) << o;
+    EXPECT_EQ(o.find(mistake, o.find(mistake) + 1), std::string::npos) << sub << ": told twice\n" << o;
+    bool referred = false;
     for (const auto& t : j["tests"]) {
-      const std::string o = t["output"].get<std::string>();
-      const auto at = o.find("This looks like a known mistake: ");
-      found = found || (at != std::string::npos && o.find(mistake, at) != std::string::npos);
+      const std::string to = t["output"].get<std::string>();
+      referred = referred || to.find("your image shows the known mistake named at the top") != std::string::npos;
+      EXPECT_EQ(to.find(mistake), std::string::npos) << sub << ": the case repeats the mistake\n" << to;
     }
-    EXPECT_TRUE(found) << sub << " not told: " << mistake;
+    EXPECT_TRUE(referred) << sub;
   }
   // and a correct one is never told a mistake
   EXPECT_EQ(read(out + "/good_reference/results.json").find("known mistake"), std::string::npos);
@@ -107,7 +113,19 @@ TEST(Grade, TheBatchGetsFullMarksWhereCorrectAndLosesPointsWhereWrong) {
     for (const char* k : {"name", "score", "max_score", "status", "output", "visibility"}) EXPECT_TRUE(t.contains(k)) << k;
   }
   EXPECT_EQ(gs["tests"][0]["status"], "failed");
-  EXPECT_NE(gs["tests"][0]["output"].get<std::string>().find("Worst pixels:\n  ("), std::string::npos) << gs["tests"][0]["output"];
+  EXPECT_NE(gs["tests"][0]["output"].get<std::string>().find("Worst pixels (image coordinates, origin top-left):\n  ("), std::string::npos) << gs["tests"][0]["output"];
+  // The student's report: the mistake once at the top with what to change, every error map with
+  // its legend, the comparator's numbers folded away
+  const std::string wrong_html = read(out + "/wrong_unclamped/report.html");
+  EXPECT_NE(wrong_html.find("<div class=\"finding\"><b>Your images look like a known mistake"), std::string::npos);
+  EXPECT_NE(wrong_html.find("<b>What to change:</b> clamp the cosine"), std::string::npos);
+  std::size_t maps = 0, legends = 0;
+  for (auto at = wrong_html.find("alt=\"error map\""); at != std::string::npos; at = wrong_html.find("alt=\"error map\"", at + 1)) ++maps;
+  for (auto at = wrong_html.find("<b>Error map:</b>"); at != std::string::npos; at = wrong_html.find("<b>Error map:</b>", at + 1)) ++legends;
+  EXPECT_EQ(maps, 5u);
+  EXPECT_EQ(legends, maps);
+  EXPECT_NE(wrong_html.find("<details><summary>Details"), std::string::npos);
+  EXPECT_LT(wrong_html.find("<b>Where:</b>"), wrong_html.find("<details>"));
   const std::string html = read(out + "/good_js/report.html");
   EXPECT_NE(html.find("<img src=\""), std::string::npos);
   EXPECT_TRUE(fs::exists(out + "/good_js/sphere.phong_point_per_fragment/rgba32f/actual.png"));
@@ -239,11 +257,8 @@ TEST(RunAndGrade, AgreeOnEveryLibraryCaseWithItsOwnShaders) {
       std::map<std::string, std::string> by_run, by_grade;
       const nlohmann::json rj = nlohmann::json::parse(read(t.str() + "/r/results.json"));
       for (const auto& r : rj["results"]) by_run[r["case"].get<std::string>()] = r["verdict"].get<std::string>();
-      const nlohmann::json gj = nlohmann::json::parse(read(t.str() + "/g/sub/results.json"));
-      for (const auto& c : gj["tests"]) {
-        const std::string out = c["output"].get<std::string>();
-        by_grade[c["name"].get<std::string>()] = out.substr(0, out.find(':'));
-      }
+      const nlohmann::json gj = nlohmann::json::parse(read(t.str() + "/g/sub/grade.json"));
+      for (const auto& c : gj["cases"]) by_grade[c["name"].get<std::string>()] = c["verdict"].get<std::string>();
       for (const auto& [name, file] : members) {
         EXPECT_EQ(by_grade[name], by_run[name]) << name << " [" << target << "]\nrun:\n" << ru.out << "\ngrade:\n" << gr.out;
         ++compared;

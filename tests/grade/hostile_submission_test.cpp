@@ -72,6 +72,20 @@ TEST(HostileAssignment, EveryBadValueIsAnErrorWithItsLine) {
   EXPECT_EQ(assignment_error(dir, "timeout = nan\n[[case]]\nname = \"x\"\n"), "a.toml:3: 'timeout' must be finite");
   EXPECT_EQ(assignment_error(dir, "timeout = 1e9\n[[case]]\nname = \"x\"\n"), "a.toml:3: 'timeout' must lie in (0, 3600] seconds");
   EXPECT_EQ(assignment_error(dir, "[[case]]\nname = \"x\"\npoints = 2.5\n"), "no error");
+  // [assignment.constants]: each value of its shape, each key known
+  const auto constants = [&](const std::string& line) {
+    return assignment_error(dir, "[assignment.constants]\n" + line + "\n[[case]]\nname = \"x\"\n");
+  };
+  EXPECT_EQ(constants("ks = [0.5, 0.5]"), "a.toml:4: 'ks' must be an array of 3 numbers (r, g, b)");
+  EXPECT_EQ(constants("ks = [0.5, \"a\", 0.5]"), "a.toml:4: 'ks' must be an array of 3 numbers (r, g, b)");
+  EXPECT_EQ(constants("specular_light = [1, 1, -1]"), "a.toml:4: 'specular_light' components must lie in [0, 1e6]");
+  EXPECT_EQ(constants("shininess = -3"), "a.toml:4: 'shininess' must lie in [0, 1e6]");
+  EXPECT_EQ(constants("shininess = \"32\""), "a.toml:4: 'shininess' must be a number");
+  EXPECT_EQ(constants("kss = [1, 1, 1]"),
+            "a.toml:4: unknown key 'kss' in [assignment.constants] (known: ks, specular_light, ambient_light, shininess)");
+  EXPECT_EQ(assignment_error(dir, "constants = 3\n[[case]]\nname = \"x\"\n"),
+            "a.toml:3: 'constants' must be a table: [assignment.constants]");
+  EXPECT_EQ(constants("ks = [0.5, 0.5, 0.5]\nshininess = 32"), "no error");
 }
 
 }  // namespace

@@ -41,7 +41,8 @@ bool has_quantity(const Program& p, const Profile& profile, Quantity q) {
 
 // Where the profile and the uniforms the shader declares cannot express an effect of the case,
 // the case is not applicable to the shader, for this reason (PROFILES.md).
-std::string not_applicable_reason(const Program& p, const Profile& profile, const ref::Scene& s) {
+std::string not_applicable_reason(const Program& p, const Profile& profile, const ref::Scene& s,
+                                  const std::vector<std::string>& fixed, std::string& unused) {
   const ref::Effects fx = ref::derive_effects(s);
   const auto has = [&](Quantity q) { return has_quantity(p, profile, q); };
   // A profile without a view direction cannot express a viewer at infinity (its shaders aim v
@@ -57,29 +58,40 @@ std::string not_applicable_reason(const Program& p, const Profile& profile, cons
     return "profile " + profile.name + " takes single-light cases; the case has " + std::to_string(s.lights.size()) + " lights";
   if (!icg && !s.material.base_from_vertex && s.material.ka != s.material.kd)
     return "profile webgl-guide gives k_a = k_d = the base colour; the case's k_a and k_d differ";
-  if (!icg && s.model != ref::dmat4(1.0) && !has(Quantity::model_matrix) && !has(Quantity::normal_matrix4))
+  if (!icg && s.model != ref::dmat4(1.0) && !has(Quantity::model_matrix) && !has(Quantity::normal_matrix4)) {
+    // Declared in the text but unused: the normal is never transformed (a mistake, named)
+    for (const ShaderFile* f : {&p.vertex, &p.fragment})
+      if (const int line = declaration_line(f->text, "u_NormalMatrix", true); line > 0) {
+        unused = "normal_not_transformed";
+        return fmt::format("u_NormalMatrix is declared at {}:{}, but the output does not depend on it (the compiler "
+                           "removed it as unused), so the normals are not transformed and the shader takes only scenes "
+                           "whose model matrix is the identity; this case's is not",
+                           f->path, f->lines.to_file(line));
+      }
     return "the shader declares neither u_ModelMatrix nor u_NormalMatrix, so it takes only scenes whose model "
            "matrix is the identity; this case's is not";
+  }
   struct Need {
     bool needed;
     Quantity webgl, icg_q;
     const char* what;
+    const char* left_out = nullptr;  // the catalogue's mistake where its uniform is declared but unused
   };
   const Need needs[] = {
-      {fx.has(ref::kAmbient) || fx.has(ref::kGlobalAmbient), Quantity::ambient_light, Quantity::ambient_product, "ambient light"},
+      {fx.has(ref::kAmbient) || fx.has(ref::kGlobalAmbient), Quantity::ambient_light, Quantity::ambient_product, "ambient light", "no_ambient"},
       {fx.has(ref::kDiffuse), Quantity::light_color, Quantity::diffuse_product, "a diffuse light colour"},
-      {fx.has(ref::kSpecular), Quantity::specular_light, Quantity::specular_product, "a specular term"},
+      {fx.has(ref::kSpecular), Quantity::specular_light, Quantity::specular_product, "a specular term", "no_specular"},
       {fx.has(ref::kSpecular), Quantity::shininess, Quantity::shininess, "a shininess"},
       {fx.has(ref::kSpecular) && !icg, Quantity::eye_position, Quantity::eye_position, "the eye position"},
       {fx.has(ref::kPoint), Quantity::light_position, Quantity::light_position_eye, "a point light's position"},
       {fx.has(ref::kDirectional) && fx.has(ref::kDiffuse), Quantity::light_direction, Quantity::light_position_eye,
        "a directional light"},
-      {fx.has(ref::kAttenuation), Quantity::attenuation, Quantity::attenuation, "a distance term"},
+      {fx.has(ref::kAttenuation), Quantity::attenuation, Quantity::attenuation, "a distance term", "no_attenuation"},
   };
   for (const Need& n : needs) {
     if (!n.needed) continue;
     const Quantity q = icg ? n.icg_q : n.webgl;
-    if (has(q)) continue;
+    if (has(q) || std::find(fixed.begin(), fixed.end(), quantity_name(q)) != fixed.end()) continue;
     std::string name;
     for (const ProfileEntry& e : profile.entries)
       if (e.quantity == q) name = e.name;
@@ -90,10 +102,12 @@ std::string not_applicable_reason(const Program& p, const Profile& profile, cons
       for (const auto& [alias, canonical] : profile.aliases)
         if (canonical == name) names.push_back(alias);
       for (const std::string& nm : names)
-        if (const int line = declaration_line(f->text, nm, true); line > 0)
+        if (const int line = declaration_line(f->text, nm, true); line > 0) {
+          if (n.left_out) unused = n.left_out;
           return fmt::format("the case calls for {}: {} is declared at {}:{}, but the output does not depend on it (the "
                              "compiler removed it as unused), so {} is missing from the image",
                              n.what, nm, f->path, f->lines.to_file(line), n.what);
+        }
     }
     return "the case calls for " + std::string(n.what) + " but the shader declares no " + name;
   }
@@ -172,7 +186,7 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
     const Program& prog = renderer.program(vs, fs);  // compiled once per source text, then cached
     r.time.compile = since(t0);
     renderer.check_interface(prog, profile, c.scene, c.file);
-    if (std::string why = not_applicable_reason(prog, profile, c.scene); !why.empty()) {
+    if (std::string why = not_applicable_reason(prog, profile, c.scene, c.fixed_in_shader, r.term_left_out); !why.empty()) {
       r.verdict = Verdict::not_applicable;
       r.reason = why;
       return r;

@@ -35,7 +35,7 @@ struct GradeCommand {
   std::string assignment_file;
   std::vector<std::string> submissions;
   GradeOptions gopt;
-  bool grade_no_images = false, gradescope = false;
+  bool grade_no_images = false, gradescope = false, check_only = false;
   CLI::Option* grade_out = nullptr;
 
   CLI::App* add(CLI::App& app) {
@@ -52,6 +52,9 @@ struct GradeCommand {
         ->check(CLI::IsMember({"osmesa", "egl"}))
         ->capture_default_str();
     grade->add_flag("--no-images", grade_no_images, "no images in the reports");
+    grade->add_flag("--check", check_only,
+                    "check the assignment alone: its file, its cases, and which catalogued mistakes none of its cases can "
+                    "tell from a correct shader (exit 1 where some)");
 
     return grade;
   }
@@ -64,6 +67,17 @@ struct GradeCommand {
       if (submissions.empty()) submissions = {"/autograder/submission"};
       if (grade_out->count() == 0) gopt.out_dir = "/autograder/results";
     }
+    if (check_only) {
+      return guarded([&] {
+        const Assignment a = load_assignment(assignment_file);
+        const std::vector<CaseSpec> cases = assignment_cases(a);
+        const std::vector<std::string> warnings = assignment_warnings(a, cases);
+        for (const std::string& w : warnings) std::cout << "warning: " << w << "\n";
+        std::cout << fmt::format("{}: {} case(s); {} catalogued mistake(s) no case can detect\n", a.file, cases.size(),
+                                 warnings.size());
+        return warnings.empty() ? 0 : 1;
+      });
+    }
     if (submissions.empty()) {
       std::cerr << "shadecheck: grade needs a submission (a folder or a file), or --gradescope\n";
       return 2;
@@ -72,6 +86,9 @@ struct GradeCommand {
     const std::size_t fds_at_start = open_descriptors();
     const int rc = guarded([&] {
       const Assignment a = load_assignment(assignment_file);
+      // The author hears what the assignment cannot tell, before a batch is graded (not in the
+      // students' reports; `--check` gives the same alone)
+      for (const std::string& w : assignment_warnings(a, assignment_cases(a))) std::cerr << "shadecheck: warning: " << w << "\n";
       const std::vector<SubmissionGrade> grades = shadecheck::grade(a, submissions, gopt);
       if (gradescope && grades.size() == 1) {
         // Exactly where Gradescope reads it
@@ -87,11 +104,18 @@ struct GradeCommand {
                                                       : g.status + ": " + terminal_safe(g.message));
         if (g.status == "graded" && !g.message.empty()) std::cout << "    " << terminal_safe(g.message) << "\n";
         for (const std::string& n : g.notes) std::cout << "    note: " << terminal_safe(n) << "\n";
+        for (const Finding& f : g.findings)
+          std::cout << fmt::format("    mistake ({} of {} cases): {}\n        change: {}\n", f.cases.size(), g.cases.size(),
+                                   f.what, f.fix);
         for (const CaseGrade& c : g.cases) {
+          const bool ok = c.points >= c.max_points;
           std::cout << fmt::format("    {:<14} {:<40} {:>5g} / {:<5g} {}\n", c.verdict, c.name, c.points, c.max_points,
-                                   terminal_safe(c.points >= c.max_points ? c.attribution : c.reason));
-          if (c.points < c.max_points && !c.mistake.empty()) std::cout << "                   looks like: " << c.mistake << "\n";
-          if (c.points < c.max_points && !c.attribution.empty()) std::cout << "                   terms: " << c.attribution << "\n";
+                                   terminal_safe(c.summary));
+          if (!ok && !c.mistake.empty() && c.summary.find(c.mistake) == std::string::npos)
+            std::cout << "                   looks like: " << c.mistake << "\n";
+          if (!ok && !c.where.empty()) std::cout << "                   where: " << c.where << "\n";
+          if (!ok && c.reason != c.summary) std::cout << "                   comparator: " << terminal_safe(c.reason) << "\n";
+          if (!ok && !c.attribution.empty()) std::cout << "                   terms: " << c.attribution << "\n";
         }
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

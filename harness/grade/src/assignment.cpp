@@ -12,6 +12,8 @@
 #include "shadecheck/case_file.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/profile.h"
+#include "shadecheck/reference/mistakes.h"
+#include "shadecheck/sensitivity.h"
 
 namespace shadecheck {
 
@@ -61,7 +63,7 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
   if (!t) throw InputError(path, 1, "an assignment file needs an [assignment] table");
   for (const auto& [k, v] : *t) {
     static const char* known[] = {"title", "profile", "profile_file", "specular", "frequency", "cases_dir", "target",
-                                  "timeout", "memory_mb", "precision"};
+                                  "timeout", "memory_mb", "precision", "constants"};
     const std::string_view key = k.str();
     if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return key == x; }))
       throw InputError(path, line_of(&v), fmt::format("unknown key '{}' in [assignment]", k.str()));
@@ -92,6 +94,41 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
     if (*tg != "rgba8" && *tg != "rgba32f") throw InputError(path, line_of(t->get("target")), "'target' is rgba8 or rgba32f");
     a.target = *tg == "rgba8" ? Target::rgba8 : Target::rgba32f;
   }
+  if (const toml::node* cn = t->get("constants")) {
+    const toml::table* ct = cn->as_table();
+    if (!ct) throw InputError(path, line_of(cn), "'constants' must be a table: [assignment.constants]");
+    const auto rgb = [&](const char* key) -> std::optional<ref::dvec3> {
+      const toml::node* n = ct->get(key);
+      if (!n) return std::nullopt;
+      const toml::array* arr = n->as_array();
+      ref::dvec3 v(0.0);
+      if (!arr || arr->size() != 3)
+        throw InputError(path, line_of(n), fmt::format("'{}' must be an array of 3 numbers (r, g, b)", key));
+      for (std::size_t i = 0; i < 3; ++i) {
+        const toml::node& e = *arr->get(i);
+        if (!e.is_integer() && !e.is_floating_point())
+          throw InputError(path, line_of(&e), fmt::format("'{}' must be an array of 3 numbers (r, g, b)", key));
+        v[static_cast<int>(i)] = *e.value<double>();
+        if (!(std::isfinite(v[static_cast<int>(i)]) && v[static_cast<int>(i)] >= 0.0 && v[static_cast<int>(i)] <= 1e6))
+          throw InputError(path, line_of(&e), fmt::format("'{}' components must lie in [0, 1e6]", key));
+      }
+      return v;
+    };
+    for (const auto& [k, v] : *ct) {
+      static const char* known[] = {"ks", "specular_light", "ambient_light", "shininess"};
+      if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return k.str() == x; }))
+        throw InputError(path, line_of(&v),
+                         fmt::format("unknown key '{}' in [assignment.constants] (known: ks, specular_light, ambient_light, "
+                                     "shininess)",
+                                     k.str()));
+    }
+    a.constants.ks = rgb("ks");
+    a.constants.specular_light = rgb("specular_light");
+    a.constants.ambient_light = rgb("ambient_light");
+    a.constants.shininess = num(*ct, "shininess");
+    if (a.constants.shininess && !(*a.constants.shininess >= 0.0 && *a.constants.shininess <= 1e6))
+      throw InputError(path, line_of(ct->get("shininess")), "'shininess' must lie in [0, 1e6]");
+  }
   a.timeout_seconds = num(*t, "timeout").value_or(5.0);
   a.memory_mb = num(*t, "memory_mb").value_or(2048.0);
   if (!(a.timeout_seconds > 0.0 && a.timeout_seconds <= 3600.0))
@@ -120,4 +157,52 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
   }
   return a;
 }
+
+std::vector<CaseSpec> assignment_cases(const Assignment& a) {
+  const Suite suite = load_suite({a.cases_dir});
+  std::vector<CaseSpec> cases;
+  const AssignmentConstants& k = a.constants;
+  for (const AssignmentCase& ac : a.cases) {
+    const auto it = std::find_if(suite.cases.begin(), suite.cases.end(), [&](const CaseSpec& c) { return c.name == ac.name; });
+    if (it == suite.cases.end()) throw InputError(a.file, 0, "case '" + ac.name + "' is not in the library " + a.cases_dir);
+    CaseSpec c = *it;
+    c.profile = a.profile;  // the frame the shaders work in, for the bands and the mistakes
+    ref::Scene& s = c.scene;
+    if (a.specular) s.specular_model = *a.specular;
+    if (a.frequency) s.frequency = *a.frequency;
+    // The shader's own values stand in the scene, and their uniforms are not asked for
+    if (k.ks) s.material.ks = *k.ks;
+    if (k.shininess) s.material.shininess = *k.shininess;
+    if (k.specular_light)
+      for (ref::Light& l : s.lights) l.specular = *k.specular_light;
+    if (k.ambient_light) {
+      s.global_ambient = *k.ambient_light;
+      for (ref::Light& l : s.lights) l.ambient = ref::dvec3(0.0);
+    }
+    if (k.ks || k.specular_light) c.fixed_in_shader.insert(c.fixed_in_shader.end(), {"specular_light", "specular_product"});
+    if (k.shininess) c.fixed_in_shader.emplace_back("shininess");
+    if (k.ambient_light) c.fixed_in_shader.insert(c.fixed_in_shader.end(), {"ambient_light", "ambient_product"});
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
+std::vector<std::string> assignment_warnings(const Assignment& a, const std::vector<CaseSpec>& cases) {
+  std::vector<CaseSensitivity> rows;
+  for (const CaseSpec& c : cases) rows.push_back(case_sensitivity(c, a.target));
+  std::vector<std::string> out;
+  for (ref::Mistake m : ref::all_mistakes()) {
+    bool possible = false, detected = false;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      possible = possible || ref::mistake_possible(m, cases[i].scene);
+      detected = detected || rows[i].detects(m);
+    }
+    if (possible && !detected)
+      out.push_back(fmt::format("{}: no case of this assignment can tell a shader where {} ({}) from a correct one: add a "
+                                "case that shows it (docs/case-matrix.md lists the cases that detect each mistake)",
+                                a.file, ref::mistake_description(m), ref::mistake_name(m)));
+  }
+  return out;
+}
+
 }  // namespace shadecheck

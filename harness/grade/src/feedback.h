@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <string>
 
+#include "shadecheck/grade.h"
 #include "shadecheck/image.h"
 #include "shadecheck/reference/raster.h"
 
@@ -12,6 +13,12 @@ namespace shadecheck {
 
 // "your shader outputs NaN at 1200 of 3000 compared pixels, first at (42, 80): ..." with the
 // usual causes for the terms the scene has
+// The first line a student reads about a failed case: the mistake the image looks like, or how
+// the terms of the image differ from the model's where the fit says so, or that it differs.
+std::string student_summary(const NamedMistake& nm, const Attribution& at);
+// ... and about a case that passes: "correct", or correct within the looser band (warn)
+std::string student_pass(Verdict v);
+
 std::string nonfinite_reason(const ref::Scene& scene, const ref::Expected& ex, const Image& act, std::size_t count);
 
 }  // namespace shadecheck

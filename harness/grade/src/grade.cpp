@@ -57,7 +57,8 @@ nlohmann::json number_json(double v) {
 nlohmann::json to_json(const CaseGrade& g) {
   return {{"name", g.name},     {"points", g.points},         {"max_points", g.max_points},      {"verdict", g.verdict},
           {"reason", g.reason}, {"attribution", g.attribution}, {"log", g.log},                  {"max_error", number_json(g.max_error)},
-          {"images", g.images}, {"seconds", g.seconds},       {"mistake", g.mistake},            {"worst", g.worst}};
+          {"images", g.images}, {"seconds", g.seconds},       {"mistake", g.mistake},            {"worst", g.worst},
+          {"summary", g.summary}, {"where", g.where},         {"fix", g.fix},                    {"mistake_names", g.mistake_names}};
 }
 // What a child sends as one line; a line that is not such a record is a message of its own,
 // never an exception in the parent.
@@ -96,6 +97,8 @@ std::optional<CaseGrade> from_json(const std::string& line, std::string& why) {
   };
   const bool ok = text("name", g.name) && text("verdict", g.verdict) && text("reason", g.reason) &&
                   text("attribution", g.attribution) && text("log", g.log) && text("mistake", g.mistake) &&
+                  text("summary", g.summary) && text("where", g.where) && text("fix", g.fix) &&
+                  texts("mistake_names", g.mistake_names) &&
                   number("points", g.points) && number("max_points", g.max_points) && number("max_error", g.max_error) &&
                   number("seconds", g.seconds) && texts("images", g.images) && texts("worst", g.worst);
   if (!ok || g.verdict.empty() || !std::isfinite(g.points) || !std::isfinite(g.max_points)) {
@@ -211,12 +214,31 @@ std::string mediump_stage(const Assignment& a, const GradeOptions& opt, const Su
                                                                  : fmt::format("{:.6g}", w.actual)));
         if (r.cmp.nonfinite > 0) {
           // NaN or Inf: named as what it is, where it is, and what usually makes it
-          g.reason = nonfinite_reason(c.scene, ex, r.actual, r.cmp.nonfinite) + " (" + r.reason + ")";
+          g.summary = nonfinite_reason(c.scene, ex, r.actual, r.cmp.nonfinite);
+          g.reason = g.summary + " (" + r.reason + ")";
         } else {
-          g.attribution = attribute_terms(ex, r.actual).describe();
-          if (!ok) g.mistake = name_the_mistake(c.scene, ex, r.actual, a.target);
+          const Attribution at = attribute_terms(ex, r.actual);
+          g.attribution = at.describe();
+          if (!ok) {
+            const NamedMistake nm = name_the_mistake(c.scene, ex, r.actual, a.target, builtin_profile(a.profile)->eye_space());
+            g.mistake = nm.what;
+            g.fix = nm.fix;
+            for (ref::Mistake m : nm.mistakes) g.mistake_names.emplace_back(ref::mistake_name(m));
+            g.where = where_wrong(ex, r.actual, a.target);
+            g.summary = student_summary(nm, at);
+          }
         }
       }
+      if (!r.term_left_out.empty()) {
+        // the term's uniform is declared and unused: the shader leaves the term out
+        for (ref::Mistake m : ref::all_mistakes())
+          if (r.term_left_out == ref::mistake_name(m)) {
+            g.mistake = ref::mistake_description(m);
+            g.fix = ref::mistake_fix(m);
+            g.mistake_names = {r.term_left_out};
+          }
+      }
+      if (g.summary.empty()) g.summary = ok ? student_pass(r.verdict) : g.reason;
       g.points = ok ? g.max_points : 0.0;
       g.seconds = since(t0);
       const std::string line = line_of_json(to_json(g));
@@ -250,6 +272,7 @@ void say_once(SubmissionGrade& g) {
   for (CaseGrade& c : g.cases) {
     c.reason = first.verdict == "compile-error" ? "the shaders do not compile (the error is above, once for every case)"
                                                 : "the shaders' interface does not fit the profile (above, once for every case)";
+    c.summary = c.reason;
     c.log.clear();
   }
 }
@@ -257,17 +280,94 @@ void say_once(SubmissionGrade& g) {
 // Written whole or not at all (a temporary beside it, renamed over it)
 void write_file(const std::string& path, const std::string& text) { write_file_atomic(path, text); }
 
+// Each named mistake once for the submission, with the cases it shows in: cases that name a
+// mistake in common are one finding, naming what all of them name (reflect(l, n) and a reversed
+// v draw the same highlight; a case without one names the missing term as well)
+void collect_findings(SubmissionGrade& g) {
+  for (const CaseGrade& c : g.cases) {
+    if (c.mistake_names.empty() || c.points >= c.max_points) continue;
+    const auto shared = [&](const Finding& f) {
+      return std::any_of(f.names.begin(), f.names.end(), [&](const std::string& n) {
+        return std::find(c.mistake_names.begin(), c.mistake_names.end(), n) != c.mistake_names.end();
+      });
+    };
+    auto it = std::find_if(g.findings.begin(), g.findings.end(), shared);
+    if (it == g.findings.end()) {
+      it = g.findings.insert(g.findings.end(), Finding{c.mistake_names, {}, c.fix, {}});
+    } else {
+      std::vector<std::string> both;
+      for (const std::string& n : it->names)
+        if (std::find(c.mistake_names.begin(), c.mistake_names.end(), n) != c.mistake_names.end()) both.push_back(n);
+      it->names = both;
+    }
+    it->cases.push_back(c.name);
+  }
+  for (Finding& f : g.findings) {
+    const std::vector<ref::Mistake> all = ref::all_mistakes();
+    for (const std::string& n : f.names)
+      for (ref::Mistake m : all)
+        if (n == ref::mistake_name(m)) {
+          if (f.what.empty()) f.fix = ref::mistake_fix(m);
+          f.what += std::string(f.what.empty() ? "" : "; or, the same image: ") + ref::mistake_description(m);
+        }
+  }
+}
+
+std::string verdict_word(const CaseGrade& c) {
+  if (c.verdict == "pass" || c.verdict == "undefined-only") return "correct";
+  if (c.verdict == "warn") return "correct (quality warning)";
+  if (c.verdict == "fail") return "wrong";
+  return c.verdict;
+}
+
+// What a student reads about one case: what is wrong, where, what to change; a mistake already
+// said for the submission is referred to, not repeated
+std::string student_text(const CaseGrade& c) {
+  std::string out = verdict_word(c) + ": ";
+  if (!c.mistake.empty() && c.points < c.max_points) out += "your image shows the known mistake named at the top";
+  else out += c.summary.empty() ? c.reason : c.summary;
+  if (!c.where.empty()) out += "\nWhere: " + c.where;
+  return out;
+}
+
+// The course staff's view of a case: the comparator's reason, the terms, the worst pixels
+std::string staff_text(const CaseGrade& c) {
+  std::string out;
+  if (!c.reason.empty() && c.reason != c.summary) out += "Comparator: " + c.reason + "\n";
+  if (!c.attribution.empty()) out += "Terms: " + c.attribution + "\n";
+  if (c.points < c.max_points && !c.worst.empty()) {
+    out += "Worst pixels (image coordinates, origin top-left):\n";
+    for (const std::string& w : c.worst) out += "  " + w + "\n";
+  }
+  return out;
+}
+
+std::string findings_text(const SubmissionGrade& g) {
+  std::string out;
+  for (const Finding& f : g.findings) {
+    out += fmt::format("Your images look like a known mistake ({} of {} cases): {}.", f.cases.size(), g.cases.size(), f.what);
+    if (!f.fix.empty()) out += " What to change: " + f.fix + ".";
+    out += "\n";
+  }
+  return out;
+}
+
+// The whole grade, for scripts (every field of every case; findings by the catalogue's names)
+nlohmann::json grade_json(const SubmissionGrade& g) {
+  nlohmann::json cases = nlohmann::json::array(), findings = nlohmann::json::array();
+  for (const CaseGrade& c : g.cases) cases.push_back(to_json(c));
+  for (const Finding& f : g.findings) findings.push_back({{"names", f.names}, {"what", f.what}, {"fix", f.fix}, {"cases", f.cases}});
+  return {{"name", g.name},       {"path", g.path},   {"status", g.status}, {"message", g.message},
+          {"score", g.score},     {"max_score", g.max_score}, {"notes", g.notes}, {"findings", findings},
+          {"cases", cases},       {"seconds", g.seconds}};
+}
+
 // Gradescope's autograder results.json
 nlohmann::json gradescope(const SubmissionGrade& g) {
   nlohmann::json tests = nlohmann::json::array();
   for (const CaseGrade& c : g.cases) {
-    std::string out = c.verdict + ": " + c.reason;
-    if (!c.mistake.empty()) out += "\nThis looks like a known mistake: " + c.mistake;
-    if (c.points < c.max_points && !c.worst.empty()) {
-      out += "\nWorst pixels:";
-      for (const std::string& w : c.worst) out += "\n  " + w;
-    }
-    if (!c.attribution.empty()) out += "\nTerms: " + c.attribution;
+    std::string out = student_text(c);
+    if (const std::string staff = staff_text(c); !staff.empty()) out += "\n\nDetails:\n" + staff;
     if (!c.log.empty()) out += "\n" + c.log;
     tests.push_back({{"name", c.name},
                      {"score", c.points},
@@ -277,6 +377,7 @@ nlohmann::json gradescope(const SubmissionGrade& g) {
                      {"visibility", "visible"}});
   }
   std::string output = g.status == "graded" ? fmt::format("{:g} of {:g} points", g.score, g.max_score) : g.message;
+  if (const std::string f = findings_text(g); !f.empty()) output += "\n" + f;
   if (g.status == "graded" && !g.message.empty()) output += "\n" + g.message;
   if (!g.log.empty()) output += "\n" + g.log;
   for (const std::string& n : g.notes) output += "\nNote: " + n;
@@ -288,38 +389,81 @@ nlohmann::json gradescope(const SubmissionGrade& g) {
           {"tests", tests}};
 }
 
+// The error map's colours (report.cpp's write_case_images), said beside every error map
+std::string heat_legend(Target t) {
+  const std::string unit = t == Target::rgba8 ? "1 LSB (1/255)" : "1e-5";
+  return "<div class=\"legend\"><b>Error map:</b> "
+         "<span class=\"sw\" style=\"background:#000\"></span> exact "
+         "<span class=\"sw\" style=\"background:linear-gradient(90deg,#00f,#0f0)\"></span> off by up to " + unit +
+         " <span class=\"sw\" style=\"background:linear-gradient(90deg,#ff0,#f00)\"></span> more than " + unit +
+         " (red: ten times or more) "
+         "<span class=\"sw\" style=\"background:#f0f\"></span> left open by GLSL (not compared) "
+         "<span class=\"sw\" style=\"background:#595959\"></span> edge pixel (not compared) "
+         "<span class=\"sw\" style=\"background:#141414\"></span> background</div>";
+}
+
 std::string html_report(const Assignment& a, const SubmissionGrade& g, const Submission* sub) {
   std::string h = "<!doctype html><meta charset=\"utf-8\"><title>" + html_escape(a.title + ": " + g.name) + "</title>\n";
-  h += "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}img{width:256px;image-rendering:pixelated;"
-       "margin-right:6px}pre{background:#f4f4f4;padding:8px;overflow:auto}.pass{color:#070}.fail{color:#a00}</style>\n";
+  h += "<style>body{font-family:sans-serif;max-width:1100px;margin:auto;padding:0 12px}img{width:256px;"
+       "image-rendering:pixelated;margin-right:6px}pre{background:#f4f4f4;padding:8px;overflow:auto}.pass{color:#070}"
+       ".fail{color:#a00}.finding{background:#fff4e0;border-left:4px solid #e90;padding:6px 10px;margin:8px 0}"
+       ".legend{font-size:90%;margin:4px 0 10px}.sw{display:inline-block;width:28px;height:12px;border:1px solid #888;"
+       "vertical-align:middle;margin:0 3px 0 10px}details{margin:6px 0 14px}summary{cursor:pointer;color:#555}"
+       "figure{display:inline-block;margin:0 8px 0 0}.ln{color:#999;user-select:none}</style>\n";
   h += "<h1>" + html_escape(a.title) + "</h1><h2>" + html_escape(g.name) + ": " +
        fmt::format("{:g} / {:g}", g.score, g.max_score) + "</h2>\n";
+  for (const Finding& f : g.findings) {
+    h += "<div class=\"finding\"><b>" + fmt::format("Your images look like a known mistake ({} of {} cases):", f.cases.size(),
+                                                      g.cases.size()) +
+         "</b> " + html_escape(f.what) + ".";
+    if (!f.fix.empty()) h += "<br><b>What to change:</b> " + html_escape(f.fix) + ".";
+    h += "</div>\n";
+  }
+  if (g.status == "graded" && g.score >= g.max_score && !g.cases.empty())
+    h += "<p class=\"pass\"><b>Every case is correct.</b></p>\n";
   if (!g.message.empty()) h += "<p class=\"fail\">" + html_escape(g.message) + "</p>\n";
   if (!g.log.empty()) h += "<pre>" + html_escape(g.log) + "</pre>\n";
   for (const std::string& n : g.notes) h += "<p><i>Note:</i> " + html_escape(n) + "</p>\n";
   for (const CaseGrade& c : g.cases) {
     const bool ok = c.points >= c.max_points;
-    h += "<h3 class=\"" + std::string(ok ? "pass" : "fail") + "\">" + html_escape(c.name) + ": " + html_escape(c.verdict) +
-         fmt::format(" ({:g} / {:g})", c.points, c.max_points) + "</h3>\n<p>" + html_escape(c.reason) + "</p>\n";
-    if (!c.mistake.empty()) h += "<p><b>This looks like a known mistake:</b> " + html_escape(c.mistake) + "</p>\n";
-    if (!c.attribution.empty()) h += "<p>Terms in your image: " + html_escape(c.attribution) + "</p>\n";
+    h += "<h3 class=\"" + std::string(ok ? "pass" : "fail") + "\">" + html_escape(c.name) + ": " + html_escape(verdict_word(c)) +
+         fmt::format(" ({:g} / {:g})", c.points, c.max_points) + "</h3>\n";
+    const std::string text = student_text(c);
+    const std::size_t nl = text.find('\n');
+    h += "<p>" + html_escape(text.substr(text.find(": ") + 2, nl == std::string::npos ? std::string::npos : nl - text.find(": ") - 2)) +
+         "</p>\n";
+    if (!c.where.empty()) h += "<p><b>Where:</b> " + html_escape(c.where) + "</p>\n";
     std::string imgs;
-    for (const std::string& f : c.images)
-      if (f.size() > 4 && f.compare(f.size() - 4, 4, ".png") == 0)
-        imgs += "<figure style=\"display:inline-block\"><img src=\"" + html_escape(f) + "\"><figcaption>" +
-                html_escape(fs::path(f).stem().string()) + "</figcaption></figure>";
-    if (!imgs.empty()) h += "<div>" + imgs + "</div>\n";
-    if (!ok && !c.worst.empty()) {
-      h += "<p>Worst pixels (image coordinates, origin top-left):</p><ul>";
-      for (const std::string& w : c.worst) h += "<li>" + html_escape(w) + "</li>";
-      h += "</ul>\n";
+    bool heat = false;
+    for (const std::string& f : c.images) {
+      if (f.size() <= 4 || f.compare(f.size() - 4, 4, ".png") != 0) continue;
+      const std::string stem = fs::path(f).stem().string();
+      if (stem == "coverage") continue;  // the staff's: which pixels are compared
+      const std::string caption = stem == "expected" ? "expected" : stem == "actual" ? "yours" : stem == "error" ? "error map" : stem;
+      heat = heat || stem == "error";
+      imgs += "<figure><img src=\"" + html_escape(f) + "\" alt=\"" + html_escape(caption) + "\"><figcaption>" +
+              html_escape(caption) + "</figcaption></figure>";
     }
-    if (!c.log.empty()) h += "<pre>" + html_escape(c.log) + "</pre>\n";
+    if (!imgs.empty()) h += "<div>" + imgs + "</div>\n";
+    if (heat) h += heat_legend(a.target) + "\n";
+    const std::string staff = staff_text(c);
+    if (!staff.empty() || !c.log.empty())
+      h += "<details><summary>Details (the comparator's numbers)</summary><pre>" + html_escape(staff + c.log) + "</pre></details>\n";
   }
   if (sub) {
-    h += "<h3>Your vertex shader (" + html_escape(sub->vertex.path) + ")</h3><pre>" + html_escape(sub->vertex.text) + "</pre>\n";
-    h += "<h3>Your fragment shader (" + html_escape(sub->fragment.path) + ")</h3><pre>" + html_escape(sub->fragment.text) +
-         "</pre>\n";
+    // With the file's own line numbers, which the compile errors and reasons name
+    const auto listing = [](const ShaderFile& f) {
+      std::string out;
+      std::istringstream in(f.text);
+      int n = 0;
+      for (std::string line; std::getline(in, line);) {
+        ++n;
+        out += fmt::format("<span class=\"ln\">{:>4}</span>  ", f.lines.to_file(n)) + html_escape(line) + "\n";
+      }
+      return out;
+    };
+    h += "<h3>Your vertex shader (" + html_escape(sub->vertex.path) + ")</h3><pre>" + listing(sub->vertex) + "</pre>\n";
+    h += "<h3>Your fragment shader (" + html_escape(sub->fragment.path) + ")</h3><pre>" + listing(sub->fragment) + "</pre>\n";
   }
   return h;
 }
@@ -434,18 +578,8 @@ void run_isolated(const Assignment& a, const std::vector<CaseSpec>& cases, const
 }  // namespace
 
 std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::string>& paths, const GradeOptions& opt) {
-  // The assignment's cases, from the library, with the model it requires
-  const Suite suite = load_suite({a.cases_dir});
-  std::vector<CaseSpec> cases;
-  for (const AssignmentCase& ac : a.cases) {
-    const auto it = std::find_if(suite.cases.begin(), suite.cases.end(), [&](const CaseSpec& c) { return c.name == ac.name; });
-    if (it == suite.cases.end())
-      throw InputError(a.file, 0, "case '" + ac.name + "' is not in the library " + a.cases_dir);
-    CaseSpec c = *it;
-    if (a.specular) c.scene.specular_model = *a.specular;
-    if (a.frequency) c.scene.frequency = *a.frequency;
-    cases.push_back(c);
-  }
+  // The assignment's cases, from the library, with the model it requires and its constants
+  const std::vector<CaseSpec> cases = assignment_cases(a);
   std::vector<std::string> subs;
   for (const std::string& p : paths)
     for (const std::string& s : list_submissions(p, opt.single)) subs.push_back(s);
@@ -494,11 +628,13 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
     const std::string sub_dir = confined_path(opt.out_dir, g.name);
     if (sub) run_isolated(a, cases, *sub, opt, sub_dir, g);
     say_once(g);
+    collect_findings(g);
     for (const CaseGrade& c : g.cases) g.score += c.points;
     g.seconds = since(t0);
     // On disk the moment it exists: a killed batch keeps every finished submission
     write_file(sub_dir + "/results.json", gradescope(g).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     write_file(sub_dir + "/report.html", utf8_clean(html_report(a, g, sub ? &*sub : nullptr)));
+    write_file(sub_dir + "/grade.json", grade_json(g).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     grades.push_back(std::move(g));
     gradebook();
   }

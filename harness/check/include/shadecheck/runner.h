@@ -64,6 +64,9 @@ struct CaseResult {
   std::string effects;
   Verdict verdict = Verdict::pass;
   std::string reason;
+  // not-applicable because the uniform of a term is declared but unused: the catalogue's name of
+  // leaving that term out ("no_specular"), which grading names
+  std::string term_left_out;
   std::string log;         // driver log of a compile or link error
   bool has_compare = false;
   CompareResult cmp;
