@@ -1,0 +1,3 @@
+precision highp float;
+varying vec3 v_Shade;
+void main() { gl_FragColor = vec4(v_Shade, 1.0); }
