@@ -109,10 +109,12 @@ struct GradeCommand {
                                    f.what, f.fix);
         for (const CaseGrade& c : g.cases) {
           const bool ok = c.points >= c.max_points;
+          // A failed image that matches a catalogued mistake: the mistake; otherwise the summary
+          // (and a not-applicable reason that names a term left out: both)
+          const bool named_fail = !ok && !c.mistake.empty() && c.verdict == "fail";
           std::cout << fmt::format("    {:<14} {:<40} {:>5g} / {:<5g} {}\n", c.verdict, c.name, c.points, c.max_points,
-                                   terminal_safe(c.summary));
-          if (!ok && !c.mistake.empty() && c.summary.find(c.mistake) == std::string::npos)
-            std::cout << "                   looks like: " << c.mistake << "\n";
+                                   terminal_safe(named_fail ? "looks like: " + c.mistake : c.summary));
+          if (!ok && !c.mistake.empty() && !named_fail) std::cout << "                   looks like: " << c.mistake << "\n";
           if (!ok && !c.where.empty()) std::cout << "                   where: " << c.where << "\n";
           if (!ok && c.reason != c.summary) std::cout << "                   comparator: " << terminal_safe(c.reason) << "\n";
           if (!ok && !c.attribution.empty()) std::cout << "                   terms: " << c.attribution << "\n";
