@@ -585,3 +585,31 @@ TEST(Cli, UnknownOptionExits2) {
 }
 
 }  // namespace
+
+namespace {
+// A shader for a point light given a case with a directional one (and the reverse) is
+// not-applicable, with the reason: not a case-error, which would blame the teacher
+TEST(Cli, ALightKindTheShaderCannotTakeIsNotApplicable) {
+  shadecheck::testing::TempDir dir;
+  const std::string corpus = kCases + "/../tests/data/corpus";
+  const std::string a = dir.write(
+      "a.toml", "[assignment]\ntitle = \"kinds\"\nprofile = \"webgl-guide\"\ncases_dir = \"" + kCases +
+                    "\"\n[[case]]\nname = \"sphere.diffuse_per_fragment\"\npoints = 1\n"
+                    "[[case]]\nname = \"books.guide_point_lighted_sphere_per_fragment\"\npoints = 1\n");
+  const Outcome point = shadecheck("grade --assignment '" + a + "' '" + corpus + "/guide-ch08-point-per-fragment/good_book' --out '" +
+                                   dir.str() + "/g1' --no-images");
+  EXPECT_EQ(point.rc, 0) << point.out;
+  EXPECT_NE(point.out.find("not-applicable sphere.diffuse_per_fragment"), std::string::npos) << point.out;
+  EXPECT_NE(point.out.find("the shader takes a point light (u_LightPosition) and the case's light is directional"),
+            std::string::npos)
+      << point.out;
+  EXPECT_NE(point.out.find("pass           books.guide_point_lighted_sphere_per_fragment"), std::string::npos) << point.out;
+  EXPECT_EQ(point.out.find("case-error"), std::string::npos) << point.out;
+  const Outcome directional = shadecheck("grade --assignment '" + a + "' '" + corpus +
+                                         "/guide-ch08-directional-per-vertex/good_book' --out '" + dir.str() + "/g2' --no-images");
+  EXPECT_NE(directional.out.find("the shader takes a directional light (u_LightDirection) and the case's light is a point light"),
+            std::string::npos)
+      << directional.out;
+  EXPECT_EQ(directional.out.find("case-error"), std::string::npos) << directional.out;
+}
+}  // namespace

@@ -39,6 +39,24 @@ bool has_quantity(const Program& p, const Profile& profile, Quantity q) {
   return false;
 }
 
+// A shader for one light kind given a case of the other: the case is not for it. Asked before the
+// interface is bound, where the uniform the case cannot supply would read as the case's error.
+std::string light_kind_mismatch(const Program& p, const Profile& profile, const ref::Scene& s) {
+  if (profile.name == "native") return {};
+  const ref::Effects fx = ref::derive_effects(s);
+  const auto declared = [&](Quantity q) -> std::string {
+    for (const ActiveVar& v : p.uniforms)
+      if (const ProfileEntry* e = profile.find(v.name); e && e->quantity == q) return v.name;
+    return {};
+  };
+  if (const std::string pos = declared(Quantity::light_position); !pos.empty() && !fx.has(ref::kPoint))
+    return "the shader takes a point light (" + pos + ") and the case's light is directional: it has no position";
+  if (const std::string dir = declared(Quantity::light_direction); !dir.empty() && !fx.has(ref::kDirectional))
+    return "the shader takes a directional light (" + dir + ") and the case's light is a point light: it has no single "
+           "direction";
+  return {};
+}
+
 // Where the profile and the uniforms the shader declares cannot express an effect of the case,
 // the case is not applicable to the shader, for this reason (PROFILES.md).
 std::string not_applicable_reason(const Program& p, const Profile& profile, const ref::Scene& s,
@@ -109,6 +127,9 @@ std::string not_applicable_reason(const Program& p, const Profile& profile, cons
                              n.what, nm, f->path, f->lines.to_file(line), n.what);
         }
     }
+    if (name.empty())  // a user profile that maps no name to the quantity
+      return fmt::format("the case calls for {}, and profile {} maps no uniform to it ({})", n.what, profile.name,
+                         quantity_name(q));
     return "the case calls for " + std::string(n.what) + " but the shader declares no " + name;
   }
   return {};
@@ -185,6 +206,11 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
     const auto t0 = Clock::now();
     const Program& prog = renderer.program(vs, fs);  // compiled once per source text, then cached
     r.time.compile = since(t0);
+    if (std::string why = light_kind_mismatch(prog, profile, c.scene); !why.empty()) {
+      r.verdict = Verdict::not_applicable;
+      r.reason = why;
+      return r;
+    }
     renderer.check_interface(prog, profile, c.scene, c.file);
     if (std::string why = not_applicable_reason(prog, profile, c.scene, c.fixed_in_shader, r.term_left_out); !why.empty()) {
       r.verdict = Verdict::not_applicable;
