@@ -94,7 +94,7 @@ target_link_libraries(shadecheck_harness INTERFACE shadecheck::api shadecheck::b
 
 add_executable(shadecheck
   cli/src/main.cpp cli/src/run_command.cpp cli/src/grade_command.cpp cli/src/history_command.cpp
-  cli/src/diff_command.cpp cli/src/small_commands.cpp)
+  cli/src/diff_command.cpp cli/src/small_commands.cpp cli/src/check_command.cpp)
 target_include_directories(shadecheck PRIVATE cli/src)
 target_link_libraries(shadecheck PRIVATE shadecheck::bench shadecheck::grade shadecheck::track CLI11::CLI11 Threads::Threads
                                          shadecheck_warnings)

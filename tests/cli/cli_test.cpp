@@ -543,7 +543,10 @@ TEST(Cli, ShaderThatDoesNotCompileExits2WithTheDriverLog) {
   EXPECT_NE(r.out.find("dto"), std::string::npos) << r.out;
 }
 
-TEST(Cli, UniformTheCaseCannotSupplyExits2) {
+// A two-light case given to a single-light profile's shader: not-applicable with the reason (it
+// read as the case's error before; the renderer's own check of what a case cannot supply is
+// RendererTest.UniformTheCaseCannotSupplyIsAnErrorOfTheCase)
+TEST(Cli, ATwoLightCaseIsNotApplicableToASingleLightProfile) {
   TempDir dir;
   std::string vert = shadecheck::testing::kCubeVert;
   vert.replace(vert.find("uniform vec3 u_LightDirection;"), 30,
@@ -556,8 +559,9 @@ TEST(Cli, UniformTheCaseCannotSupplyExits2) {
       "case.toml", shadecheck::testing::case_text() +
                        "\n[[light]]\ntype = \"directional\"\ndirection = [0, 1, 0]\ndiffuse = [0.5, 0.5, 0.5]\n");
   const Outcome r = shadecheck("run '" + path + "' --target rgba8");
-  EXPECT_EQ(r.rc, 2) << r.out;
-  EXPECT_NE(r.out.find("the case cannot supply uniform 'u_LightColor'"), std::string::npos) << r.out;
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("profile webgl-guide takes single-light cases; the case has 2 lights"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("cannot supply"), std::string::npos) << r.out;
 }
 
 TEST(Cli, NoUsableOsMesaExits2) {
@@ -611,5 +615,45 @@ TEST(Cli, ALightKindTheShaderCannotTakeIsNotApplicable) {
             std::string::npos)
       << directional.out;
   EXPECT_EQ(directional.out.find("case-error"), std::string::npos) << directional.out;
+}
+}  // namespace
+
+namespace {
+// `check`: a developer's own shader pair over the library, through a built-in profile or a
+// profile file; passes where right, fails where wrong, bad input is exit 2 with the file
+TEST(Cli, CheckRunsOwnShadersOverTheCasesTheyCanExpress) {
+  const std::string corpus = kCases + "/../tests/data/corpus/guide-phong-point-per-fragment";
+  const std::string model = " --profile webgl-guide --specular phong --frequency per-fragment --filter 'sphere.*point*'";
+  const Outcome good = shadecheck("check '" + corpus + "/good_lab/shader.vert' '" + corpus + "/good_lab/shader.frag'" + model +
+                                  " --cases '" + kCases + "'");
+  EXPECT_EQ(good.rc, 0) << good.out;
+  EXPECT_NE(good.out.find("pass            sphere.phong_point_per_fragment"), std::string::npos) << good.out;
+  EXPECT_NE(good.out.find("Check: "), std::string::npos) << good.out;
+  EXPECT_NE(good.out.find(" 0 fail,"), std::string::npos) << good.out;
+  const Outcome wrong = shadecheck("check '" + corpus + "/wrong_view_reversed/shader.vert' '" + corpus +
+                                   "/wrong_view_reversed/shader.frag'" + model + " --cases '" + kCases + "'");
+  EXPECT_EQ(wrong.rc, 1) << wrong.out;
+  EXPECT_NE(wrong.out.find("fail            sphere.phong_point_per_fragment"), std::string::npos) << wrong.out;
+  // A user profile from its file: the course's own names
+  const std::string data = kCases + "/../tests/data/grading";
+  const Outcome course = shadecheck("check '" + data + "/course_submissions/good_course_names/lab8.vert' '" + data +
+                                    "/course_submissions/good_course_names/lab8.frag' --profile '" + data +
+                                    "/course_profile.toml' --specular phong --frequency per-fragment --filter "
+                                    "'sphere.phong_point_per_fragment' --cases '" + kCases + "'");
+  EXPECT_EQ(course.rc, 0) << course.out;
+  EXPECT_NE(course.out.find("pass            sphere.phong_point_per_fragment"), std::string::npos) << course.out;
+  // Bad input
+  const Outcome missing = shadecheck("check /nonexistent.vert '" + corpus + "/good_lab/shader.frag'");
+  EXPECT_EQ(missing.rc, 2) << missing.out;
+  EXPECT_NE(missing.out.find("/nonexistent.vert: no such shader file"), std::string::npos) << missing.out;
+  shadecheck::testing::TempDir dir;
+  const std::string broken = dir.write("broken.frag", "precision highp float;\nvoid main() { gl_FragColor = oops; }\n");
+  const Outcome bad = shadecheck("check '" + corpus + "/good_lab/shader.vert' '" + broken + "' --profile webgl-guide --cases '" +
+                                 kCases + "/seed'");
+  EXPECT_EQ(bad.rc, 2) << bad.out;
+  EXPECT_NE(bad.out.find("broken.frag:2"), std::string::npos) << bad.out;
+  const Outcome noprof = shadecheck("check '" + corpus + "/good_lab/shader.vert' '" + broken + "' --profile nosuch");
+  EXPECT_EQ(noprof.rc, 2) << noprof.out;
+  EXPECT_NE(noprof.out.find("nosuch: neither a built-in profile"), std::string::npos) << noprof.out;
 }
 }  // namespace

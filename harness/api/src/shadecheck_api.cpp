@@ -38,9 +38,8 @@ CheckResult check_shader(const std::string& case_file, const std::string& vertex
     if (!options.profile.empty()) c.profile = options.profile;
     std::unique_ptr<Backend> backend = open_backend(options.backend, {});
     Renderer renderer(*backend);
-    ref::RasterOptions ro;
-    ro.precision = c.precision;
-    const ref::Expected ex = ref::render(c.scene, ro);
+    // The expected image run and grade judge against (the profile's frame, the case's precision)
+    const ref::Expected ex = expected_image(c);
     const CaseResult r = run_case(renderer, c, ex, nullptr, options.target, {}, nullptr);
     out.verdict = r.verdict;
     out.ok = r.verdict == Verdict::pass || r.verdict == Verdict::warn || r.verdict == Verdict::undefined_only;

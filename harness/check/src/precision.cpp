@@ -116,3 +116,22 @@ DeclaredPrecision declared_precision(const ShaderFile& shader, bool fragment) {
 }
 
 }  // namespace shadecheck
+
+namespace shadecheck {
+
+ContextApi context_for_shaders(const std::string& profile, const ShaderFile& vertex, const ShaderFile& fragment) {
+  for (const GlslVersion& x : {glsl_version_of(vertex.text), glsl_version_of(fragment.text)})
+    if (x.declared) return x.es ? (x.number >= 300 ? ContextApi::gles3 : ContextApi::gles2) : ContextApi::gl_compat;
+  if (profile == "icg") return ContextApi::gles3;
+  if (profile == "webgl-guide") return ContextApi::gles2;
+  const auto has_precision = [](const std::string& t) {
+    for (std::size_t at = t.find("precision"); at != std::string::npos; at = t.find("precision", at + 1)) {
+      const bool left = at == 0 || !(std::isalnum(static_cast<unsigned char>(t[at - 1])) || t[at - 1] == '_');
+      if (left && at + 9 < t.size() && std::isspace(static_cast<unsigned char>(t[at + 9]))) return true;
+    }
+    return false;
+  };
+  return has_precision(vertex.text) || has_precision(fragment.text) ? ContextApi::gles2 : ContextApi::gl_compat;
+}
+
+}  // namespace shadecheck

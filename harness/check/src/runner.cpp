@@ -39,10 +39,13 @@ bool has_quantity(const Program& p, const Profile& profile, Quantity q) {
   return false;
 }
 
-// A shader for one light kind given a case of the other: the case is not for it. Asked before the
-// interface is bound, where the uniform the case cannot supply would read as the case's error.
+// A case with more lights than a single-light profile has, or a shader for one light kind given a
+// case of the other: the case is not for it. Asked before the interface is bound, where the
+// uniform the case cannot supply would read as the case's error.
 std::string light_kind_mismatch(const Program& p, const Profile& profile, const ref::Scene& s) {
   if (profile.name == "native") return {};
+  if (s.lights.size() > 1)
+    return "profile " + profile.name + " takes single-light cases; the case has " + std::to_string(s.lights.size()) + " lights";
   const ref::Effects fx = ref::derive_effects(s);
   const auto declared = [&](Quantity q) -> std::string {
     for (const ActiveVar& v : p.uniforms)

@@ -42,5 +42,6 @@ Command add_grade(CLI::App& app);    // grade_command.cpp
 Command add_merge(CLI::App& app);    // small_commands.cpp
 Command add_history(CLI::App& app);  // history_command.cpp
 Command add_diff(CLI::App& app);     // diff_command.cpp
+Command add_check(CLI::App& app);    // check_command.cpp
 
 }  // namespace shadecheck::cli

@@ -1,7 +1,9 @@
 // shadecheck: the command line. Each subcommand is a file of cli/src (commands.h); this only
 // dispatches.
 //   shadecheck run [PATH...] [--filter GLOB] [--out DIR] [--target rgba8|rgba32f|all] [--backend osmesa|egl]
-//   shadecheck cases [PATH...] [--markdown]
+//   shadecheck cases [PATH...] [--markdown | --sensitivity]
+//   shadecheck check VERT FRAG [--profile NAME|FILE] [--cases PATH...] [--filter GLOB] [--backend egl|osmesa]
+//   shadecheck grade --assignment FILE --check
 //   shadecheck grade --assignment FILE SUBMISSION... [--out DIR] | --gradescope [SUBMISSION]
 //   shadecheck run ... --shard K/N;  shadecheck merge --out FILE RESULTS...
 //   shadecheck run ... [--baseline FILE] [--flakes FILE] [--history DB | --no-history] [--label TEXT]
@@ -21,7 +23,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<cli::Command> commands = {cli::add_run(app),   cli::add_cases(app),   cli::add_bench(app),
                                               cli::add_grade(app), cli::add_merge(app),   cli::add_history(app),
-                                              cli::add_diff(app)};
+                                              cli::add_diff(app),  cli::add_check(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -111,26 +111,10 @@ std::string line_of_json(const nlohmann::json& j) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-// The context a submission's shaders are written for, by their dialect: `#version 300 es` (or
-// 310, 320) GLES 3, `#version 100` GLES 2, any other #version a desktop context; without one,
-// the profile's book (webgl-guide: GLSL ES 1.00, GLES 2; icg: GLES 3), or for other profiles
-// GLES 2 where a stage has a precision statement (ESSL 1.00 style) and a desktop context where
-// not. OSMesa makes desktop contexts only.
+// The context a submission's shaders are written for (precision.h); OSMesa makes desktop ones only
 ContextApi grading_api(const Assignment& a, const GradeOptions& opt, const Submission& sub) {
   if (opt.backend != "egl") return ContextApi::gl_compat;
-  const GlslVersion v = glsl_version_of(sub.vertex.text), f = glsl_version_of(sub.fragment.text);
-  for (const GlslVersion& x : {v, f})
-    if (x.declared) return x.es ? (x.number >= 300 ? ContextApi::gles3 : ContextApi::gles2) : ContextApi::gl_compat;
-  if (a.profile == "icg") return ContextApi::gles3;
-  if (a.profile == "webgl-guide") return ContextApi::gles2;
-  const auto has_precision = [](const std::string& t) {
-    for (std::size_t at = t.find("precision"); at != std::string::npos; at = t.find("precision", at + 1)) {
-      const bool left = at == 0 || !(std::isalnum(static_cast<unsigned char>(t[at - 1])) || t[at - 1] == '_');
-      if (left && at + 9 < t.size() && std::isspace(static_cast<unsigned char>(t[at + 9]))) return true;
-    }
-    return false;
-  };
-  return has_precision(sub.vertex.text) || has_precision(sub.fragment.text) ? ContextApi::gles2 : ContextApi::gl_compat;
+  return context_for_shaders(a.profile, sub.vertex, sub.fragment);
 }
 
 // "your fragment shader computes in mediump (shader.frag:2: precision mediump float;)", where a

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "shadecheck/backend.h"
 #include "shadecheck/renderer.h"
 
 namespace shadecheck {
@@ -19,5 +20,12 @@ struct DeclaredPrecision {
 };
 
 DeclaredPrecision declared_precision(const ShaderFile& shader, bool fragment);
+
+// The context a pair of shaders is written for, by their dialect: `#version 300 es` (or 310,
+// 320) GLES 3, `#version 100` GLES 2, any other #version a desktop context; without one, the
+// profile's book (webgl-guide: GLSL ES 1.00, GLES 2; icg: GLES 3), or for other profiles GLES 2
+// where a stage has a precision statement (ESSL 1.00 style) and a desktop context where not.
+// What EGL should open; OSMesa makes desktop contexts only.
+ContextApi context_for_shaders(const std::string& profile, const ShaderFile& vertex, const ShaderFile& fragment);
 
 }  // namespace shadecheck
