@@ -657,3 +657,19 @@ TEST(Cli, CheckRunsOwnShadersOverTheCasesTheyCanExpress) {
   EXPECT_NE(noprof.out.find("nosuch: neither a built-in profile"), std::string::npos) << noprof.out;
 }
 }  // namespace
+
+namespace {
+// A profile's [pin]: the mode uniform set to the exercise graded; pinned to the wrong exercise,
+// the same shader fails
+TEST(Cli, PinnedModeUniformsChooseWhatTheShaderDraws) {
+  const std::string d = kCases + "/../tests/data/profiles/modes";
+  const std::string shaders = " '" + d + "/modes.vert' '" + d + "/modes.frag' --frequency per-vertex --filter 'seed.*' --cases '" +
+                              kCases + "'";
+  const Outcome lit = shadecheck("check" + shaders + " --profile '" + d + "/modes_profile.toml'");
+  EXPECT_EQ(lit.rc, 0) << lit.out;
+  EXPECT_NE(lit.out.find("pass            seed.lighted_cube_ambient"), std::string::npos) << lit.out;
+  const Outcome flat = shadecheck("check" + shaders + " --profile '" + d + "/modes_flat_profile.toml'");
+  EXPECT_EQ(flat.rc, 1) << flat.out;
+  EXPECT_NE(flat.out.find("fail            seed.lighted_cube_ambient"), std::string::npos) << flat.out;
+}
+}  // namespace

@@ -293,7 +293,7 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
                                          profile.name + " gives it as " + gl_type_name(e->gl_type) + " (" +
                                          e->meaning + ")"});
     }
-    if (!attribute) {
+    if (!attribute && e->quantity != Quantity::pinned) {
       const Supplied s = supply_uniform(e->quantity, scene);
       if (!s.why_not.empty())
         throw InputError(case_file, 0,
@@ -346,7 +346,7 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
   for (const ActiveVar& u : unis) {
     const ProfileEntry* e = profile.find(u.name);
     if (!e) continue;
-    Supplied s = supply_uniform(e->quantity, scene);
+    Supplied s = e->quantity == Quantity::pinned ? Supplied{e->pin, {}} : supply_uniform(e->quantity, scene);
     // Arrays (one element per light): the case's lights, then zeros to the active size. A
     // shader whose active array is shorter than the case's lights reads fewer lights than it
     // must: the image shows it.
@@ -357,12 +357,18 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
     };
     const float* d = s.data.data();
     switch (u.type) {
-      case GL_INT: {
+      case GL_INT:
+      case GL_BOOL: {
         const GLint i = static_cast<GLint>(s.data.empty() ? 0.0f : s.data[0]);
         gl_.Uniform1iv(u.location, 1, &i);
         break;
       }
       case GL_FLOAT: gl_.Uniform1fv(u.location, 1, d); break;
+      case GL_FLOAT_VEC2: {
+        const GLsizei n = count(2);
+        gl_.Uniform2fv(u.location, n, s.data.data());
+        break;
+      }
       case GL_FLOAT_VEC3: {
         const GLsizei n = count(3);
         gl_.Uniform3fv(u.location, n, s.data.data());

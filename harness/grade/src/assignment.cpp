@@ -105,18 +105,19 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
       if (!arr || arr->size() != 3)
         throw InputError(path, line_of(n), fmt::format("'{}' must be an array of 3 numbers (r, g, b)", key));
       for (std::size_t i = 0; i < 3; ++i) {
-        const toml::node& e = *arr->get(i);
-        if (!e.is_integer() && !e.is_floating_point())
-          throw InputError(path, line_of(&e), fmt::format("'{}' must be an array of 3 numbers (r, g, b)", key));
-        v[static_cast<int>(i)] = *e.value<double>();
+        const toml::node* e = arr->get(i);
+        if (!e || (!e->is_integer() && !e->is_floating_point()))
+          throw InputError(path, line_of(e ? e : n), fmt::format("'{}' must be an array of 3 numbers (r, g, b)", key));
+        v[static_cast<int>(i)] = e->value<double>().value_or(0.0);
         if (!(std::isfinite(v[static_cast<int>(i)]) && v[static_cast<int>(i)] >= 0.0 && v[static_cast<int>(i)] <= 1e6))
-          throw InputError(path, line_of(&e), fmt::format("'{}' components must lie in [0, 1e6]", key));
+          throw InputError(path, line_of(e), fmt::format("'{}' components must lie in [0, 1e6]", key));
       }
       return v;
     };
     for (const auto& [k, v] : *ct) {
       static const char* known[] = {"ks", "specular_light", "ambient_light", "shininess"};
-      if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return k.str() == x; }))
+      const std::string_view key = k.str();  // clang 14: a lambda cannot capture a structured binding
+      if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return key == x; }))
         throw InputError(path, line_of(&v),
                          fmt::format("unknown key '{}' in [assignment.constants] (known: ks, specular_light, ambient_light, "
                                      "shininess)",

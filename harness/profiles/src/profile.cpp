@@ -1,11 +1,13 @@
 #include "shadecheck/profile.h"
 
+#include <cmath>
 #include <deque>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <mutex>
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "shadecheck/errors.h"
@@ -238,6 +240,7 @@ const char* quantity_name(Quantity q) {
     case Quantity::shininess: return "shininess";
     case Quantity::eye_position: return "eye_position";
     case Quantity::view_direction: return "view_direction";
+    case Quantity::pinned: return "pinned";
     case Quantity::attenuation: return "attenuation";
     case Quantity::model_view_matrix: return "model_view_matrix";
     case Quantity::projection_matrix: return "projection_matrix";
@@ -313,6 +316,49 @@ Profile parse_profile_text(const std::string& text, const std::string& path) {
     ProfileEntry e = *model;
     e.name = std::string(k.str());
     p.entries.push_back(e);
+  }
+  // Mode uniforms pinned to a value: `lightingType = 1`, `u_lightOn = true`, `tint = [1, 1, 1]`
+  if (const toml::node* pn = doc.get("pin")) {
+    const toml::table* pins = pn->as_table();
+    if (!pins) throw InputError(path, line(pn), "'pin' must be a table of uniform = value");
+    for (const auto& [k, v] : *pins) {
+      ProfileEntry e;
+      e.name = std::string(k.str());
+      e.quantity = Quantity::pinned;
+      const std::string what = "uniform '" + e.name + "' pinned";
+      if (v.is_boolean()) {
+        e.gl_type = GL_BOOL;
+        e.pin = {*v.value<bool>() ? 1.0f : 0.0f};
+      } else if (v.is_integer()) {
+        const auto i = *v.value<std::int64_t>();
+        if (i < -(1LL << 24) || i > (1LL << 24)) throw InputError(path, line(&v), what + ": an integer must lie in [-2^24, 2^24]");
+        e.gl_type = GL_INT;
+        e.pin = {static_cast<float>(i)};
+      } else if (v.is_floating_point() || v.is_array()) {
+        const toml::array* a = v.as_array();
+        const std::size_t n = a ? a->size() : 1;
+        if (a && (n < 2 || n > 4))
+          throw InputError(path, line(&v), what + ": an array must hold 2, 3 or 4 numbers (a vec2, vec3 or vec4)");
+        for (std::size_t i = 0; i < n; ++i) {
+          const toml::node* x = a ? a->get(i) : &v;
+          if (!x || (!x->is_floating_point() && !x->is_integer()))
+            throw InputError(path, line(x ? x : &v), what + ": an array must hold numbers");
+          const double d = x->value<double>().value_or(0.0);
+          if (!std::isfinite(d) || std::abs(d) > 3.4e38) throw InputError(path, line(x), what + ": values must be finite floats");
+          e.pin.push_back(static_cast<float>(d));
+        }
+        static const unsigned types[] = {GL_FLOAT, GL_FLOAT, GL_FLOAT_VEC2, GL_FLOAT_VEC3, GL_FLOAT_VEC4};
+        e.gl_type = types[n];
+      } else {
+        throw InputError(path, line(&v), what + ": the value must be a boolean, an integer, a float or an array of 2-4 numbers");
+      }
+      e.meaning = "pinned by the profile to " + std::string(e.pin.size() == 1 ? "" : "(");
+      for (std::size_t i = 0; i < e.pin.size(); ++i) e.meaning += (i ? ", " : "") + fmt::format("{:g}", e.pin[i]);
+      if (e.pin.size() > 1) e.meaning += ")";
+      if (std::any_of(p.entries.begin(), p.entries.end(), [&](const ProfileEntry& x) { return x.name == e.name; }))
+        throw InputError(path, line(&v), what + ": the name is in [names] as well");
+      p.entries.push_back(e);
+    }
   }
   if (const toml::node* an = doc.get("aliases")) {
     const toml::table* al = an->as_table();
@@ -432,6 +478,7 @@ Supplied supply_uniform(Quantity q, const ref::Scene& s) {
       }
       return ok(out);
     }
+    case Quantity::pinned: return no("a pinned uniform takes the profile's value, not the case's");
     case Quantity::position:
     case Quantity::normal:
     case Quantity::color: break;

@@ -23,6 +23,8 @@ enum class Quantity {
   // native (world space, any number of lights)
   normal_matrix3, material_ka, material_kd, material_ks, material_alpha, global_ambient, light_count,
   lights_position, lights_ambient, lights_diffuse, lights_specular, view_direction,
+  // a user profile's [pin]: a mode uniform set to the profile's value (ProfileEntry::pin)
+  pinned,
 };
 
 struct ProfileEntry {
@@ -34,6 +36,7 @@ struct ProfileEntry {
   float w = 1.0f;         // attributes supplied with 4 components: the fourth
   std::string meaning;
   bool per_light = false;  // an array with one element per light (at least as many as the case has)
+  std::vector<float> pin = {};  // Quantity::pinned: the value uploaded, whatever the case
 };
 
 struct Profile {
