@@ -194,7 +194,9 @@ TEST(HardCases, TightBandsStayWithinTheirLimitOfTheFirstOrderBound) {
     ++measured;
     EXPECT_LE(r.max, c.band_ratio_limit) << c.name << " at (" << r.x << ", " << r.y << ", " << r.channel << ")";
     EXPECT_GE(r.min, 0.999) << c.name;
-    if (c.band_ratio_limit > 4.0) EXPECT_FALSE(c.band_ratio_why.empty()) << c.name;
+    if (c.band_ratio_limit > 4.0) {
+      EXPECT_FALSE(c.band_ratio_why.empty()) << c.name;
+    }
   }
   EXPECT_GE(measured, 18);
 }

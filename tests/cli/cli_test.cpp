@@ -673,3 +673,18 @@ TEST(Cli, PinnedModeUniformsChooseWhatTheShaderDraws) {
   EXPECT_NE(flat.out.find("fail            seed.lighted_cube_ambient"), std::string::npos) << flat.out;
 }
 }  // namespace
+
+namespace {
+// The Guide's chapter 7 matrices apart (u_ViewMatrix, u_ProjMatrix): a shader that builds its
+// MVP itself passes; the same with model and view swapped fails
+TEST(Cli, ChapterSevenMatricesApartBuildTheMvpInTheShader) {
+  const std::string d = kCases + "/../tests/data/profiles/ch07";
+  const std::string rest = " '" + d + "/lighted_cube.frag' --profile webgl-guide --filter 'books.guide_lighted_translated_rotated_cube' "
+                           "--cases '" + kCases + "'";
+  const Outcome good = shadecheck("check '" + d + "/lighted_cube.vert'" + rest);
+  EXPECT_EQ(good.rc, 0) << good.out;
+  EXPECT_NE(good.out.find("pass            books.guide_lighted_translated_rotated_cube"), std::string::npos) << good.out;
+  const Outcome wrong = shadecheck("check '" + d + "/wrong_order.vert'" + rest);
+  EXPECT_EQ(wrong.rc, 1) << wrong.out;
+}
+}  // namespace

@@ -87,7 +87,7 @@ Attribution attribute_terms(const ref::Expected& ex, const Image& act) {
   }
   r.residual_rms = count ? std::sqrt(res / double(count)) : 0.0;
   r.error_rms = count ? std::sqrt(err / double(count)) : 0.0;
-  const auto sane = [](bool has, double v) { return !has || (v >= -0.05 && v <= 3.0); };
+  const auto sane = [](bool present, double v) { return !present || (v >= -0.05 && v <= 3.0); };
   r.meaningful = count > 0 && (r.residual_rms <= 0.25 * r.error_rms || r.residual_rms < 1.0 / 255.0) &&
                  sane(r.has_ambient, r.ambient) && sane(r.has_diffuse, r.diffuse) && sane(r.has_specular, r.specular);
   return r;

@@ -90,6 +90,10 @@ Profile make_webgl_guide() {
       {"a_Color", Quantity::color, true, GL_FLOAT_VEC4, 3, 1.0f, "base colour, serving as k_a and k_d"},
       {"u_MvpMatrix", Quantity::mvp_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "projection x view x model"},
       {"u_ModelMatrix", Quantity::model_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "model -> world"},
+      // chapter 7's matrices, apart: a shader may build its MVP itself
+      {"u_ViewMatrix", Quantity::view_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "world -> eye (the look-at matrix)"},
+      {"u_ProjMatrix", Quantity::projection_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "eye -> clip (the projection)"},
+      {"u_ViewProjMatrix", Quantity::view_projection_matrix, false, GL_FLOAT_MAT4, 0, 1.0f, "projection x view"},
       {"u_NormalMatrix", Quantity::normal_matrix4, false, GL_FLOAT_MAT4, 0, 1.0f, "transpose(inverse(model))"},
       {"u_LightColor", Quantity::light_color, false, GL_FLOAT_VEC3, 0, 1.0f, "diffuse light colour L_d"},
       {"u_LightDirection", Quantity::light_direction, false, GL_FLOAT_VEC3, 0, 1.0f,
@@ -240,6 +244,8 @@ const char* quantity_name(Quantity q) {
     case Quantity::shininess: return "shininess";
     case Quantity::eye_position: return "eye_position";
     case Quantity::view_direction: return "view_direction";
+    case Quantity::view_matrix: return "view_matrix";
+    case Quantity::view_projection_matrix: return "view_projection_matrix";
     case Quantity::pinned: return "pinned";
     case Quantity::attenuation: return "attenuation";
     case Quantity::model_view_matrix: return "model_view_matrix";
@@ -400,6 +406,8 @@ Supplied supply_uniform(Quantity q, const ref::Scene& s) {
     case Quantity::normal_matrix4: return ok(floats_mat(glm::transpose(glm::inverse(M))));
     case Quantity::model_view_matrix: return ok(floats_mat(V * M));
     case Quantity::projection_matrix: return ok(floats_mat(P));
+    case Quantity::view_matrix: return ok(floats_mat(V));
+    case Quantity::view_projection_matrix: return ok(floats_mat(P * V));
     case Quantity::normal_matrix3_eye: return ok(floats_mat(ref::normal_matrix(V * M)));
     case Quantity::light_color: {
       const ref::Light* l = single_light(s, why);

@@ -23,6 +23,8 @@ enum class Quantity {
   // native (world space, any number of lights)
   normal_matrix3, material_ka, material_kd, material_ks, material_alpha, global_ambient, light_count,
   lights_position, lights_ambient, lights_diffuse, lights_specular, view_direction,
+  // the Guide's chapter 7 matrices, apart (u_ViewMatrix, u_ProjMatrix, u_ViewProjMatrix)
+  view_matrix, view_projection_matrix,
   // a user profile's [pin]: a mode uniform set to the profile's value (ProfileEntry::pin)
   pinned,
 };
