@@ -33,11 +33,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-bool has_quantity(const Program& p, const Profile& profile, Quantity q) {
+// The active uniform that carries the quantity (through the profile), or empty
+std::string active_uniform(const Program& p, const Profile& profile, Quantity q) {
   for (const ActiveVar& v : p.uniforms)
-    if (const ProfileEntry* e = profile.find(v.name); e && e->quantity == q) return true;
-  return false;
+    if (const ProfileEntry* e = profile.find(v.name); e && e->quantity == q) return v.name;
+  return {};
 }
+bool has_quantity(const Program& p, const Profile& profile, Quantity q) { return !active_uniform(p, profile, q).empty(); }
 
 // A case with more lights than a single-light profile has, or a shader for one light kind given a
 // case of the other: the case is not for it. Asked before the interface is bound, where the
@@ -47,14 +49,9 @@ std::string light_kind_mismatch(const Program& p, const Profile& profile, const 
   if (s.lights.size() > 1)
     return "profile " + profile.name + " takes single-light cases; the case has " + std::to_string(s.lights.size()) + " lights";
   const ref::Effects fx = ref::derive_effects(s);
-  const auto declared = [&](Quantity q) -> std::string {
-    for (const ActiveVar& v : p.uniforms)
-      if (const ProfileEntry* e = profile.find(v.name); e && e->quantity == q) return v.name;
-    return {};
-  };
-  if (const std::string pos = declared(Quantity::light_position); !pos.empty() && !fx.has(ref::kPoint))
+  if (const std::string pos = active_uniform(p, profile, Quantity::light_position); !pos.empty() && !fx.has(ref::kPoint))
     return "the shader takes a point light (" + pos + ") and the case's light is directional: it has no position";
-  if (const std::string dir = declared(Quantity::light_direction); !dir.empty() && !fx.has(ref::kDirectional))
+  if (const std::string dir = active_uniform(p, profile, Quantity::light_direction); !dir.empty() && !fx.has(ref::kDirectional))
     return "the shader takes a directional light (" + dir + ") and the case's light is a point light: it has no single "
            "direction";
   return {};
@@ -74,9 +71,7 @@ std::string not_applicable_reason(const Program& p, const Profile& profile, cons
     return "the case's viewer is at infinity (viewer = \"infinite\"): one view direction for every point, which "
            "profile " + profile.name + " has no input for (its shaders aim the view vector at the eye)";
   if (profile.name == "native") return {};  // every quantity of the model reaches it
-  const bool icg = profile.name == "icg";
-  if (s.lights.size() > 1)
-    return "profile " + profile.name + " takes single-light cases; the case has " + std::to_string(s.lights.size()) + " lights";
+  const bool icg = profile.name == "icg";  // (more lights than one: light_kind_mismatch, asked first)
   if (!icg && !s.material.base_from_vertex && s.material.ka != s.material.kd)
     return "profile webgl-guide gives k_a = k_d = the base colour; the case's k_a and k_d differ";
   if (!icg && s.model != ref::dmat4(1.0) && !has(Quantity::model_matrix) && !has(Quantity::normal_matrix4)) {

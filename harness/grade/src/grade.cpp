@@ -306,10 +306,12 @@ std::string verdict_word(const CaseGrade& c) {
 
 // What a student reads about one case: what is wrong, where, what to change; a mistake already
 // said for the submission is referred to, not repeated
+std::string student_line(const CaseGrade& c) {
+  if (!c.mistake.empty() && c.points < c.max_points) return "your image shows the known mistake named at the top";
+  return c.summary.empty() ? c.reason : c.summary;
+}
 std::string student_text(const CaseGrade& c) {
-  std::string out = verdict_word(c) + ": ";
-  if (!c.mistake.empty() && c.points < c.max_points) out += "your image shows the known mistake named at the top";
-  else out += c.summary.empty() ? c.reason : c.summary;
+  std::string out = verdict_word(c) + ": " + student_line(c);
   if (!c.where.empty()) out += "\nWhere: " + c.where;
   return out;
 }
@@ -412,10 +414,7 @@ std::string html_report(const Assignment& a, const SubmissionGrade& g, const Sub
     const bool ok = c.points >= c.max_points;
     h += "<h3 class=\"" + std::string(ok ? "pass" : "fail") + "\">" + html_escape(c.name) + ": " + html_escape(verdict_word(c)) +
          fmt::format(" ({:g} / {:g})", c.points, c.max_points) + "</h3>\n";
-    const std::string text = student_text(c);
-    const std::size_t nl = text.find('\n');
-    h += "<p>" + html_escape(text.substr(text.find(": ") + 2, nl == std::string::npos ? std::string::npos : nl - text.find(": ") - 2)) +
-         "</p>\n";
+    h += "<p>" + html_escape(student_line(c)) + "</p>\n";
     if (!c.where.empty()) h += "<p><b>Where:</b> " + html_escape(c.where) + "</p>\n";
     std::string imgs;
     bool heat = false;
