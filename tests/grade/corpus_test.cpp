@@ -46,6 +46,8 @@ TEST(Corpus, CorrectOnesFullMarksWrongOnesLosePointsAndTheMistakeIsNamed) {
     for (const auto& s : fs::directory_iterator(corpus)) {
       const std::string sub = s.path().filename().string();
       const nlohmann::json g = nlohmann::json::parse(read(out + "/" + sub + "/grade.json"));
+      EXPECT_EQ(g["schema"], "shadecheck.grade");
+      EXPECT_EQ(g["schema_version"], 1);
       const double score = g["score"].get<double>(), max = g["max_score"].get<double>();
       if (sub.rfind("good_", 0) == 0) {
         ++good;

@@ -343,7 +343,8 @@ nlohmann::json grade_json(const SubmissionGrade& g) {
   nlohmann::json cases = nlohmann::json::array(), findings = nlohmann::json::array();
   for (const CaseGrade& c : g.cases) cases.push_back(to_json(c));
   for (const Finding& f : g.findings) findings.push_back({{"names", f.names}, {"what", f.what}, {"fix", f.fix}, {"cases", f.cases}});
-  return {{"name", g.name},       {"path", g.path},   {"status", g.status}, {"message", g.message},
+  return {{"schema", "shadecheck.grade"}, {"schema_version", 1},
+          {"name", g.name},       {"path", g.path},   {"status", g.status}, {"message", g.message},
           {"score", g.score},     {"max_score", g.max_score}, {"notes", g.notes}, {"findings", findings},
           {"cases", cases},       {"seconds", g.seconds}};
 }
