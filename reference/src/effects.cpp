@@ -34,6 +34,8 @@ std::string Effects::describe() const {
   if (!has(kPerFragment)) out += out.empty() ? "per-vertex" : "+per-vertex";
   out += ", " + std::to_string(light_count) + (light_count == 1 ? " light" : " lights");
   if (infinite_viewer) out += ", viewer at infinity";
+  if (specular_ungated) out += ", specular not gated by n.l";
+  if (per_light_attenuation) out += ", distance terms per light";
   return out;
 }
 
@@ -54,11 +56,15 @@ Effects derive_effects(const Scene& scene) {
   }
   if (nonzero(scene.global_ambient)) fx.mask |= kGlobalAmbient;
   if ((fx.mask & kSpecular) && scene.specular_model == SpecularModel::blinn) fx.mask |= kBlinn;
-  if ((fx.mask & kPoint) && scene.attenuation.enabled) fx.mask |= kAttenuation;
+  bool own = false;
+  for (const Light& l : scene.lights) own = own || (l.kind == LightKind::point && l.attenuation.enabled);
+  if ((fx.mask & kPoint) && (scene.attenuation.enabled || own)) fx.mask |= kAttenuation;
+  fx.per_light_attenuation = own;
   if (scene.two_sided) fx.mask |= kTwoSided;
   if (scene.frequency == Frequency::per_fragment) fx.mask |= kPerFragment;
   if (vertex_color) fx.mask |= kVertexColor;
   fx.infinite_viewer = scene.camera.infinite_viewer && (fx.mask & kSpecular);
+  fx.specular_ungated = !scene.specular_gated && (fx.mask & kSpecular);
   return fx;
 }
 

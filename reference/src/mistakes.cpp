@@ -139,7 +139,7 @@ bool mistake_applies(Mistake m, const Scene& s, bool eye_space) {
       return lit && (fx.has(kPerFragment) || off > 1e-9);
     }
     case Mistake::position_not_transformed: return lit && (fx.has(kPoint) || fx.has(kSpecular)) && carry != dmat4(1.0);
-    case Mistake::specular_not_gated:
+    case Mistake::specular_not_gated: return fx.has(kSpecular) && s.specular_gated;
     case Mistake::view_reversed:
     case Mistake::phong_blinn_swapped:
     case Mistake::no_specular: return fx.has(kSpecular);
@@ -151,7 +151,10 @@ bool mistake_applies(Mistake m, const Scene& s, bool eye_space) {
     case Mistake::per_vertex_lighting: return fx.has(kPerFragment);
     case Mistake::per_fragment_lighting: return !fx.has(kPerFragment);
     case Mistake::no_attenuation: return fx.has(kAttenuation);
-    case Mistake::linear_distance_term: return fx.has(kAttenuation) && s.attenuation.c != 0.0;
+    case Mistake::linear_distance_term:
+      return fx.has(kAttenuation) && (s.attenuation.c != 0.0 || std::any_of(s.lights.begin(), s.lights.end(), [](const Light& l) {
+               return l.attenuation.enabled && l.attenuation.c != 0.0;
+             }));
     case Mistake::no_ambient: return fx.has(kAmbient) || fx.has(kGlobalAmbient);
     case Mistake::light_vector_per_vertex: return lit && fx.has(kPerFragment) && has_light(s, true);
     case Mistake::light_not_normalised:
@@ -214,7 +217,9 @@ Shade<double> illuminate_with(Mistake mk, std::uint32_t mask, const LightingT<do
         out.undefined = true;
       if ((mask & kAttenuation) && mk != Mistake::no_attenuation) {
         const double d = std::sqrt(dot(to_light, to_light));
-        f = 1.0 / (L.att_a + L.att_b * d + L.att_c * d * (mk == Mistake::linear_distance_term ? 1.0 : d));
+        const double dd = mk == Mistake::linear_distance_term ? 1.0 : d;
+        f = light.own_att ? 1.0 / (light.att_a + light.att_b * d + light.att_c * d * dd)
+                          : 1.0 / (L.att_a + L.att_b * d + L.att_c * d * dd);
       }
     } else if (mk == Mistake::directional_as_point) {
       // the direction as the shader holds it, read as a position: in eye space, from the eye
@@ -229,7 +234,7 @@ Shade<double> illuminate_with(Mistake mk, std::uint32_t mask, const LightingT<do
                            : mk == Mistake::half_lambert  ? 0.5 * ndotl + 0.5
                                                           : max0(ndotl);
     if (mask & kDiffuse) out.diffuse += kd * light.diffuse * (lambert * f);
-    if ((mask & kSpecular) && (ndotl > 0.0 || mk == Mistake::specular_not_gated)) {
+    if ((mask & kSpecular) && (ndotl > 0.0 || !L.gated || mk == Mistake::specular_not_gated)) {
       const bool use_blinn = mk == Mistake::phong_blinn_swapped ? !blinn : blinn;
       double base;
       if (use_blinn) {
@@ -288,7 +293,10 @@ Expected render_mistake(const Scene& s, Mistake m, bool eye_space, bool raw_norm
     case Mistake::phong_blinn_swapped: t.specular_model = blinn ? SpecularModel::phong : SpecularModel::blinn; break;
     case Mistake::per_vertex_lighting: t.frequency = Frequency::per_vertex; break;
     case Mistake::per_fragment_lighting: t.frequency = Frequency::per_fragment; break;
-    case Mistake::no_attenuation: t.attenuation.enabled = false; break;
+    case Mistake::no_attenuation:
+      t.attenuation.enabled = false;
+      for (Light& l : t.lights) l.attenuation.enabled = false;
+      break;
     case Mistake::no_specular: t.material.ks = dvec3(0.0); break;
     case Mistake::no_ambient:
       t.global_ambient = dvec3(0.0);

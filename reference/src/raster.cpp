@@ -200,6 +200,7 @@ Scene band_frame(const Scene& s, bool eye_space) {
   f.material = s.material;
   f.global_ambient = s.global_ambient;
   f.attenuation = s.attenuation;
+  f.specular_gated = s.specular_gated;
   if (!eye_space) return f;
   const dmat4& V = s.camera.view;
   f.model = V * s.model;

@@ -54,7 +54,7 @@ TEST(CaseFile, RejectsAnUnknownKeyWithItsLine) {
   const std::string text = case_text("cube.vert", "lihgt = 3\n");
   EXPECT_EQ(load_error(dir, text),
             "case.toml:27: unknown key 'lihgt' in [[light]] (known keys: type, direction, position, ambient, "
-            "diffuse, specular)");
+            "diffuse, specular, attenuation)");
 }
 
 TEST(CaseFile, RejectsZeroAttenuation) {
@@ -89,7 +89,7 @@ TEST(CaseFile, RejectsAnUnknownProfile) {
   TempDir dir;
   std::string text = case_text();
   text.replace(text.find("webgl-guide"), 11, "webgl");
-  EXPECT_EQ(load_error(dir, text), "case.toml:5: unknown profile 'webgl' (known: webgl-guide, icg, native)");
+  EXPECT_EQ(load_error(dir, text), "case.toml:5: unknown profile 'webgl' (known: webgl-guide, icg, learnopengl, native)");
 }
 
 TEST(CaseFile, RejectsAColourOutOfRange) {

@@ -18,8 +18,10 @@ struct Fixture {
   std::vector<LightT<double>> lights;
   V global{0.0};
   double a = 1, b = 0, c = 0;
+  bool gated = true;
   Shade<double> at(V p, V n, V eye = V(0.0, 0.0, 10.0)) const {
     LightingT<double> L;
+    L.gated = gated;
     L.lights = lights;
     L.global_ambient = global;
     L.eye = eye;
@@ -39,6 +41,46 @@ LightT<double> directional(V dir, V diffuse, V specular = V(0.0), V ambient = V(
   l.specular = specular;
   l.ambient = ambient;
   return l;
+}
+
+// specular_gate = "none" (a renderer's declared variation): the highlight where l.n < 0 stays;
+// the lecture's gate removes it
+TEST(Model, TheUngatedSpecularKeepsTheHighlightOnTheUnlitSide) {
+  Fixture f;
+  f.mask = kSpecular;
+  f.m.ks = V(1.0);
+  f.m.shininess = 1.0;
+  // The light just below the surface's horizon, the eye above it on the mirror side
+  const V l = V(0.6, 0.0, -0.1) * (1.0 / std::sqrt(0.37));
+  f.lights = {directional(l, V(0.0), V(1.0))};
+  const V eye(-10.0, 0.0, 1.0);
+  EXPECT_EQ(f.at(V(0.0), V(0.0, 0.0, 1.0), eye).specular.x, 0.0);
+  f.gated = false;
+  const double r_dot_v = [&] {
+    const V r = reflect(-l, V(0.0, 0.0, 1.0));
+    const V v = eye * (1.0 / std::sqrt(dot(eye, eye)));
+    return dot(r, v);
+  }();
+  ASSERT_GT(r_dot_v, 0.0);
+  EXPECT_NEAR(f.at(V(0.0), V(0.0, 0.0, 1.0), eye).specular.x, r_dot_v, 1e-15);
+}
+
+// A point light with distance coefficients of its own uses them, not the scene's
+TEST(Model, ALightsOwnDistanceTermIsItsOwn) {
+  Fixture f;
+  f.mask = kDiffuse | kAttenuation;
+  f.m.kd = V(1.0);
+  LightT<double> own;
+  own.point = true;
+  own.position = V(0.0, 0.0, 2.0);
+  own.diffuse = V(1.0);
+  own.own_att = true;
+  own.att_a = 1.0, own.att_b = 0.5, own.att_c = 0.25;
+  f.lights = {own};
+  f.a = 1.0, f.b = 0.0, f.c = 0.0;  // the scene's: none
+  EXPECT_NEAR(f.at(V(0.0), V(0.0, 0.0, 1.0)).diffuse.x, 1.0 / (1.0 + 0.5 * 2.0 + 0.25 * 4.0), 1e-15);
+  f.lights[0].own_att = false;
+  EXPECT_NEAR(f.at(V(0.0), V(0.0, 0.0, 1.0)).diffuse.x, 1.0, 1e-15);
 }
 
 TEST(Model, LambertOnTheSeedCubeFrontFace) {

@@ -205,11 +205,13 @@ void load_case(const Reader& r, const toml::table& doc, const std::string& text,
 
   const toml::table* lit = r.table(doc, "lighting", false, "");
   if (lit) {
-    r.only(*lit, "[lighting]", {"frequency", "specular", "two_sided", "global_ambient", "attenuation", "cull"});
+    r.only(*lit, "[lighting]", {"frequency", "specular", "specular_gate", "two_sided", "global_ambient", "attenuation", "cull"});
     s.frequency = r.choice(*lit, "frequency", {"per-vertex", "per-fragment"}, "per-vertex") == "per-vertex"
                       ? ref::Frequency::per_vertex : ref::Frequency::per_fragment;
     s.specular_model = r.choice(*lit, "specular", {"phong", "blinn"}, "phong") == "phong" ? ref::SpecularModel::phong
                                                                                           : ref::SpecularModel::blinn;
+    // The lecture's gate (no highlight where l.n <= 0), or a renderer's ungated form, declared
+    s.specular_gated = r.choice(*lit, "specular_gate", {"n.l", "none"}, "n.l") == "n.l";
     s.two_sided = r.boolean(*lit, "two_sided", false);
     const std::string cull = r.choice(*lit, "cull", {"none", "back", "front"}, "none");
     s.cull = cull == "none" ? ref::CullMode::none : cull == "back" ? ref::CullMode::back : ref::CullMode::front;

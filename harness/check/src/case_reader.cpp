@@ -209,12 +209,13 @@ ref::Camera read_camera(const Reader& r, const toml::table& t, double aspect_def
 }
 
 ref::Light read_light(const Reader& r, const toml::table& t) {
-  r.only(t, "[[light]]", {"type", "direction", "position", "ambient", "diffuse", "specular"});
+  r.only(t, "[[light]]", {"type", "direction", "position", "ambient", "diffuse", "specular", "attenuation"});
   ref::Light l;
   const std::string type = r.choice(t, "type", {"directional", "point"}, "directional");
   if (type == "directional") {
     l.kind = ref::LightKind::directional;
     if (t.get("position")) r.fail(t.get("position"), "a directional light has a 'direction', not a 'position'");
+    if (t.get("attenuation")) r.fail(t.get("attenuation"), "a directional light has no distance, so no 'attenuation'");
     const dvec3 d = r.req_vec3(t, "direction", "[[light]]");
     if (glm::length(d) == 0.0) r.fail(t.get("direction"), "'direction' must not be the zero vector");
     l.direction = glm::normalize(d);  // as the book's lightDirection.normalize()
@@ -222,6 +223,14 @@ ref::Light read_light(const Reader& r, const toml::table& t) {
     l.kind = ref::LightKind::point;
     if (t.get("direction")) r.fail(t.get("direction"), "a point light has a 'position', not a 'direction'");
     l.position = r.req_vec3(t, "position", "[[light]]");
+    // Distance coefficients of its own (LearnOpenGL's constant, linear, quadratic per light)
+    if (auto att = r.opt_vec3(t, "attenuation")) {
+      if (att->x < 0.0 || att->y < 0.0 || att->z < 0.0)
+        r.fail(t.get("attenuation"), "'attenuation' coefficients (a, b, c) must be >= 0");
+      if (att->x == 0.0 && att->y == 0.0 && att->z == 0.0)
+        r.fail(t.get("attenuation"), "'attenuation' a = b = c = 0 makes 1/(a + b d + c d^2) infinite at every distance");
+      l.attenuation = {true, att->x, att->y, att->z};
+    }
   }
   l.ambient = r.color(t, "ambient", dvec3(0.0), HUGE_VAL);
   l.diffuse = r.color(t, "diffuse", dvec3(0.0), HUGE_VAL);

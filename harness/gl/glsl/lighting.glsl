@@ -24,6 +24,9 @@ uniform SHADECHECK_HIGHP vec4 u_LightPosition[NUM_LIGHTS];  // w = 1: point ligh
 uniform SHADECHECK_HIGHP vec3 u_LightAmbient[NUM_LIGHTS];
 uniform SHADECHECK_HIGHP vec3 u_LightDiffuse[NUM_LIGHTS];
 uniform SHADECHECK_HIGHP vec3 u_LightSpecular[NUM_LIGHTS];
+#ifdef PER_LIGHT_ATTENUATION
+uniform SHADECHECK_HIGHP vec3 u_LightAttenuation[NUM_LIGHTS];  // (a, b, c) of each light
+#endif
 #endif
 
 vec3 illuminate(vec3 p, vec3 n_raw, vec3 base) {
@@ -64,7 +67,12 @@ vec3 illuminate(vec3 p, vec3 n_raw, vec3 base) {
       l = normalize(toLight);
 #ifdef ATTENUATION
       float d = length(toLight);
+#ifdef PER_LIGHT_ATTENUATION
+      vec3 att = u_LightAttenuation[i];
+      f = 1.0 / (att.x + att.y * d + att.z * d * d);
+#else
       f = 1.0 / (u_Attenuation.x + u_Attenuation.y * d + u_Attenuation.z * d * d);
+#endif
 #endif
 #if defined(HAS_DIRECTIONAL)
     }
@@ -75,7 +83,11 @@ vec3 illuminate(vec3 p, vec3 n_raw, vec3 base) {
     diffuse += kd * u_LightDiffuse[i] * (max(nDotL, 0.0) * f);
 #endif
 #ifdef SPECULAR
+#ifdef SPECULAR_UNGATED
+    if (true) {  // the case declares the specular term ungated (specular_gate = "none")
+#else
     if (nDotL > 0.0) {
+#endif
 #ifdef BLINN
       float base_s = max(dot(n, normalize(l + v)), 0.0);
 #else

@@ -43,6 +43,8 @@ std::string effect_defines(const ref::Effects& fx) {
   for (const auto& [e, name] : names)
     if (fx.has(e)) d += std::string("#define ") + name + "\n";
   if (fx.infinite_viewer) d += "#define VIEWER_INFINITE\n";
+  if (fx.specular_ungated) d += "#define SPECULAR_UNGATED\n";
+  if (fx.per_light_attenuation) d += "#define PER_LIGHT_ATTENUATION\n";
   return d;
 }
 

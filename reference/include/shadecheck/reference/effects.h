@@ -28,6 +28,8 @@ struct Effects {
   std::uint32_t mask = 0;
   int light_count = 0;
   bool infinite_viewer = false;  // the viewer at infinity (a specular scene only): VIEWER_INFINITE
+  bool specular_ungated = false;       // specular_gate = "none" (a specular scene only): SPECULAR_UNGATED
+  bool per_light_attenuation = false;  // a light with distance coefficients of its own: PER_LIGHT_ATTENUATION
 
   [[nodiscard]] bool has(Effect e) const { return (mask & e) != 0; }
   // "ambient+diffuse+directional+per-vertex+vertex-color, 1 light"

@@ -3,6 +3,8 @@
 // SIMD vector).
 #pragma once
 
+#include <algorithm>
+
 #include "shadecheck/reference/model.h"
 #include "shadecheck/reference/scene.h"
 
@@ -36,8 +38,13 @@ LightingT<U> convert_lighting(const LightingT<T>& from, F f) {
     t.ambient = v3(l.ambient);
     t.diffuse = v3(l.diffuse);
     t.specular = v3(l.specular);
+    t.own_att = l.own_att;
+    t.att_a = f(l.att_a);
+    t.att_b = f(l.att_b);
+    t.att_c = f(l.att_c);
     L.lights.push_back(t);
   }
+  L.gated = from.gated;
   L.global_ambient = v3(from.global_ambient);
   L.eye = v3(from.eye);
   L.infinite_viewer = from.infinite_viewer;
@@ -61,6 +68,13 @@ LightingT<T> lighting_for(const Scene& s, In in) {
     t.ambient = {l.ambient.x, l.ambient.y, l.ambient.z};
     t.diffuse = {l.diffuse.x, l.diffuse.y, l.diffuse.z};
     t.specular = {l.specular.x, l.specular.y, l.specular.z};
+    if (l.attenuation.enabled) {
+      t.own_att = true;
+      t.att_a = l.attenuation.a, t.att_b = l.attenuation.b, t.att_c = l.attenuation.c;
+    } else if (s.attenuation.enabled) {  // beside lights of their own: the scene's, per light
+      t.att_a = s.attenuation.a, t.att_b = s.attenuation.b, t.att_c = s.attenuation.c;
+    }
+    t.own_att = t.own_att || std::any_of(s.lights.begin(), s.lights.end(), [](const Light& o) { return o.attenuation.enabled; });
     L.lights.push_back(t);
   }
   L.global_ambient = {s.global_ambient.x, s.global_ambient.y, s.global_ambient.z};
@@ -71,6 +85,7 @@ LightingT<T> lighting_for(const Scene& s, In in) {
   L.att_a = s.attenuation.a;
   L.att_b = s.attenuation.b;
   L.att_c = s.attenuation.c;
+  L.gated = s.specular_gated;
   return convert_lighting<T>(L, in);
 }
 

@@ -62,6 +62,8 @@ struct LightT {
   Vec3<T> direction;  // unit, toward the light (directional)
   Vec3<T> position;   // (point)
   Vec3<T> ambient, diffuse, specular;
+  bool own_att = false;  // distance coefficients of its own (else LightingT's)
+  T att_a{1}, att_b{0}, att_c{0};
 };
 
 template <typename T>
@@ -136,6 +138,7 @@ struct LightingT {
   bool infinite_viewer = false;  // v is view_dir everywhere, not toward eye
   Vec3<T> view_dir;
   T att_a{1}, att_b{0}, att_c{0};
+  bool gated = true;  // the specular term zero wherever l.n <= 0 (specular_gate = "n.l")
 };
 
 // I = R_a (.) I_ga + sum_i [ R_a (.) L_ia + f_i (R_d (.) L_id max(l.n, 0) + R_s (.) L_is s_i) ]
@@ -172,7 +175,8 @@ Shade<T> illuminate(const LightingT<T>& L, const MaterialT<T>& m, const Vec3<T>&
         if (!normalize_checked(to_light, l)) out.undefined = true;
         if constexpr (kAtt) {
           const T d = sqrt(dot(to_light, to_light));
-          f = T(1) / (L.att_a + L.att_b * d + L.att_c * d * d);
+          if (light.own_att) f = T(1) / (light.att_a + light.att_b * d + light.att_c * d * d);
+          else f = T(1) / (L.att_a + L.att_b * d + L.att_c * d * d);
         }
       }
       const T ndotl = dot(l, n);
@@ -184,8 +188,8 @@ Shade<T> illuminate(const LightingT<T>& L, const MaterialT<T>& m, const Vec3<T>&
         }
       }
       if constexpr (kSpec) {
-        // Specular term _s_, zero wherever l.n <= 0
-        out.specular += where_positive(ndotl, [&] {
+        // Specular term _s_, zero wherever l.n <= 0 (unless the case declares it ungated)
+        const auto specular = [&] {
           T base;
           if constexpr (kBl) {
             Vec3<T> h;
@@ -201,7 +205,9 @@ Shade<T> illuminate(const LightingT<T>& L, const MaterialT<T>& m, const Vec3<T>&
           } else {
             return m.ks * light.specular * s;
           }
-        });
+        };
+        if (L.gated) out.specular += where_positive(ndotl, specular);
+        else out.specular += specular();
       }
     }
   }

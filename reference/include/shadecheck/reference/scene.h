@@ -37,6 +37,12 @@ struct Light {
   dvec3 ambient{0.0};              // L_ia
   dvec3 diffuse{0.0};              // L_id
   dvec3 specular{0.0};             // L_is
+  // The light's own distance coefficients (case key [[light]] attenuation, as LearnOpenGL's
+  // constant, linear, quadratic per light); not enabled: the scene's.
+  struct Coefficients {
+    bool enabled = false;
+    double a = 1.0, b = 0.0, c = 0.0;
+  } attenuation;
 };
 
 enum class SpecularModel { phong, blinn };
@@ -90,6 +96,9 @@ struct Scene {
   dvec3 global_ambient{0.0};  // I_ga
   Attenuation attenuation;
   SpecularModel specular_model = SpecularModel::phong;
+  // The lecture's specular term is zero wherever l.n <= 0 (MODEL.md); a case or an assignment may
+  // declare the ungated form of a renderer that does not test it (specular_gate = "none").
+  bool specular_gated = true;
   Frequency frequency = Frequency::per_vertex;
   bool two_sided = false;
   CullMode cull = CullMode::none;
