@@ -25,7 +25,7 @@ seed fuzz_case_file cases -- '*.toml'
 seed fuzz_obj cases/meshes -- '*.obj'
 seed fuzz_submission tests/data/grading tests/data/corpus cases -- '*.js' '*.html' '*.vert' '*.frag'
 seed fuzz_assignment tests/data/grading assignments -- '*.toml'
-seed fuzz_profile tests/data/grading tests/data/profiles -- '*profile*.toml'
+seed fuzz_profile tests/data/grading tests/data/profiles profiles docs/examples/profiles -- '*profile*.toml' 'webgl-guide.toml' 'icg.toml' 'learnopengl.toml'
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 for t in fuzz_case_file fuzz_obj fuzz_submission fuzz_assignment fuzz_profile; do

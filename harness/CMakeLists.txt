@@ -28,8 +28,16 @@ shadecheck_layer(util
   PUBLIC fmt::fmt)
 target_compile_definitions(shadecheck_util PUBLIC SHADECHECK_VERSION="${PROJECT_VERSION}")
 
+# The built-in profiles are files in profiles/ (the format of a user's), compiled into the binary.
+set(_profiles_dir ${CMAKE_CURRENT_SOURCE_DIR}/../profiles)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${_profiles_dir}/webgl-guide.toml ${_profiles_dir}/icg.toml ${_profiles_dir}/learnopengl.toml)
+file(READ ${_profiles_dir}/webgl-guide.toml SHADECHECK_PROFILE_WEBGL_GUIDE)
+file(READ ${_profiles_dir}/icg.toml SHADECHECK_PROFILE_ICG)
+file(READ ${_profiles_dir}/learnopengl.toml SHADECHECK_PROFILE_LEARNOPENGL)
+configure_file(profiles/src/builtin_profiles.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_profiles.cpp @ONLY)
 shadecheck_layer(profiles
-  SOURCES profiles/src/profile.cpp
+  SOURCES profiles/src/profile.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_profiles.cpp
   PUBLIC shadecheck::util shadecheck::reference
   PRIVATE tomlplusplus::tomlplusplus)
 

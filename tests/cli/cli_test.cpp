@@ -560,7 +560,7 @@ TEST(Cli, ATwoLightCaseIsNotApplicableToASingleLightProfile) {
                        "\n[[light]]\ntype = \"directional\"\ndirection = [0, 1, 0]\ndiffuse = [0.5, 0.5, 0.5]\n");
   const Outcome r = shadecheck("run '" + path + "' --target rgba8");
   EXPECT_EQ(r.rc, 0) << r.out;
-  EXPECT_NE(r.out.find("profile webgl-guide takes single-light cases; the case has 2 lights"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("profile webgl-guide takes single-light cases in this shader (it declares no array of lights); the case has 2 lights"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("cannot supply"), std::string::npos) << r.out;
 }
 

@@ -1,3 +1,4 @@
+#include "shadecheck/profile.h"
 #include "shadecheck/precision.h"
 
 #include <cctype>
@@ -122,8 +123,15 @@ namespace shadecheck {
 ContextApi context_for_shaders(const std::string& profile, const ShaderFile& vertex, const ShaderFile& fragment) {
   for (const GlslVersion& x : {glsl_version_of(vertex.text), glsl_version_of(fragment.text)})
     if (x.declared) return x.es ? (x.number >= 300 ? ContextApi::gles3 : ContextApi::gles2) : ContextApi::gl_compat;
-  if (profile == "icg") return ContextApi::gles3;
-  if (profile == "webgl-guide") return ContextApi::gles2;
+  // No #version line: the profile's rule, where it has one
+  if (const Profile* p = builtin_profile(profile)) {
+    switch (p->context) {
+      case DefaultContext::gles2: return ContextApi::gles2;
+      case DefaultContext::gles3: return ContextApi::gles3;
+      case DefaultContext::gl: return ContextApi::gl_compat;
+      case DefaultContext::derived: break;
+    }
+  }
   const auto has_precision = [](const std::string& t) {
     for (std::size_t at = t.find("precision"); at != std::string::npos; at = t.find("precision", at + 1)) {
       const bool left = at == 0 || !(std::isalnum(static_cast<unsigned char>(t[at - 1])) || t[at - 1] == '_');

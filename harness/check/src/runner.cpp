@@ -7,6 +7,8 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <tuple>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -41,94 +43,187 @@ std::string active_uniform(const Program& p, const Profile& profile, Quantity q)
 }
 bool has_quantity(const Program& p, const Profile& profile, Quantity q) { return !active_uniform(p, profile, q).empty(); }
 
-// A case with more lights than a single-light profile has, or a shader for one light kind given a
-// case of the other: the case is not for it. Asked before the interface is bound, where the
-// uniform the case cannot supply would read as the case's error.
+// How many lights the shader's per-light arrays hold (0: it takes one light, not an array): the
+// smallest active array, or one past the highest element of an array of structs
+std::size_t light_capacity(const Program& p, const Profile& profile) {
+  std::size_t capacity = 0;
+  std::map<std::string, std::size_t> struct_arrays;
+  for (const ActiveVar& v : p.uniforms) {
+    int element = -1;
+    const ProfileEntry* e = profile.find(v.name, &element);
+    if (!e || !e->per_light) continue;
+    if (element >= 0) {
+      std::size_t& n = struct_arrays[e->name];
+      n = std::max(n, static_cast<std::size_t>(element) + 1);
+    } else {
+      const auto n = static_cast<std::size_t>(std::max(v.size, 1));
+      capacity = capacity == 0 ? n : std::min(capacity, n);
+    }
+  }
+  for (const auto& [name, n] : struct_arrays) capacity = capacity == 0 ? n : std::min(capacity, n);
+  return capacity;
+}
+
+// A case with more lights than the shader takes, or a shader for one light kind given a case of
+// the other: the case is not for it. Asked before the interface is bound, where the uniform the
+// case cannot supply would read as the case's error.
 std::string light_kind_mismatch(const Program& p, const Profile& profile, const ref::Scene& s) {
   if (profile.name == "native") return {};
-  if (s.lights.size() > 1)
-    return "profile " + profile.name + " takes single-light cases; the case has " + std::to_string(s.lights.size()) + " lights";
   const ref::Effects fx = ref::derive_effects(s);
-  if (const std::string pos = active_uniform(p, profile, Quantity::light_position); !pos.empty() && !fx.has(ref::kPoint))
-    return "the shader takes a point light (" + pos + ") and the case's light is directional: it has no position";
-  if (const std::string dir = active_uniform(p, profile, Quantity::light_direction); !dir.empty() && !fx.has(ref::kDirectional))
-    return "the shader takes a directional light (" + dir + ") and the case's light is a point light: it has no single "
-           "direction";
+  if (const std::size_t capacity = light_capacity(p, profile); capacity > 0) {
+    if (s.lights.size() > capacity)
+      return fmt::format("the shader's light arrays hold {} lights; the case has {}", capacity, s.lights.size());
+    if (const std::string pos = active_uniform(p, profile, Quantity::lights_position3); !pos.empty() && fx.has(ref::kDirectional))
+      return "the shader's lights are point lights (" + pos + ") and the case has a directional light: it has no position";
+    return {};
+  }
+  if (s.lights.size() > 1)
+    return "profile " + profile.name + " takes single-light cases in this shader (it declares no array of lights); the case has " +
+           std::to_string(s.lights.size()) + " lights";
+  for (const Quantity q : {Quantity::light_position}) {
+    if (const std::string pos = active_uniform(p, profile, q); !pos.empty() && !fx.has(ref::kPoint))
+      return "the shader takes a point light (" + pos + ") and the case's light is directional: it has no position";
+  }
+  for (const Quantity q : {Quantity::light_direction, Quantity::light_ray_direction}) {
+    if (const std::string dir = active_uniform(p, profile, q); !dir.empty() && !fx.has(ref::kDirectional))
+      return "the shader takes a directional light (" + dir + ") and the case's light is a point light: it has no single "
+             "direction";
+  }
   return {};
 }
 
+// What a case may call for and the quantities that can carry it (any one of them will do)
+struct Need {
+  const char* what;
+  std::vector<Quantity> any;
+  const char* left_out = nullptr;  // the catalogue's mistake where its uniform is declared but unused
+};
+
 // Where the profile and the uniforms the shader declares cannot express an effect of the case,
-// the case is not applicable to the shader, for this reason (PROFILES.md).
+// the case is not applicable to the shader, for this reason (PROFILES.md). The rules follow from
+// the quantities the profile maps, whatever its name: products or separate colours, one light or
+// an array, the frame it declares.
 std::string not_applicable_reason(const Program& p, const Profile& profile, const ref::Scene& s,
                                   const std::vector<std::string>& fixed, std::string& unused) {
   const ref::Effects fx = ref::derive_effects(s);
   const auto has = [&](Quantity q) { return has_quantity(p, profile, q); };
+  const auto has_any = [&](const std::vector<Quantity>& qs) { return std::any_of(qs.begin(), qs.end(), has); };
   // A profile without a view direction cannot express a viewer at infinity (its shaders aim v
   // at the eye); a native shader that ignores u_ViewDirection is judged, and fails
-  const bool has_view = std::any_of(profile.entries.begin(), profile.entries.end(),
-                                    [](const ProfileEntry& e) { return e.quantity == Quantity::view_direction; });
-  if (fx.infinite_viewer && !has_view)
+  if (fx.infinite_viewer && !profile.has(Quantity::view_direction))
     return "the case's viewer is at infinity (viewer = \"infinite\"): one view direction for every point, which "
            "profile " + profile.name + " has no input for (its shaders aim the view vector at the eye)";
   if (profile.name == "native") return {};  // every quantity of the model reaches it
-  const bool icg = profile.name == "icg";  // (more lights than one: light_kind_mismatch, asked first)
-  if (!icg && !s.material.base_from_vertex && s.material.ka != s.material.kd)
-    return "profile webgl-guide gives k_a = k_d = the base colour; the case's k_a and k_d differ";
-  if (!icg && s.model != ref::dmat4(1.0) && !has(Quantity::model_matrix) && !has(Quantity::normal_matrix4)) {
-    // Declared in the text but unused: the normal is never transformed (a mistake, named)
-    for (const ShaderFile* f : {&p.vertex, &p.fragment})
-      if (const int line = declaration_line(f->text, "u_NormalMatrix", true); line > 0) {
-        unused = "normal_not_transformed";
-        return fmt::format("u_NormalMatrix is declared at {}:{}, but the output does not depend on it (the compiler "
-                           "removed it as unused), so the normals are not transformed and the shader takes only scenes "
-                           "whose model matrix is the identity; this case's is not",
-                           f->path, f->lines.to_file(line));
-      }
-    return "the shader declares neither u_ModelMatrix nor u_NormalMatrix, so it takes only scenes whose model "
-           "matrix is the identity; this case's is not";
-  }
-  struct Need {
-    bool needed;
-    Quantity webgl, icg_q;
-    const char* what;
-    const char* left_out = nullptr;  // the catalogue's mistake where its uniform is declared but unused
-  };
-  const Need needs[] = {
-      {fx.has(ref::kAmbient) || fx.has(ref::kGlobalAmbient), Quantity::ambient_light, Quantity::ambient_product, "ambient light", "no_ambient"},
-      {fx.has(ref::kDiffuse), Quantity::light_color, Quantity::diffuse_product, "a diffuse light colour"},
-      {fx.has(ref::kSpecular), Quantity::specular_light, Quantity::specular_product, "a specular term", "no_specular"},
-      {fx.has(ref::kSpecular), Quantity::shininess, Quantity::shininess, "a shininess"},
-      {fx.has(ref::kSpecular) && !icg, Quantity::eye_position, Quantity::eye_position, "the eye position"},
-      {fx.has(ref::kPoint), Quantity::light_position, Quantity::light_position_eye, "a point light's position"},
-      {fx.has(ref::kDirectional) && fx.has(ref::kDiffuse), Quantity::light_direction, Quantity::light_position_eye,
-       "a directional light"},
-      {fx.has(ref::kAttenuation), Quantity::attenuation, Quantity::attenuation, "a distance term", "no_attenuation"},
-  };
-  for (const Need& n : needs) {
-    if (!n.needed) continue;
-    const Quantity q = icg ? n.icg_q : n.webgl;
-    if (has(q) || std::find(fixed.begin(), fixed.end(), quantity_name(q)) != fixed.end()) continue;
-    std::string name;
+  if (!s.material.base_from_vertex && s.material.ka != s.material.kd && !profile.has(Quantity::material_ka) &&
+      !profile.has(Quantity::ambient_product))
+    return "profile " + profile.name + " gives k_a = k_d = the base colour; the case's k_a and k_d differ";
+  // Names the profile gives any of these quantities, and their aliases
+  const auto names_of = [&](const std::vector<Quantity>& qs) {
+    std::vector<std::string> out;
     for (const ProfileEntry& e : profile.entries)
-      if (e.quantity == q) name = e.name;
-    // Declared in the source but not active: the output does not depend on it (read from the
-    // text, not only from GL's active uniforms, so that the reason is true)
-    for (const ShaderFile* f : {&p.vertex, &p.fragment}) {
-      std::vector<std::string> names{name};
-      for (const auto& [alias, canonical] : profile.aliases)
-        if (canonical == name) names.push_back(alias);
+      if (std::find(qs.begin(), qs.end(), e.quantity) != qs.end()) {
+        out.push_back(e.name);
+        for (const auto& [alias, canonical] : profile.aliases)
+          if (canonical == e.name) out.push_back(alias);
+      }
+    return out;
+  };
+  // Declared in the source but not active: the output does not depend on it (read from the text,
+  // not only from GL's active uniforms, so that the reason is true)
+  const auto declared_unused = [&](const std::vector<std::string>& names, std::string& where) {
+    for (const ShaderFile* f : {&p.vertex, &p.fragment})
       for (const std::string& nm : names)
-        if (const int line = declaration_line(f->text, nm, true); line > 0) {
-          if (n.left_out) unused = n.left_out;
-          return fmt::format("the case calls for {}: {} is declared at {}:{}, but the output does not depend on it (the "
-                             "compiler removed it as unused), so {} is missing from the image",
-                             n.what, nm, f->path, f->lines.to_file(line), n.what);
-        }
+        if (nm.find('.') == std::string::npos)
+          if (const int line = declaration_line(f->text, nm, true); line > 0) {
+            where = fmt::format("{} is declared at {}:{}", nm, f->path, f->lines.to_file(line));
+            return true;
+          }
+    return false;
+  };
+  if (s.model != ref::dmat4(1.0) && !has_any({Quantity::model_matrix, Quantity::normal_matrix4, Quantity::normal_matrix3,
+                                               Quantity::model_view_matrix, Quantity::normal_matrix3_eye,
+                                               Quantity::normal_matrix4_eye})) {
+    // Declared in the text but unused: the normal is never transformed (a mistake, named)
+    std::string where;
+    if (declared_unused(names_of({Quantity::normal_matrix4, Quantity::normal_matrix3, Quantity::normal_matrix3_eye,
+                                  Quantity::normal_matrix4_eye}), where)) {
+      unused = "normal_not_transformed";
+      return where + ", but the output does not depend on it (the compiler removed it as unused), so the normals are not "
+                     "transformed and the shader takes only scenes whose model matrix is the identity; this case's is not";
     }
-    if (name.empty())  // a user profile that maps no name to the quantity
-      return fmt::format("the case calls for {}, and profile {} maps no uniform to it ({})", n.what, profile.name,
-                         quantity_name(q));
-    return "the case calls for " + std::string(n.what) + " but the shader declares no " + name;
+    std::string list;
+    for (const std::string& n : names_of({Quantity::model_matrix, Quantity::normal_matrix4, Quantity::normal_matrix3,
+                                          Quantity::model_view_matrix, Quantity::normal_matrix3_eye, Quantity::normal_matrix4_eye}))
+      list += (list.empty() ? "" : " nor ") + n;
+    return "the shader declares neither " + (list.empty() ? std::string("a model nor a normal matrix") : list) +
+           ", so it takes only scenes whose model matrix is the identity; this case's is not";
+  }
+  const bool world = !profile.eye_space();
+  // Per-light distance terms that differ need a uniform per light
+  bool differ = false;
+  if (fx.per_light_attenuation) {
+    std::vector<std::tuple<double, double, double>> seen;
+    for (const ref::Light& l : s.lights)
+      if (l.kind == ref::LightKind::point) {
+        const auto c = l.attenuation.enabled ? std::make_tuple(l.attenuation.a, l.attenuation.b, l.attenuation.c)
+                       : s.attenuation.enabled ? std::make_tuple(s.attenuation.a, s.attenuation.b, s.attenuation.c)
+                                               : std::make_tuple(1.0, 0.0, 0.0);
+        differ = differ || (!seen.empty() && c != seen.front());
+        seen.push_back(c);
+      }
+  }
+  const bool specular = fx.has(ref::kSpecular);
+  const std::vector<Need> needs = {
+      {"ambient light", {Quantity::ambient_light, Quantity::ambient_product, Quantity::lights_ambient}, "no_ambient"},
+      {"global ambient light", {Quantity::ambient_light, Quantity::ambient_product, Quantity::global_ambient}, "no_ambient"},
+      {"a diffuse light colour", {Quantity::light_color, Quantity::diffuse_product, Quantity::lights_diffuse}},
+      {"a specular term", {Quantity::specular_light, Quantity::specular_product, Quantity::light_specular, Quantity::lights_specular}, "no_specular"},
+      {"a specular reflectance k_s", {Quantity::specular_light, Quantity::specular_product, Quantity::material_ks}, "no_specular"},
+      {"a shininess", {Quantity::shininess}},
+      {"the eye position", {Quantity::eye_position}},
+      {"a point light's position", {Quantity::light_position, Quantity::light_position_eye, Quantity::light_position4,
+                                    Quantity::lights_position, Quantity::lights_position3}},
+      {"a directional light", {Quantity::light_direction, Quantity::light_position_eye, Quantity::light_position4,
+                               Quantity::lights_position, Quantity::light_ray_direction}},
+      {"a distance term", {Quantity::attenuation, Quantity::light_constant, Quantity::light_linear, Quantity::light_quadratic,
+                           Quantity::lights_attenuation, Quantity::lights_constant, Quantity::lights_linear,
+                           Quantity::lights_quadratic}, "no_attenuation"},
+      {"a distance term per light (the case's lights have their own, which differ)",
+       {Quantity::lights_attenuation, Quantity::lights_constant, Quantity::lights_linear, Quantity::lights_quadratic}},
+  };
+  const bool needed[] = {fx.has(ref::kAmbient),
+                         fx.has(ref::kGlobalAmbient),
+                         fx.has(ref::kDiffuse),
+                         specular,
+                         specular,
+                         specular,
+                         specular && world,
+                         fx.has(ref::kPoint),
+                         fx.has(ref::kDirectional) && fx.has(ref::kDiffuse),
+                         fx.has(ref::kAttenuation),
+                         fx.has(ref::kAttenuation) && differ};
+  for (std::size_t k = 0; k < needs.size(); ++k) {
+    const Need& n = needs[k];
+    if (!needed[k] || has_any(n.any)) continue;
+    if (std::any_of(n.any.begin(), n.any.end(),
+                    [&](Quantity q) { return std::find(fixed.begin(), fixed.end(), quantity_name(q)) != fixed.end(); }))
+      continue;
+    const std::vector<std::string> names = names_of(n.any);
+    std::string where;
+    if (declared_unused(names, where)) {
+      if (n.left_out) unused = n.left_out;
+      return fmt::format("the case calls for {}: {}, but the output does not depend on it (the compiler removed it as "
+                         "unused), so {} is missing from the image",
+                         n.what, where, n.what);
+    }
+    if (names.empty()) {  // a user profile that maps no name to the quantity
+      std::string qs;
+      for (Quantity q : n.any) qs += (qs.empty() ? "" : ", ") + std::string(quantity_name(q));
+      return fmt::format("the case calls for {}, and profile {} maps no uniform to it (any of: {})", n.what, profile.name, qs);
+    }
+    std::string list;
+    for (std::size_t i = 0; i < names.size() && i < 4; ++i) list += (i ? (i + 1 == names.size() || i == 3 ? " or " : ", ") : "") + names[i];
+    return "the case calls for " + std::string(n.what) + " but the shader declares no " + list;
   }
   return {};
 }

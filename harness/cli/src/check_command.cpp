@@ -33,14 +33,14 @@ ShaderFile read_shader(const std::string& path) {
 
 struct CheckCommand {
   std::string profile = "native", vertex, fragment, backend = "egl", target = "rgba32f", filter = "*";
-  std::string specular, frequency;  // empty: each case's own
+  std::string specular, frequency, gate;  // empty: each case's own
   std::vector<std::string> cases = {"cases"};
 
   CLI::App* add(CLI::App& app) {
     CLI::App* c = app.add_subcommand("check", "Run your own shader pair over the library cases its interface can express");
     c->add_option("vertex", vertex, "the vertex shader file")->required();
     c->add_option("fragment", fragment, "the fragment shader file")->required();
-    c->add_option("--profile", profile, "a built-in profile (webgl-guide, icg, native) or a profile file (.toml)")
+    c->add_option("--profile", profile, "a built-in profile (webgl-guide, icg, learnopengl, native) or a profile file (.toml)")
         ->capture_default_str();
     c->add_option("--cases", cases, "case files or folders")->capture_default_str();
     c->add_option("--filter", filter, "only the cases whose name matches this glob")->capture_default_str();
@@ -52,6 +52,10 @@ struct CheckCommand {
         ->check(CLI::IsMember({"phong", "blinn"}));
     c->add_option("--frequency", frequency, "judge every case lit at this frequency (per-vertex or per-fragment)")
         ->check(CLI::IsMember({"per-vertex", "per-fragment"}));
+    c->add_option("--specular-gate", gate,
+                  "judge every case with this specular gate: n.l (the lecture's: no highlight where l.n <= 0) or none "
+                  "(a renderer that does not test it, as LearnOpenGL)")
+        ->check(CLI::IsMember({"n.l", "none"}));
     return c;
   }
 
@@ -63,7 +67,7 @@ struct CheckCommand {
       std::error_code ec;
       if (std::filesystem::is_regular_file(profile, ec)) name = load_profile_file(profile);
       else if (!builtin_profile(profile))
-        throw InputError(profile, 0, "neither a built-in profile (webgl-guide, icg, native) nor a profile file");
+        throw InputError(profile, 0, "neither a built-in profile (webgl-guide, icg, learnopengl, native) nor a profile file");
       const ShaderFile vs = read_shader(vertex), fs = read_shader(fragment);
       const Suite suite = load_suite(cases);
       BackendOptions bo;
@@ -82,6 +86,7 @@ struct CheckCommand {
         if (!specular.empty()) c.scene.specular_model = specular == "phong" ? ref::SpecularModel::phong : ref::SpecularModel::blinn;
         if (!frequency.empty())
           c.scene.frequency = frequency == "per-vertex" ? ref::Frequency::per_vertex : ref::Frequency::per_fragment;
+        if (!gate.empty()) c.scene.specular_gated = gate == "n.l";
         const ref::Expected ex = expected_image(c, mediump);
         const CaseResult r = run_case(renderer, c, ex, nullptr, t, {}, nullptr);
         // A shader that does not compile or does not fit the profile does so on every case: once

@@ -117,6 +117,7 @@ Renderer::~Renderer() {
     gl_.DeleteRenderbuffers(1, &t.depth);
   }
   if (vao_) gl_.DeleteVertexArrays(1, &vao_);
+  if (white_) gl_.DeleteTextures(1, &white_);
 }
 
 namespace {
@@ -201,8 +202,35 @@ std::vector<ActiveVar> active(const gl::Api& gl, GLuint p, bool attributes) {
     v.type = type;
     v.size = size;
     v.location = attributes ? gl.GetAttribLocation(p, name) : gl.GetUniformLocation(p, name);
+    if (!attributes && gl.GetActiveUniformsiv) {
+      // A member of a uniform block has no location: it is written at GL's offset in the block
+      const GLuint index = static_cast<GLuint>(i);
+      GLint block = -1, offset = 0, astride = 0, mstride = 0, row = 0;
+      gl.GetActiveUniformsiv(p, 1, &index, GL_UNIFORM_BLOCK_INDEX, &block);
+      if (block >= 0) {
+        gl.GetActiveUniformsiv(p, 1, &index, GL_UNIFORM_OFFSET, &offset);
+        gl.GetActiveUniformsiv(p, 1, &index, GL_UNIFORM_ARRAY_STRIDE, &astride);
+        gl.GetActiveUniformsiv(p, 1, &index, GL_UNIFORM_MATRIX_STRIDE, &mstride);
+        gl.GetActiveUniformsiv(p, 1, &index, GL_UNIFORM_IS_ROW_MAJOR, &row);
+        v.block = block, v.offset = offset, v.array_stride = astride, v.matrix_stride = mstride, v.row_major = row != 0;
+      }
+    }
     if (v.name.rfind("gl_", 0) == 0) continue;  // built-ins
     out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<UniformBlock> blocks_of(const gl::Api& gl, GLuint p) {
+  std::vector<UniformBlock> out;
+  if (!gl.GetActiveUniformBlockiv) return out;
+  GLint count = 0;
+  gl.GetProgramiv(p, GL_ACTIVE_UNIFORM_BLOCKS, &count);
+  for (GLint i = 0; i < count; ++i) {
+    UniformBlock b;
+    b.index = i;
+    gl.GetActiveUniformBlockiv(p, static_cast<GLuint>(i), GL_UNIFORM_BLOCK_DATA_SIZE, &b.size);
+    out.push_back(b);
   }
   return out;
 }
@@ -249,6 +277,8 @@ const Program& Renderer::program(const ShaderFile& vertex, const ShaderFile& fra
   prog->uniforms = active(gl_, prog->id, false);
   prog->coverage_attributes = active(gl_, prog->coverage_id, true);
   prog->coverage_uniforms = active(gl_, prog->coverage_id, false);
+  prog->blocks = blocks_of(gl_, prog->id);
+  prog->coverage_blocks = blocks_of(gl_, prog->coverage_id);
   auto& slot = programs_[key];
   slot = std::move(prog);
   return *slot;
@@ -285,7 +315,9 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
     const std::string& file = where(v.name, line);
     const char* kind = attribute ? "attribute" : "uniform";
     const ProfileEntry* e = profile.find(v.name);
-    const bool type_ok = attribute ? (v.type == GL_FLOAT_VEC4 || v.type == GL_FLOAT_VEC3) : v.type == e->gl_type;
+    const bool type_ok = attribute ? (v.type == GL_FLOAT_VEC4 || v.type == GL_FLOAT_VEC3 ||
+                                      (v.type == GL_FLOAT_VEC2 && e->quantity == Quantity::texcoord))
+                                   : v.type == e->gl_type;
     if (!type_ok || (!attribute && v.size != 1 && !e->per_light)) {
       throw ShaderError(ShaderError::Kind::interface,
                         {file, line, std::string(kind) + " '" + v.name + "' is declared " + gl_type_name(v.type) +
@@ -294,7 +326,7 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
                                          e->meaning + ")"});
     }
     if (!attribute && e->quantity != Quantity::pinned) {
-      const Supplied s = supply_uniform(e->quantity, scene);
+      const Supplied s = supply_entry(*e, scene);
       if (!s.why_not.empty())
         throw InputError(case_file, 0,
                          "the case cannot supply uniform '" + v.name + "' (" + e->meaning + ") declared at " + file +
@@ -340,49 +372,95 @@ unsigned Renderer::attribute_buffer(Geometry& geo, const ProfileEntry& entry, co
   return geo.attributes[key] = buf;
 }
 
+unsigned Renderer::white_texture() {
+  if (white_) return white_;
+  const unsigned char white[4] = {255, 255, 255, 255};
+  gl_.GenTextures(1, &white_);
+  gl_.BindTexture(GL_TEXTURE_2D, white_);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return white_;
+}
+
 void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, const std::vector<ActiveVar>& unis,
-                         const Profile& profile, const ref::Scene& scene, Geometry& geo) {
+                         const std::vector<UniformBlock>& blocks, const Profile& profile, const ref::Scene& scene,
+                         Geometry& geo) {
   gl_.UseProgram(program);
+  std::vector<std::vector<unsigned char>> block_data(blocks.size());
+  for (const UniformBlock& b : blocks) block_data[static_cast<std::size_t>(b.index)].assign(static_cast<std::size_t>(std::max(b.size, 0)), 0);
   for (const ActiveVar& u : unis) {
-    const ProfileEntry* e = profile.find(u.name);
+    int element = 0;
+    const ProfileEntry* e = profile.find(u.name, &element);
     if (!e) continue;
-    Supplied s = e->quantity == Quantity::pinned ? Supplied{e->pin, {}} : supply_uniform(e->quantity, scene);
-    // Arrays (one element per light): the case's lights, then zeros to the active size. A
+    // Arrays (one element per light): the case's lights, then dark lights to the active size. A
     // shader whose active array is shorter than the case's lights reads fewer lights than it
-    // must: the image shows it.
+    // must: the image shows it. An element of an array of structs takes its own light's value.
     const std::size_t size = static_cast<std::size_t>(std::max(u.size, 1));
-    const auto count = [&](std::size_t components) {
-      s.data.resize(size * components, 0.0f);
-      return static_cast<GLsizei>(size);
-    };
-    const float* d = s.data.data();
+    Supplied s = supply_entry(*e, scene, static_cast<std::size_t>(element) + size);
+    const int per = u.type == GL_FLOAT_VEC2 ? 2 : u.type == GL_FLOAT_VEC3 ? 3 : u.type == GL_FLOAT_VEC4 ? 4
+                    : u.type == GL_FLOAT_MAT3 ? 9 : u.type == GL_FLOAT_MAT4 ? 16 : 1;
+    const std::size_t first = static_cast<std::size_t>(element) * static_cast<std::size_t>(per);
+    std::vector<float> d(size * static_cast<std::size_t>(per), 0.0f);
+    for (std::size_t i = 0; i < d.size() && first + i < s.data.size(); ++i) d[i] = s.data[first + i];
+    if (u.block >= 0 && static_cast<std::size_t>(u.block) < block_data.size()) {
+      // Into the block's buffer at GL's offsets (std140 or not); matrices by column unless row_major
+      std::vector<unsigned char>& buf = block_data[static_cast<std::size_t>(u.block)];
+      const auto put = [&](std::size_t at, const void* src, std::size_t n) {
+        if (at + n <= buf.size()) std::memcpy(buf.data() + at, src, n);
+      };
+      for (std::size_t k = 0; k < size; ++k) {
+        const std::size_t base = static_cast<std::size_t>(u.offset) + k * static_cast<std::size_t>(std::max(u.array_stride, 0));
+        const float* x = d.data() + k * static_cast<std::size_t>(per);
+        if (u.type == GL_FLOAT_MAT3 || u.type == GL_FLOAT_MAT4) {
+          const int n = u.type == GL_FLOAT_MAT3 ? 3 : 4;
+          for (int c = 0; c < n; ++c)
+            for (int r = 0; r < n; ++r) {
+              const std::size_t major = static_cast<std::size_t>(u.row_major ? r : c), minor = static_cast<std::size_t>(u.row_major ? c : r);
+              put(base + major * static_cast<std::size_t>(u.matrix_stride) + minor * 4, &x[c * n + r], 4);
+            }
+        } else if (u.type == GL_INT || u.type == GL_BOOL) {
+          const std::int32_t i = static_cast<std::int32_t>(x[0]);
+          put(base, &i, 4);
+        } else {
+          put(base, x, static_cast<std::size_t>(per) * 4);
+        }
+      }
+      continue;
+    }
+    const auto n = static_cast<GLsizei>(size);
     switch (u.type) {
       case GL_INT:
       case GL_BOOL: {
-        const GLint i = static_cast<GLint>(s.data.empty() ? 0.0f : s.data[0]);
+        const GLint i = static_cast<GLint>(d[0]);
         gl_.Uniform1iv(u.location, 1, &i);
         break;
       }
-      case GL_FLOAT: gl_.Uniform1fv(u.location, 1, d); break;
-      case GL_FLOAT_VEC2: {
-        const GLsizei n = count(2);
-        gl_.Uniform2fv(u.location, n, s.data.data());
+      case GL_SAMPLER_2D: {
+        gl_.ActiveTexture(GL_TEXTURE0);
+        gl_.BindTexture(GL_TEXTURE_2D, white_texture());
+        const GLint unit = 0;
+        gl_.Uniform1iv(u.location, 1, &unit);
         break;
       }
-      case GL_FLOAT_VEC3: {
-        const GLsizei n = count(3);
-        gl_.Uniform3fv(u.location, n, s.data.data());
-        break;
-      }
-      case GL_FLOAT_VEC4: {
-        const GLsizei n = count(4);
-        gl_.Uniform4fv(u.location, n, s.data.data());
-        break;
-      }
-      case GL_FLOAT_MAT3: gl_.UniformMatrix3fv(u.location, 1, GL_FALSE, d); break;
-      case GL_FLOAT_MAT4: gl_.UniformMatrix4fv(u.location, 1, GL_FALSE, d); break;
+      case GL_FLOAT: gl_.Uniform1fv(u.location, n, d.data()); break;
+      case GL_FLOAT_VEC2: gl_.Uniform2fv(u.location, n, d.data()); break;
+      case GL_FLOAT_VEC3: gl_.Uniform3fv(u.location, n, d.data()); break;
+      case GL_FLOAT_VEC4: gl_.Uniform4fv(u.location, n, d.data()); break;
+      case GL_FLOAT_MAT3: gl_.UniformMatrix3fv(u.location, 1, GL_FALSE, d.data()); break;
+      case GL_FLOAT_MAT4: gl_.UniformMatrix4fv(u.location, 1, GL_FALSE, d.data()); break;
       default: break;
     }
+  }
+  for (const UniformBlock& b : blocks) {
+    GLuint buf = 0;
+    const auto& bytes = block_data[static_cast<std::size_t>(b.index)];
+    gl_.GenBuffers(1, &buf);
+    gl_.BindBuffer(GL_UNIFORM_BUFFER, buf);
+    gl_.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(bytes.size()), bytes.data(), GL_STATIC_DRAW);
+    gl_.UniformBlockBinding(program, static_cast<GLuint>(b.index), static_cast<GLuint>(b.index));
+    gl_.BindBufferBase(GL_UNIFORM_BUFFER, static_cast<GLuint>(b.index), buf);
+    geo.uniform_buffers.push_back(buf);
   }
   std::vector<GLint> enabled;
   for (const ActiveVar& a : attrs) {
@@ -455,13 +533,13 @@ Frame Renderer::draw(const Program& prog, const Profile& profile, const ref::Sce
   const auto& c = scene.clear_color;
   clear(static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b), static_cast<float>(c.a));
   Geometry geo;
-  draw_pass(prog.id, prog.attributes, prog.uniforms, profile, scene, geo);
+  draw_pass(prog.id, prog.attributes, prog.uniforms, prog.blocks, profile, scene, geo);
   Frame frame;
   read(frame.color);
   // Coverage pass: the same vertex shader, a constant fragment shader
   if (coverage) {
     clear(0.0f, 0.0f, 0.0f, 0.0f);
-    draw_pass(prog.coverage_id, prog.coverage_attributes, prog.coverage_uniforms, profile, scene, geo);
+    draw_pass(prog.coverage_id, prog.coverage_attributes, prog.coverage_uniforms, prog.coverage_blocks, profile, scene, geo);
     Image cov;
     read(cov);
     frame.covered.resize(cov.pixels());
@@ -470,6 +548,7 @@ Frame Renderer::draw(const Program& prog, const Profile& profile, const ref::Sce
   gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
   for (const auto& [key, buf] : geo.attributes) gl_.DeleteBuffers(1, &buf);
   gl_.DeleteBuffers(1, &geo.indices);
+  for (unsigned b : geo.uniform_buffers) gl_.DeleteBuffers(1, &b);
   const GLenum err = gl_.GetError();
   if (err != GL_NO_ERROR) {
     char buf[32];

@@ -63,7 +63,7 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
   if (!t) throw InputError(path, 1, "an assignment file needs an [assignment] table");
   for (const auto& [k, v] : *t) {
     static const char* known[] = {"title", "profile", "profile_file", "specular", "frequency", "cases_dir", "target",
-                                  "timeout", "memory_mb", "precision", "constants"};
+                                  "timeout", "memory_mb", "precision", "constants", "specular_gate"};
     const std::string_view key = k.str();
     if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return key == x; }))
       throw InputError(path, line_of(&v), fmt::format("unknown key '{}' in [assignment]", k.str()));
@@ -84,6 +84,12 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
     if (*fr != "per-vertex" && *fr != "per-fragment")
       throw InputError(path, line_of(t->get("frequency")), "'frequency' is per-vertex or per-fragment");
     a.frequency = *fr == "per-vertex" ? ref::Frequency::per_vertex : ref::Frequency::per_fragment;
+  }
+  if (auto g = str(*t, "specular_gate")) {
+    if (*g != "n.l" && *g != "none")
+      throw InputError(path, line_of(t->get("specular_gate")),
+                       "'specular_gate' is \"n.l\" (the lecture's: no highlight where l.n <= 0) or \"none\" (a renderer that does not test it)");
+    a.specular_gated = *g == "n.l";
   }
   if (auto pr = str(*t, "precision")) {
     if (*pr != "as-declared" && *pr != "highp-required")
@@ -171,6 +177,7 @@ std::vector<CaseSpec> assignment_cases(const Assignment& a) {
     ref::Scene& s = c.scene;
     if (a.specular) s.specular_model = *a.specular;
     if (a.frequency) s.frequency = *a.frequency;
+    if (a.specular_gated) s.specular_gated = *a.specular_gated;
     // The shader's own values stand in the scene, and their uniforms are not asked for
     if (k.ks) s.material.ks = *k.ks;
     if (k.shininess) s.material.shininess = *k.shininess;

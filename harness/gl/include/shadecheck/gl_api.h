@@ -73,13 +73,23 @@ namespace shadecheck::gl {
   X(RenderbufferStorage)                              \
   X(DeleteRenderbuffers)                              \
   X(DrawElements)                                            \
-  X(DrawArrays)
+  X(DrawArrays)                                                \
+  X(GenTextures)                                              \
+  X(BindTexture)                                              \
+  X(TexImage2D)                                                \
+  X(TexParameteri)                                          \
+  X(ActiveTexture)                                          \
+  X(DeleteTextures)
 
-// Optional: present in desktop GL 3.0+ and GLES 3.0, absent in GLES 2.0.
+// Optional: present in desktop GL 3.0+ (uniform blocks: 3.1+) and GLES 3.0, absent in GLES 2.0.
 #define SHADECHECK_GL_OPTIONAL(X)                                                   \
   X(GenVertexArrays)                                      \
   X(BindVertexArray)                                      \
-  X(DeleteVertexArrays)
+  X(DeleteVertexArrays)                                \
+  X(GetActiveUniformsiv)                              \
+  X(GetActiveUniformBlockiv)                      \
+  X(UniformBlockBinding)                              \
+  X(BindBufferBase)
 
 struct Api {
 #define SHADECHECK_GL_MEMBER(name) decltype(&::gl##name) name = nullptr;

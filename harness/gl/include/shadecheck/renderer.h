@@ -63,6 +63,15 @@ struct ActiveVar {
   unsigned type = 0;
   int size = 0;
   int location = -1;
+  // A member of a uniform block (std140 or any other layout: GL's offsets are used)
+  int block = -1;
+  int offset = 0, array_stride = 0, matrix_stride = 0;
+  bool row_major = false;
+};
+
+struct UniformBlock {
+  int index = 0;
+  int size = 0;  // bytes
 };
 
 struct Program {
@@ -70,6 +79,7 @@ struct Program {
   unsigned coverage_id = 0;  // the same vertex shader with a constant fragment shader
   std::vector<ActiveVar> attributes, uniforms;
   std::vector<ActiveVar> coverage_attributes, coverage_uniforms;
+  std::vector<UniformBlock> blocks, coverage_blocks;
   ShaderFile vertex, fragment;  // kept for declaration lines in messages
 };
 
@@ -127,16 +137,19 @@ class Renderer {
   struct Geometry {
     std::map<std::pair<int, int>, unsigned> attributes;  // (quantity, components) -> buffer
     unsigned indices = 0;
+    std::vector<unsigned> uniform_buffers;
   };
   unsigned attribute_buffer(Geometry& geo, const ProfileEntry& entry, const ref::Scene& scene);
   void draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, const std::vector<ActiveVar>& unis,
-                 const Profile& profile, const ref::Scene& scene, Geometry& geo);
+                 const std::vector<UniformBlock>& blocks, const Profile& profile, const ref::Scene& scene, Geometry& geo);
+  unsigned white_texture();
 
   Backend& backend_;
   const gl::Api& gl_;
   std::map<std::string, std::unique_ptr<Program>> programs_;
   std::map<std::tuple<int, int, int>, Target_> targets_;
   unsigned vao_ = 0;
+  unsigned white_ = 0;  // the 1x1 white texture bound to white_texture samplers
 };
 
 }  // namespace shadecheck

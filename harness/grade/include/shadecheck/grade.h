@@ -33,6 +33,7 @@ struct Assignment {
   std::string profile = "webgl-guide";
   std::optional<ref::SpecularModel> specular;  // required of every case
   std::optional<ref::Frequency> frequency;
+  std::optional<bool> specular_gated;  // specular_gate = "n.l" (true) | "none": the model variation the assignment declares
   std::string cases_dir;                       // the library, relative to the assignment file
   std::vector<AssignmentCase> cases;
   Target target = Target::rgba32f;

@@ -27,6 +27,18 @@ enum class Quantity {
   view_matrix, view_projection_matrix,
   // a user profile's [pin]: a mode uniform set to the profile's value (ProfileEntry::pin)
   pinned,
+  // issue 16: what LearnOpenGL, engines and courses' own conventions add
+  normal_matrix4_eye,    // transpose(inverse(view x model)), mat4
+  base_color,            // one uniform colour serving as k_a and k_d (LearnOpenGL's objectColor)
+  light_position4,       // world space, w = 1 a point light, w = 0 the unit direction toward it
+  light_ray_direction,   // world space, the direction the light travels (LearnOpenGL's light.direction)
+  light_specular,        // L_s alone (with material_ks beside it)
+  light_constant, light_linear, light_quadratic,  // a, b, c of the one light's distance term
+  lights_position3,      // per light: a point light's world-space position, vec3
+  lights_attenuation,    // per light: (a, b, c)
+  lights_constant, lights_linear, lights_quadratic,  // per light: a, b, c apart
+  white_texture,         // a sampler2D bound to a 1x1 white texture (texture(...) = 1)
+  texcoord,              // attribute: texture coordinates (the white texture makes them immaterial)
 };
 
 struct ProfileEntry {
@@ -41,14 +53,25 @@ struct ProfileEntry {
   std::vector<float> pin = {};  // Quantity::pinned: the value uploaded, whatever the case
 };
 
+// How a profile's shaders are to be read where the quantities do not say it themselves
+// ([rules] of a profile file).
+enum class Space { derived, world, eye };
+enum class DefaultContext { derived, gles2, gles3, gl };
+
 struct Profile {
   std::string name;
   std::string description;
   std::vector<ProfileEntry> entries;
   std::vector<std::pair<std::string, std::string>> aliases;  // alias -> canonical name
+  Space space = Space::derived;        // derived: eye space where an eye-space quantity is mapped
+  DefaultContext context = DefaultContext::derived;  // for shaders without a #version line
+  std::string source;                  // the profile file (or "built in: profiles/NAME.toml")
 
   // The entry a declared name denotes (directly or through an alias); nullptr if unknown.
-  [[nodiscard]] const ProfileEntry* find(std::string_view declared) const;
+  // An element of an array of structs ("pointLights[2].position") finds the entry written with
+  // empty brackets ("pointLights[].position"); `element` then gets its index.
+  [[nodiscard]] const ProfileEntry* find(std::string_view declared, int* element = nullptr) const;
+  [[nodiscard]] bool has(Quantity q) const;
   // Up to three known names of the same kind (attribute or uniform) closest to `declared`
   // (edit distance), for interface errors.
   [[nodiscard]] std::vector<std::string> nearest(std::string_view declared, bool attribute) const;
@@ -57,14 +80,15 @@ struct Profile {
   [[nodiscard]] bool eye_space() const;
 };
 
-// "webgl-guide" | "icg" | "native", or a user profile loaded with load_profile_file; nullptr for
-// an unknown name.
+// "webgl-guide" | "icg" | "learnopengl" (files in profiles/, built into the binary) | "native"
+// (the golden shaders'), or a user profile loaded with load_profile_file; nullptr for an unknown
+// name.
 const Profile* builtin_profile(std::string_view name);
 std::vector<std::string> builtin_profile_names();
 
-// A user profile in a TOML file: names -> model quantities (docs/profiles.md). The quantities are
-// those of the built-in profiles, by name ("light_direction", "mvp_matrix", ...); each new name
-// takes the type and the supply of the built-in entry of that quantity. Registers the profile
+// A user profile in a TOML file: names -> model quantities (docs/profiles.md), by name
+// ("light_direction", "mvp_matrix", ...), each with the type and supply of that quantity unless
+// the entry says another ({ quantity = "light_color", type = "vec4" }). Registers the profile
 // (so builtin_profile finds it) and returns its name. Throws InputError naming the file and line.
 std::string load_profile_file(const std::string& path);
 // The parse alone, from text already read (`path` names it in errors); registers nothing: what
@@ -79,6 +103,16 @@ struct Supplied {
   std::string why_not;  // non-empty: the case cannot supply this quantity
 };
 Supplied supply_uniform(Quantity q, const ref::Scene& scene);
+// The same, shaped for the entry: a vec3 quantity declared vec4 gets w = 1 (a colour's alpha, a
+// point's w), a vec4 one declared vec3 loses its fourth; per-light quantities beyond the case's
+// lights, up to `elements`, are dark lights (no colour, a = 1, far away) so that a shader that
+// loops over a fixed count adds nothing for them.
+Supplied supply_entry(const ProfileEntry& e, const ref::Scene& scene, std::size_t elements = 0);
+// Floats per element of a quantity as the model gives it (3 for a vec3, 16 for a mat4).
+int quantity_components(Quantity q);
+// Quantities a profile file can name, and the names of their synonyms ("light_ambient" for
+// ambient_light), for messages.
+std::vector<std::string> quantity_names();
 
 // Per-vertex data of an attribute quantity, `components` floats per vertex.
 std::vector<float> supply_attribute(const ProfileEntry& e, const ref::Scene& scene);
