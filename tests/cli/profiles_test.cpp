@@ -79,6 +79,17 @@ TEST(Profiles, LearnOpenGLShadersPassWhatTheyCanExpressAndOneMistakeFails) {
     const auto w = verdicts(check(d, "materials.vert", wrong, lopengl + " --specular-gate none"));
     EXPECT_EQ(w.at("books.learnopengl_multiple_point_lights"), "fail") << wrong;
   }
+  // The chapter's whole shape: a directional light apart (dirLight) beside the array of point
+  // lights; each of the case's lights goes where it belongs, the missing ones dark
+  const auto both = verdicts(check(d, "materials.vert", "multiple_lights_dir.frag", lopengl + " --specular-gate none"));
+  EXPECT_EQ(both.at("books.learnopengl_multiple_lights"), "pass");
+  EXPECT_EQ(both.at("books.learnopengl_multiple_point_lights"), "pass");  // dirLight dark
+  EXPECT_EQ(both.at("sphere.specular_only_blinn"), "pass");              // pointLights dark
+  EXPECT_EQ(with(both, "fail"), std::vector<std::string>{});
+  EXPECT_GE(with(both, "pass").size(), 20u);
+  const auto dir_wrong = verdicts(check(d, "materials.vert", "wrong_dir_light_negated.frag", lopengl + " --specular-gate none"));
+  EXPECT_EQ(dir_wrong.at("books.learnopengl_multiple_lights"), "fail");
+  EXPECT_EQ(dir_wrong.at("books.learnopengl_multiple_point_lights"), "pass");  // no directional light there
   // Basic Lighting: the tutorial's strengths are the shader's constants, graded by the ready
   // assignment that says so
   TempDir dir;

@@ -71,6 +71,21 @@ std::string light_kind_mismatch(const Program& p, const Profile& profile, const 
   if (profile.name == "native") return {};
   const ref::Effects fx = ref::derive_effects(s);
   if (const std::size_t capacity = light_capacity(p, profile); capacity > 0) {
+    std::vector<std::string> names;
+    for (const ActiveVar& v : p.uniforms) names.push_back(v.name);
+    if (lights_apart(profile, names)) {  // one directional light apart, point lights in the arrays
+      std::size_t directional = 0, point = 0;
+      for (const ref::Light& l : s.lights) ++(l.kind == ref::LightKind::point ? point : directional);
+      if (directional > 1)
+        return fmt::format("the shader takes one directional light apart ({}) and point lights in arrays; the case has {} "
+                           "directional lights",
+                           active_uniform(p, profile, Quantity::light_ray_direction).empty()
+                               ? active_uniform(p, profile, Quantity::light_direction)
+                               : active_uniform(p, profile, Quantity::light_ray_direction),
+                           directional);
+      if (point > capacity) return fmt::format("the shader's point-light arrays hold {} lights; the case has {}", capacity, point);
+      return {};
+    }
     if (s.lights.size() > capacity)
       return fmt::format("the shader's light arrays hold {} lights; the case has {}", capacity, s.lights.size());
     if (const std::string pos = active_uniform(p, profile, Quantity::lights_position3); !pos.empty() && fx.has(ref::kDirectional))
@@ -117,6 +132,12 @@ std::string not_applicable_reason(const Program& p, const Profile& profile, cons
   if (!s.material.base_from_vertex && s.material.ka != s.material.kd && !profile.has(Quantity::material_ka) &&
       !profile.has(Quantity::ambient_product))
     return "profile " + profile.name + " gives k_a = k_d = the base colour; the case's k_a and k_d differ";
+  // A profile that has k_a of its own, and a shader that does not use it (LearnOpenGL's Multiple
+  // Lights takes its ambient colour from material.diffuse): k_a = k_d in this shader
+  if (!s.material.base_from_vertex && s.material.ka != s.material.kd && (fx.has(ref::kAmbient) || fx.has(ref::kGlobalAmbient)) &&
+      !has(Quantity::material_ka) && !has(Quantity::ambient_product))
+    return "the shader has no ambient reflectance of its own (it declares none of the profile's k_a: the ambient term takes "
+           "the diffuse colour), so it takes cases with k_a = k_d; the case's k_a and k_d differ";
   // Names the profile gives any of these quantities, and their aliases
   const auto names_of = [&](const std::vector<Quantity>& qs) {
     std::vector<std::string> out;

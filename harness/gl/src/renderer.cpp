@@ -310,6 +310,9 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
     d.message += all;
     throw ShaderError(ShaderError::Kind::interface, d);
   }
+  std::vector<std::string> names;
+  for (const ActiveVar& u : prog.uniforms) names.push_back(u.name);
+  const bool apart = lights_apart(profile, names);
   const auto check = [&](const ActiveVar& v, bool attribute) {
     int line = 0;
     const std::string& file = where(v.name, line);
@@ -326,7 +329,7 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
                                          e->meaning + ")"});
     }
     if (!attribute && e->quantity != Quantity::pinned) {
-      const Supplied s = supply_entry(*e, scene);
+      const Supplied s = supply_entry(*e, scene, 0, apart);
       if (!s.why_not.empty())
         throw InputError(case_file, 0,
                          "the case cannot supply uniform '" + v.name + "' (" + e->meaning + ") declared at " + file +
@@ -389,6 +392,9 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
   gl_.UseProgram(program);
   std::vector<std::vector<unsigned char>> block_data(blocks.size());
   for (const UniformBlock& b : blocks) block_data[static_cast<std::size_t>(b.index)].assign(static_cast<std::size_t>(std::max(b.size, 0)), 0);
+  std::vector<std::string> names;
+  for (const ActiveVar& u : unis) names.push_back(u.name);
+  const bool apart = lights_apart(profile, names);
   for (const ActiveVar& u : unis) {
     int element = 0;
     const ProfileEntry* e = profile.find(u.name, &element);
@@ -397,7 +403,7 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
     // shader whose active array is shorter than the case's lights reads fewer lights than it
     // must: the image shows it. An element of an array of structs takes its own light's value.
     const std::size_t size = static_cast<std::size_t>(std::max(u.size, 1));
-    Supplied s = supply_entry(*e, scene, static_cast<std::size_t>(element) + size);
+    Supplied s = supply_entry(*e, scene, static_cast<std::size_t>(element) + size, apart);
     const int per = u.type == GL_FLOAT_VEC2 ? 2 : u.type == GL_FLOAT_VEC3 ? 3 : u.type == GL_FLOAT_VEC4 ? 4
                     : u.type == GL_FLOAT_MAT3 ? 9 : u.type == GL_FLOAT_MAT4 ? 16 : 1;
     const std::size_t first = static_cast<std::size_t>(element) * static_cast<std::size_t>(per);

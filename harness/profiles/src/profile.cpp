@@ -727,8 +727,27 @@ Supplied supply_uniform(Quantity q, const ref::Scene& s) {
   return no("not a uniform quantity");
 }
 
-Supplied supply_entry(const ProfileEntry& e, const ref::Scene& scene, std::size_t elements) {
+bool lights_apart(const Profile& profile, const std::vector<std::string>& active) {
+  bool array = false, directional = false;
+  for (const std::string& name : active)
+    if (const ProfileEntry* e = profile.find(name)) {
+      array = array || e->per_light;
+      directional = directional || e->quantity == Quantity::light_direction || e->quantity == Quantity::light_ray_direction;
+    }
+  return array && directional;
+}
+
+Supplied supply_entry(const ProfileEntry& e, const ref::Scene& given, std::size_t elements, bool apart) {
   if (e.quantity == Quantity::pinned) return {e.pin, {}};
+  ref::Scene view;
+  if (apart) {  // the lights the entry speaks of: the point lights for an array, else the directional one
+    view = given;
+    view.lights.clear();
+    for (const ref::Light& l : given.lights)
+      if ((l.kind == ref::LightKind::point) == e.per_light) view.lights.push_back(l);
+    if (!e.per_light && view.lights.empty()) view.lights.push_back(ref::Light{});  // dark, toward +z
+  }
+  const ref::Scene& scene = apart ? view : given;
   Supplied s = supply_uniform(e.quantity, scene);
   if (!s.why_not.empty()) return s;
   const QuantityInfo* info = info_of(e.quantity);

@@ -107,7 +107,14 @@ Supplied supply_uniform(Quantity q, const ref::Scene& scene);
 // point's w), a vec4 one declared vec3 loses its fourth; per-light quantities beyond the case's
 // lights, up to `elements`, are dark lights (no colour, a = 1, far away) so that a shader that
 // loops over a fixed count adds nothing for them.
-Supplied supply_entry(const ProfileEntry& e, const ref::Scene& scene, std::size_t elements = 0);
+// `apart` (lights_apart): the shader takes one directional light in single-light uniforms beside
+// an array of point lights; the single ones get the case's directional light (or a dark one),
+// the arrays its point lights.
+Supplied supply_entry(const ProfileEntry& e, const ref::Scene& scene, std::size_t elements = 0, bool apart = false);
+// Whether a shader whose active uniforms are `active` takes its lights apart: a directional light
+// in single-light uniforms (light_direction, light_ray_direction) and point lights in per-light
+// arrays, as LearnOpenGL's Multiple Lights (dirLight, pointLights[]).
+bool lights_apart(const Profile& profile, const std::vector<std::string>& active);
 // Floats per element of a quantity as the model gives it (3 for a vec3, 16 for a mat4).
 int quantity_components(Quantity q);
 // Quantities a profile file can name, and the names of their synonyms ("light_ambient" for
