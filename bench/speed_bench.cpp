@@ -5,8 +5,13 @@
 //      and reading both files first as idiff must.
 //   3. The whole suite on both backends, and where its time goes (context, loading, reference,
 //      compile, draw, compare, write).
+//   4. The suite on OSMesa with images off, with the default images (the runs that did not
+//      pass) and with images for every run, and the ratios to images off.
+//   5. The suite on OSMesa twice with an empty reference cache: the reference's time in the second
+//      run against the first's.
 // Usage: speed_bench [CASES...] [--reps N]. Needs idiff (openimageio-tools) for part 2.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -30,6 +35,7 @@
 #include "shadecheck/reference/fast_render.h"
 #include "shadecheck/reference/raster.h"
 #include "shadecheck/renderer.h"
+#include "shadecheck/report.h"
 #include "shadecheck/runner.h"
 
 namespace {
@@ -152,6 +158,9 @@ int main(int argc, char** argv) {
       opt.backend = name;
       opt.backend_options.api = api;
       opt.write_images = nullptr;
+      // In this process: its GL state from parts 1 and 2 would not survive a fork into workers
+      // (llvmpipe's threads stay in the parent), and the work measured is the same
+      opt.case_timeout = 0.0;
       const RunReport rep = run_suite(opt);
       Timings t;
       for (const CaseResult& r : rep.results) {
@@ -165,6 +174,55 @@ int main(int argc, char** argv) {
       std::printf("%-22s %7.2f %8.3f %7.3f %9.2f %8.2f %7.2f %8.2f %7.2f   exit %d\n", label.c_str(), rep.wall_seconds,
                   rep.context_seconds, rep.load_seconds, t.reference, t.compile, t.draw, t.compare, t.write,
                   rep.exit_code());
+    }
+
+    // 4. What images cost: none, the default (failures), all
+    std::printf("\n4. The suite on OSMesa by --images, s (written to a temporary folder)\n");
+    double none_wall = 0.0;
+    for (const ImagePolicy policy : {ImagePolicy::none, ImagePolicy::failures, ImagePolicy::all}) {
+      const std::filesystem::path out = std::filesystem::temp_directory_path() / ("speed_bench_images_" + std::to_string(getpid()));
+      RunOptions opt;
+      opt.paths = paths;
+      opt.backend = "osmesa";
+      opt.out_dir = out.string();
+      opt.images = policy;
+      opt.case_timeout = 0.0;
+      opt.write_images = policy == ImagePolicy::none ? ImageWriter() : ImageWriter(write_case_images);
+      const RunReport rep = run_suite(opt);
+      std::size_t with = 0;
+      double write = 0.0;
+      for (const CaseResult& r : rep.results) with += !r.images.empty(), write += r.time.write;
+      if (policy == ImagePolicy::none) none_wall = rep.wall_seconds;
+      std::printf("   --images %-9s wall %7.2f  write %6.2f  images for %4zu of %4zu runs   vs images off: %5.2fx%s\n",
+                  image_policy_name(policy), rep.wall_seconds, write, with, rep.results.size(),
+                  rep.wall_seconds / none_wall, policy == ImagePolicy::failures ? " (goal: <= 2)" : "");
+      std::filesystem::remove_all(out);
+    }
+
+    // 5. The reference cache: a cold run, then a warm one
+    std::printf("\n5. The suite on OSMesa twice with a fresh reference cache, s (images off)\n");
+    {
+      const std::filesystem::path cache = std::filesystem::temp_directory_path() / ("speed_bench_cache_" + std::to_string(getpid()));
+      double cold = 0.0;
+      for (const char* pass : {"first (cold)", "second (warm)"}) {
+        RunOptions opt;
+        opt.paths = paths;
+        opt.backend = "osmesa";
+        opt.reference_cache.dir = cache.string();
+        opt.case_timeout = 0.0;
+        const RunReport rep = run_suite(opt);
+        double reference = 0.0;
+        std::size_t hits = 0;
+        for (const CaseResult& r : rep.results) reference += r.time.reference, hits += r.reference_cached;
+        if (cold == 0.0) cold = reference;
+        std::uintmax_t bytes = 0;
+        std::error_code ec;
+        for (const auto& e : std::filesystem::directory_iterator(cache, ec)) bytes += e.file_size(ec);
+        std::printf("   %-14s wall %7.2f  reference %7.2f  from the cache %4zu   cache %6.1f MiB   reference vs the first: %6.1f%%%s\n",
+                    pass, rep.wall_seconds, reference, hits, static_cast<double>(bytes) / 1048576.0, 100.0 * reference / cold,
+                    hits ? " (goal: < 5%)" : "");
+      }
+      std::filesystem::remove_all(cache);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "speed_bench: %s\n", e.what());

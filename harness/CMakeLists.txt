@@ -67,9 +67,28 @@ endforeach()
 
 shadecheck_layer(check
   SOURCES check/src/case_file.cpp check/src/case_reader.cpp check/src/compare.cpp check/src/precision.cpp check/src/runner.cpp
-          check/src/worker.cpp check/src/sensitivity.cpp
+          check/src/worker.cpp check/src/sensitivity.cpp check/src/reference_cache.cpp
   PUBLIC shadecheck::gl nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader)
+# The reference cache's entries are keyed by the reference's build: a hash of the sources of
+# reference/ (and of the profiles' and the runner's sources, which choose its options), taken
+# when CMake configures, which
+# it does again whenever one of them changes.
+file(GLOB_RECURSE _reference_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/../reference/*.h
+     ${CMAKE_CURRENT_SOURCE_DIR}/../reference/*.cpp)
+list(SORT _reference_sources)
+set(_reference_hash_input "")
+foreach(_f IN LISTS _reference_sources ITEMS ${CMAKE_CURRENT_SOURCE_DIR}/profiles/src/profile.cpp
+        ${CMAKE_CURRENT_SOURCE_DIR}/check/src/runner.cpp)
+  file(SHA256 ${_f} _h)
+  string(APPEND _reference_hash_input "${_h}")
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_reference_sources}
+             ${CMAKE_CURRENT_SOURCE_DIR}/profiles/src/profile.cpp ${CMAKE_CURRENT_SOURCE_DIR}/check/src/runner.cpp)
+string(SHA256 _reference_hash "${_reference_hash_input}")
+string(SUBSTRING "${_reference_hash}" 0 16 _reference_hash)
+set_source_files_properties(check/src/reference_cache.cpp PROPERTIES
+  COMPILE_DEFINITIONS SHADECHECK_REFERENCE_HASH="${_reference_hash}")
 
 shadecheck_layer(report
   SOURCES report/src/report.cpp

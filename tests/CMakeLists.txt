@@ -16,7 +16,7 @@ target_link_libraries(reference_tests PRIVATE shadecheck::reference shadecheck::
 gtest_discover_tests(reference_tests)
 
 # Harness tests: comparator, case files, profiles, and real OSMesa contexts.
-add_executable(harness_tests util/safety_test.cpp gl/renderer_test.cpp gl/gl_coverage_test.cpp check/case_file_test.cpp
+add_executable(harness_tests util/safety_test.cpp gl/renderer_test.cpp gl/gl_coverage_test.cpp check/case_file_test.cpp check/reference_cache_test.cpp
                              check/compare_test.cpp check/sensitivity_test.cpp check/hard_cases_test.cpp check/hostile_input_test.cpp check/precision_test.cpp
                              grade/submission_test.cpp grade/hostile_submission_test.cpp track/history_test.cpp
                              track/baseline_test.cpp api/api_test.cpp profiles/profile_file_test.cpp)

@@ -44,9 +44,45 @@ TEST(Cli, SeedCasesPassAndLeaveResultsAndImages) {
   EXPECT_NE(json.find("\"schema\": \"shadecheck.results\""), std::string::npos);
   EXPECT_NE(json.find("\"schema_version\": 1"), std::string::npos);
   EXPECT_NE(json.find("\"mesa_version\""), std::string::npos);
+  // By default images only where someone will look: these runs passed, so none
+  EXPECT_FALSE(fs::exists(out.str() + "/seed.lighted_cube")) << r.out;
+  EXPECT_NE(r.out.find("Time: reference "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(images for 0 of 4 runs: --images failures)"), std::string::npos) << r.out;
+  TempDir all;
+  const Outcome a = shadecheck("run '" + kCases + "/seed' --images all --out '" + all.str() + "'");
+  EXPECT_EQ(a.rc, 0) << a.out;
   for (const char* f : {"expected.png", "actual.png", "error.png", "coverage.png", "expected.exr"})
-    EXPECT_TRUE(fs::exists(out.str() + "/seed.lighted_cube/rgba32f/" + f)) << f;
-  EXPECT_TRUE(fs::exists(out.str() + "/seed.lighted_cube_ambient/rgba8/error.png"));
+    EXPECT_TRUE(fs::exists(all.str() + "/seed.lighted_cube/rgba32f/" + f)) << f;
+  EXPECT_TRUE(fs::exists(all.str() + "/seed.lighted_cube_ambient/rgba8/error.png"));
+  EXPECT_NE(read(all.str() + "/report.html").find("seed.lighted_cube/rgba32f/expected.png"), std::string::npos);
+}
+
+// The default images: a run that fails gets its images, one that passes none, and report.html
+// links exactly what exists
+TEST(Cli, ImagesByDefaultOnlyForTheRunsThatDidNotPass) {
+  TempDir dir;
+  dir.write("cases/cube.vert", shadecheck::testing::kCubeVert);
+  dir.write("cases/cube.frag", shadecheck::testing::kCubeFrag);
+  std::string bad = shadecheck::testing::kCubeVert;
+  const std::string clamp = "max(dot(u_LightDirection, normal), 0.0)";
+  ASSERT_NE(bad.find(clamp), std::string::npos);
+  bad.replace(bad.find(clamp), clamp.size(), "max(dot(-u_LightDirection, normal), 0.0)");
+  dir.write("cases/bad.vert", bad);
+  for (const auto& [name, vert] : {std::pair<std::string, std::string>{"t.good", "cube.vert"}, {"t.bad", "bad.vert"}}) {
+    std::string t = shadecheck::testing::case_text(vert);
+    t.replace(t.find("t.cube"), 6, name);
+    dir.write("cases/" + name + ".toml", t);
+  }
+  const Outcome r = shadecheck("run '" + dir.str() + "/cases' --target rgba8 --no-history --out '" + dir.str() + "/out'");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_FALSE(fs::exists(dir.str() + "/out/t.good")) << r.out;
+  EXPECT_TRUE(fs::exists(dir.str() + "/out/t.bad/rgba8/error.png")) << r.out;
+  const std::string html = read(dir.str() + "/out/report.html");
+  EXPECT_NE(html.find("t.bad/rgba8/error.png"), std::string::npos);
+  EXPECT_EQ(html.find("t.good/rgba8/"), std::string::npos);
+  const Outcome none = shadecheck("run '" + dir.str() + "/cases' --target rgba8 --no-history --images none --out '" + dir.str() +
+                                  "/none'");
+  EXPECT_FALSE(fs::exists(dir.str() + "/none/t.bad")) << none.out;
 }
 
 TEST(Cli, SeedCasesPassOnEglSurfacelessToo) {
@@ -686,5 +722,49 @@ TEST(Cli, ChapterSevenMatricesApartBuildTheMvpInTheShader) {
   EXPECT_NE(good.out.find("pass            books.guide_lighted_translated_rotated_cube"), std::string::npos) << good.out;
   const Outcome wrong = shadecheck("check '" + d + "/wrong_order.vert'" + rest);
   EXPECT_EQ(wrong.rc, 1) << wrong.out;
+}
+}  // namespace
+
+namespace {
+// The reference cache: a second run of unchanged cases takes its expected images from it, with
+// the same verdicts and image hashes; a corrupt entry and a foreign one are ignored with a note
+// and recomputed; --no-cache and --no-history use none
+TEST(Cli, TheReferenceCacheServesASecondRunAndNeverTrustsABadEntry) {
+  TempDir dir;
+  const std::string hist = dir.str() + "/h/history.db", cache = dir.str() + "/h/reference-cache";
+  const std::string run = "run '" + kCases + "/seed' --history '" + hist + "' --target rgba8";
+  const Outcome first = shadecheck(run + " --out '" + dir.str() + "/a'");
+  ASSERT_EQ(first.rc, 0) << first.out;
+  EXPECT_EQ(first.out.find("from the reference cache"), std::string::npos) << first.out;
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(cache)) entries.push_back(e.path());
+  ASSERT_EQ(entries.size(), 2u);
+  const Outcome second = shadecheck(run + " --out '" + dir.str() + "/b'");
+  ASSERT_EQ(second.rc, 0) << second.out;
+  EXPECT_NE(second.out.find("(2 expected images from the reference cache)"), std::string::npos) << second.out;
+  const nlohmann::json a = nlohmann::json::parse(read(dir.str() + "/a/results.json"));
+  const nlohmann::json b = nlohmann::json::parse(read(dir.str() + "/b/results.json"));
+  ASSERT_EQ(a["results"].size(), b["results"].size());
+  for (std::size_t i = 0; i < a["results"].size(); ++i) {
+    EXPECT_EQ(a["results"][i]["verdict"], b["results"][i]["verdict"]);
+    EXPECT_EQ(a["results"][i]["image_hash"], b["results"][i]["image_hash"]);
+    EXPECT_EQ(a["results"][i]["metrics"].dump(), b["results"][i]["metrics"].dump());
+  }
+  EXPECT_EQ(b["results"][0]["reference_cached"], true);
+  // One entry corrupted (a byte of its data flipped), the other replaced by the first's
+  std::string bytes = read(entries[0].string());
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5a);
+  dir.write("h/reference-cache/" + entries[0].filename().string(), bytes);
+  fs::copy_file(entries[0], entries[1], fs::copy_options::overwrite_existing);
+  const Outcome third = shadecheck(run);
+  EXPECT_EQ(third.rc, 0) << third.out;
+  EXPECT_NE(third.out.find("ignored (its key is another's)"), std::string::npos) << third.out;
+  EXPECT_NE(third.out.find("ignored (its checksum does not match)"), std::string::npos) << third.out;
+  EXPECT_EQ(third.out.find("from the reference cache"), std::string::npos) << third.out;
+  // Recomputed and stored again: the next run takes both from the cache
+  const Outcome fourth = shadecheck(run);
+  EXPECT_NE(fourth.out.find("(2 expected images from the reference cache)"), std::string::npos) << fourth.out;
+  const Outcome none = shadecheck(run + " --no-cache");
+  EXPECT_EQ(none.out.find("from the reference cache"), std::string::npos) << none.out;
 }
 }  // namespace

@@ -193,7 +193,7 @@ TEST(Faults, AnImageThatCannotBeWrittenCostsItsImagesNotTheRun) {
   write_cube_case(dir, "t.a");
   write_cube_case(dir, "t.b");
   dir.write("out/t.a", "a file where the images' folder should go\n");  // as a full disk would, refuses the write
-  const Outcome s = shadecheck("run '" + dir.str() + "/cases' --target rgba8 --no-history --out '" + dir.str() + "/out'");
+  const Outcome s = shadecheck("run '" + dir.str() + "/cases' --target rgba8 --no-history --images all --out '" + dir.str() + "/out'");
   EXPECT_EQ(s.rc, 2) << s.out;
   EXPECT_NE(s.out.find("images not written: "), std::string::npos) << s.out;
   EXPECT_NE(s.out.find("PASS            t.b[rgba8]"), std::string::npos) << s.out;

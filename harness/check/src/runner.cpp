@@ -287,8 +287,24 @@ std::string cpu_model() {
   return "unknown";
 }
 
+const char* image_policy_name(ImagePolicy p) {
+  switch (p) {
+    case ImagePolicy::failures: return "failures";
+    case ImagePolicy::all: return "all";
+    case ImagePolicy::none: return "none";
+  }
+  return "?";
+}
+
+bool wants_images(ImagePolicy policy, const CaseResult& r) {
+  if (policy != ImagePolicy::failures) return policy == ImagePolicy::all;
+  const bool passed = r.verdict == Verdict::pass;
+  return r.mutant.empty() ? !passed : passed;  // a mutant that passes escaped: that is the one to look at
+}
+
 CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& ex, const MutantSpec* mutant,
-                    Target t, const std::string& out_dir, const ImageWriter& write_images, bool keep_actual) {
+                    Target t, const std::string& out_dir, const ImageWriter& write_images, bool keep_actual,
+                    ImagePolicy images) {
   ShaderFile vs = mutant ? mutant->vertex : c.vertex;
   ShaderFile fs = mutant ? mutant->fragment : c.fragment;
   // Shaders of the native profile (the golden ones and those derived from them) take the case's
@@ -340,7 +356,7 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
     r.verdict = r.cmp.verdict;
     r.reason = r.cmp.reason;
     r.time.compare = since(t2);
-    if (write_images && !out_dir.empty()) {
+    if (write_images && !out_dir.empty() && wants_images(images, r)) {
       const auto t3 = Clock::now();
       const std::string rel = run_name + "/" + target_name(t);
       try {  // a full disk or a refused path costs this run its images, not its verdict
@@ -395,6 +411,7 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
   std::size_t cached = SIZE_MAX;
   ref::Expected ex;
   double ref_seconds = 0.0;
+  bool from_cache = false;
   for (std::size_t k = first; k < jobs.size(); ++k) {
     if (opt.stop && *opt.stop) return;
     const Job& job = jobs[k];
@@ -403,15 +420,19 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
     try {
       if (cached != job.c) {
         const auto tr = Clock::now();
-        ex = expected_image(c);
+        std::string note;
+        ex = cached_expected_image(opt.reference_cache, c, from_cache, note);
+        if (!note.empty()) std::cerr << "shadecheck: note: " + terminal_safe(note) + "\n";
         ref_seconds = since(tr);
         cached = job.c;
       } else {
         ref_seconds = 0.0;  // one reference image serves every run of the case: its time goes to the first
+        from_cache = false;
       }
       r = run_case(renderer, c, ex, job.mutant < 0 ? nullptr : &suite.mutants[static_cast<std::size_t>(job.mutant)], job.t,
-                   opt.out_dir, opt.write_images);
+                   opt.out_dir, opt.write_images, false, opt.images);
       r.time.reference = ref_seconds;
+      r.reference_cached = from_cache;
     } catch (const std::bad_alloc&) {
       cached = SIZE_MAX;
       r = CaseResult{};

@@ -48,7 +48,8 @@ nlohmann::json wire(const CaseResult& r, std::size_t job) {
                    {"time", {r.time.reference, r.time.compile, r.time.draw, r.time.compare, r.time.write}},
                    {"images", r.images},
                    {"image_hash", r.image_hash},
-                   {"write_error", r.write_error}};
+                   {"write_error", r.write_error},
+                   {"cached", r.reference_cached}};
   if (r.has_compare) {
     const CompareResult& m = r.cmp;
     nlohmann::json worst = nlohmann::json::array();
@@ -79,6 +80,7 @@ void unwire(const nlohmann::json& j, CaseResult& r) {
   r.images = j.at("images").get<std::vector<std::string>>();
   r.image_hash = j.at("image_hash").get<std::string>();
   r.write_error = j.at("write_error").get<std::string>();
+  r.reference_cached = j.value("cached", false);
   if (!j.contains("cmp")) return;
   const nlohmann::json& c = j.at("cmp");
   CompareResult& m = r.cmp;

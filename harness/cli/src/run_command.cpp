@@ -160,6 +160,8 @@ int run_command(RunOptions opt, const std::string& target, const std::string& ap
                              m.name, m.mistake, m.failed, m.runs);
   }
   std::cout << summary_line(report) << "\n";
+  std::cout << time_line(report, opt.out_dir.empty() ? std::string() : std::string("--images ") + image_policy_name(opt.images))
+            << "\n";
   const bool judged = !baseline_file.empty() || !flakes_file.empty();
   BaselineOutcome outcome;
   const int code = judged ? judge_against_baseline(opt, report, baseline, flakes, outcome) : report.exit_code();
@@ -223,7 +225,8 @@ struct RunCommand {
   RunOptions opt;
   std::string target = "all", api = "gl";
   int gl_threads = 2;
-  bool no_images = false;
+  bool no_images = false, no_cache = false;
+  std::string images = "failures";
   std::string shard = "1/1", baseline_file, flakes_file;
   HistoryArgs hist;
 
@@ -244,7 +247,15 @@ struct RunCommand {
     run->add_option("--gl-threads", gl_threads, "LP_NUM_THREADS for llvmpipe, unless set in the environment")
         ->check(CLI::Range(0, 64))
         ->capture_default_str();
-    run->add_flag("--no-images", no_images, "write results.json only");
+    run->add_option("--images", images,
+                    "image files (expected, actual, error map) for: failures (the runs that did not pass, the mutants "
+                    "that were not caught), all, or none")
+        ->check(CLI::IsMember({"failures", "all", "none"}))
+        ->capture_default_str();
+    run->add_flag("--no-images", no_images, "write results.json only (--images none)");
+    run->add_flag("--no-cache", no_cache,
+                  "compute every expected image afresh, without the reference cache (kept beside the history, in "
+                  "reference-cache/)");
     run->add_option("--case-timeout", opt.case_timeout,
                     "seconds one run of a case may take (its process is killed: verdict timeout); 0: no worker process, no limit")
         ->check(CLI::Range(0.0, 86400.0))
@@ -273,7 +284,14 @@ struct RunCommand {
       opt.shard = k;
       opt.shards = n;
     }
-    if (!no_images) opt.write_images = write_case_images;
+    opt.images = no_images ? ImagePolicy::none : images == "all" ? ImagePolicy::all
+                                               : images == "none" ? ImagePolicy::none : ImagePolicy::failures;
+    if (opt.images != ImagePolicy::none) opt.write_images = write_case_images;
+    // The reference cache lives beside the history (none where nothing is recorded)
+    if (!no_cache && !hist.off) {
+      const std::filesystem::path parent = std::filesystem::path(hist.path).parent_path();
+      opt.reference_cache.dir = ((parent.empty() ? std::filesystem::path(".") : parent) / "reference-cache").string();
+    }
     return guarded([&] { return run_command(opt, target, api, gl_threads, baseline_file, flakes_file, hist); });
   }
 };

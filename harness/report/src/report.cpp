@@ -66,6 +66,23 @@ std::string terminal_line(const CaseResult& r) {
   return line;
 }
 
+std::string time_line(const RunReport& rep, const std::string& images_note) {
+  Timings t;
+  std::size_t with_images = 0, from_cache = 0;
+  for (const CaseResult& r : rep.results) {
+    from_cache += r.reference_cached;
+    t.reference += r.time.reference, t.compile += r.time.compile, t.draw += r.time.draw;
+    t.compare += r.time.compare, t.write += r.time.write;
+    with_images += !r.images.empty();
+  }
+  std::string s = fmt::format("Time: reference {:.2f} s{}, compile {:.2f} s, draw {:.2f} s, compare {:.2f} s, write {:.2f} s",
+                              t.reference,
+                              from_cache ? fmt::format(" ({} expected images from the reference cache)", from_cache) : "",
+                              t.compile, t.draw, t.compare, t.write);
+  if (!images_note.empty()) s += fmt::format(" (images for {} of {} runs: {})", with_images, rep.results.size(), images_note);
+  return s;
+}
+
 std::string summary_line(const RunReport& rep) {
   int pass = 0, warn = 0, fail = 0, other = 0, na = 0, undef = 0;
   for (const CaseResult& r : rep.results) {
@@ -168,6 +185,7 @@ nlohmann::json case_json(const CaseResult& r) {
                      {"reason", r.reason},
                      {"seconds", {{"reference", r.time.reference}, {"compile", r.time.compile}, {"draw", r.time.draw},
                                   {"compare", r.time.compare}, {"write", r.time.write}}},
+                     {"reference_cached", r.reference_cached},
                      {"images", r.images},
                      {"image_hash", r.image_hash}};
     if (!r.mutant.empty()) c["mutant"] = {{"name", r.mutant}, {"mistake", r.mistake}};

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shadecheck/case_file.h"
+#include "shadecheck/reference_cache.h"
 #include "shadecheck/compare.h"
 #include "shadecheck/image.h"
 #include "shadecheck/reference/raster.h"
@@ -26,6 +27,14 @@ using ImageWriter = std::function<std::vector<std::string>(const std::string& di
                                                            const Image& actual, const CompareResult& cmp, Target target,
                                                            const Tolerance& tol)>;
 
+// Which runs get image files (run --images): those someone will look at by default, the runs
+// whose outcome is not the one wanted (a case's run that did not pass, a mutant's that was not
+// caught); or every run; or none.
+enum class ImagePolicy { failures, all, none };
+const char* image_policy_name(ImagePolicy p);
+// Whether a run with this outcome gets its images under `policy`
+bool wants_images(ImagePolicy policy, const CaseResult& r);
+
 struct RunOptions {
   std::vector<std::string> paths;
   std::string filter = "*";           // glob over case names
@@ -35,6 +44,8 @@ struct RunOptions {
   std::string backend = "osmesa";
   BackendOptions backend_options;
   ImageWriter write_images;           // empty: no images
+  ImagePolicy images = ImagePolicy::failures;  // which runs the writer is called for
+  ReferenceCache reference_cache;     // expected images kept on disk between runs (empty dir: none)
   // Each run of a case gets at most this many seconds (wall clock), its first in a process 2 s
   // more for the context: the cases run in a worker process that the runner kills and replaces
   // when a case hangs (verdict timeout) or crashes it (verdict crash). 0: in this process, no limit.
@@ -67,6 +78,7 @@ struct CaseResult {
   // not-applicable because the uniform of a term is declared but unused: the catalogue's name of
   // leaving that term out ("no_specular"), which grading names
   std::string term_left_out;
+  bool reference_cached = false;  // the expected image this run paid for came from the reference cache
   std::string log;         // driver log of a compile or link error
   bool has_compare = false;
   CompareResult cmp;
@@ -103,7 +115,8 @@ struct RunReport {
 // Runs one case on one target with the given shaders: the case's own (mutant == nullptr) or a
 // mutant's. `expected` is the reference's image of the case, shared by every run of it.
 CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& expected, const MutantSpec* mutant,
-                    Target t, const std::string& out_dir, const ImageWriter& write_images, bool keep_actual = false);
+                    Target t, const std::string& out_dir, const ImageWriter& write_images, bool keep_actual = false,
+                    ImagePolicy images = ImagePolicy::all);
 
 // The expected image of a case (value, bands, coverage): what `run` and `grade` both judge
 // against. Mediump bands where the case asks for them ([shader] precision = "mediump") or where

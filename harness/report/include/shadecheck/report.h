@@ -22,6 +22,9 @@ std::string html_escape(const std::string& s);
 
 std::string terminal_line(const CaseResult& r);
 std::string summary_line(const RunReport& report);
+// Where the run's time went, summed over its runs: "Time: reference 4.1 s, compile 0.9 s, draw
+// 1.2 s, compare 0.8 s, write 0.3 s (images for 12 of 206 runs: --images failures)"
+std::string time_line(const RunReport& report, const std::string& images_note);
 nlohmann::json results_json(const RunReport& report);
 // One result as results.json (and the journal) holds it.
 nlohmann::json case_json(const CaseResult& r);

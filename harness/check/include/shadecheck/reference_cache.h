@@ -1,0 +1,43 @@
+// A cache of expected images on disk (issue 17): what a run's verdict needs of a case's expected
+// image (the value, both bands, coverage, the undefined flags; not grading's per-term images), keyed by everything they are computed from: the
+// scene's content (mesh, transforms, camera, lights, material, model variations, image size),
+// the options of the render (precision, frame), and the reference's build (a hash of the sources
+// of reference/, taken when CMake configures). Entries are written atomically and checked when
+// read (magic, key, sizes, checksum); a corrupt or foreign entry is ignored with a note and the
+// image recomputed, never trusted. Background pixels (the clear colour, bands collapsed onto it)
+// take a bit each, the others their doubles, uncompressed: a read is a copy. The folder is kept
+// under a size cap, oldest entries first out.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "shadecheck/case_file.h"
+#include "shadecheck/reference/raster.h"
+
+namespace shadecheck {
+
+struct ReferenceCache {
+  std::string dir;                         // empty: no cache
+  std::uint64_t max_bytes = 2ull << 30;    // the folder's cap
+};
+
+// The key of a case's expected image: hex of a 64-bit hash over its inputs and the reference's
+// build.
+std::string expected_image_key(const CaseSpec& c, bool mediump_shader = false);
+// The reference build's hash, as compiled in.
+const char* reference_build_hash();
+
+// Reads the entry of `key` into `out`: true where it is there and sound; false where there is
+// none, or (with `note` set) where it was corrupt or foreign.
+bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Expected& out, std::string& note);
+// Writes the entry (a temporary file renamed into place), then trims the folder to its cap.
+// Failures to write cost the cache its entry, never the run: they are returned as a note.
+// `clear`: the scene's clear colour, which background pixels hold (they are stored by a bit).
+std::string store_expected(const ReferenceCache& cache, const std::string& key, const ref::Expected& ex, const ref::dvec4& clear);
+
+// The expected image through the cache: loaded where a sound entry exists, else computed and
+// stored. `hit` says which; `note` carries what a user should hear (an entry ignored).
+ref::Expected cached_expected_image(const ReferenceCache& cache, const CaseSpec& c, bool& hit, std::string& note);
+
+}  // namespace shadecheck

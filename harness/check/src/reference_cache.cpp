@@ -1,0 +1,316 @@
+#include "shadecheck/reference_cache.h"
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "shadecheck/profile.h"
+#include "shadecheck/runner.h"
+
+namespace shadecheck {
+
+namespace fs = std::filesystem;
+
+const char* reference_build_hash() { return SHADECHECK_REFERENCE_HASH; }
+
+namespace {
+
+constexpr char kMagic[8] = {'S', 'C', 'R', 'E', 'F', '0', '0', '2'};
+
+// Bytes appended field by field (never a struct's padding)
+struct Bytes {
+  std::string b;
+  template <typename T> void put(const T& x) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    b.append(reinterpret_cast<const char*>(&x), sizeof x);
+  }
+  void put3(const ref::dvec3& v) { put(v.x), put(v.y), put(v.z); }
+  void put4(const ref::dvec4& v) { put(v.x), put(v.y), put(v.z), put(v.w); }
+  void putm(const ref::dmat4& m) {
+    for (int c = 0; c < 4; ++c) put4(m[c]);
+  }
+  template <typename T> void vec(const std::vector<T>& v) {
+    put(static_cast<std::uint64_t>(v.size()));
+    if (!v.empty()) b.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+};
+
+// Reads back what Bytes wrote; every read is bounds-checked
+struct Reader {
+  const std::string& b;
+  std::size_t at = 0;
+  bool ok = true;
+  template <typename T> T get() {
+    T x{};
+    if (at + sizeof x > b.size()) {
+      ok = false;
+      return x;
+    }
+    std::memcpy(&x, b.data() + at, sizeof x);
+    at += sizeof x;
+    return x;
+  }
+  template <typename T> void vec(std::vector<T>& v, std::uint64_t limit) {
+    const auto n = get<std::uint64_t>();
+    if (!ok || n > limit || at + n * sizeof(T) > b.size()) {
+      ok = false;
+      return;
+    }
+    v.resize(static_cast<std::size_t>(n));
+    if (n) std::memcpy(v.data(), b.data() + at, static_cast<std::size_t>(n) * sizeof(T));
+    at += static_cast<std::size_t>(n) * sizeof(T);
+  }
+};
+
+std::uint64_t fnv1a64(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char ch : s) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
+
+// The entry's checksum: FNV-1a over 64-bit words (then the tail bytes), fast enough to check a
+// few megabytes per case on every read
+std::uint64_t checksum(const char* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, p + i, 8);
+    h = (h ^ w) * 1099511628211ull;
+  }
+  for (; i < n; ++i) h = (h ^ static_cast<unsigned char>(p[i])) * 1099511628211ull;
+  return h;
+}
+
+// What a pixel holds: value, tight band, loose band (RGBA each)
+constexpr std::size_t kPerPixel = 20;
+std::vector<double> ref::Expected::*const kPlanes[5] = {&ref::Expected::value, &ref::Expected::lo, &ref::Expected::hi,
+                                                        &ref::Expected::loose_lo, &ref::Expected::loose_hi};
+
+// The payload keeps what the verdict needs (value, both bands, coverage, undefined flags, the
+// effects; not the per-term images, which grading computes for itself, nor the first-order
+// bounds of the benchmark): every pixel that differs from the background (the clear colour,
+// bands collapsed onto it) explicitly, the others by a bit.
+std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear) {
+  Bytes o;
+  const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
+  o.put(static_cast<std::int32_t>(ex.width)), o.put(static_cast<std::int32_t>(ex.height)), o.put4(clear);
+  std::vector<std::uint8_t> explicit_px(px, 0), cov(px);
+  std::size_t n_explicit = 0;
+  for (std::size_t i = 0; i < px; ++i) {
+    cov[i] = static_cast<std::uint8_t>(ex.coverage[i]);
+    bool background = ex.coverage[i] == ref::Coverage::none;
+    for (std::size_t c = 0; c < 4 && background; ++c)
+      for (const auto plane : kPlanes) background = background && (ex.*plane)[4 * i + c] == clear[static_cast<int>(c)];
+    explicit_px[i] = background ? 0 : 1;
+    n_explicit += explicit_px[i];
+  }
+  o.vec(cov);
+  o.vec(ex.undefined);
+  o.vec(explicit_px);
+  o.put(static_cast<std::uint64_t>(n_explicit));
+  const std::size_t at = o.b.size();
+  o.b.resize(at + n_explicit * kPerPixel * sizeof(double));
+  char* d = o.b.data() + at;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < px; ++i) {
+    if (!explicit_px[i]) continue;
+    double tmp[kPerPixel];
+    for (std::size_t p = 0; p < 5; ++p)
+      for (std::size_t c = 0; c < 4; ++c) tmp[4 * p + c] = (ex.*kPlanes[p])[4 * i + c];
+    std::memcpy(d + k * sizeof tmp, tmp, sizeof tmp);
+    ++k;
+  }
+  o.put(ex.effects.mask), o.put(static_cast<std::int32_t>(ex.effects.light_count));
+  o.put(static_cast<std::uint8_t>(ex.effects.infinite_viewer)), o.put(static_cast<std::uint8_t>(ex.effects.specular_ungated));
+  o.put(static_cast<std::uint8_t>(ex.effects.per_light_attenuation));
+  return o.b;
+}
+
+bool expected_of(const std::string& payload, ref::Expected& ex) {
+  Reader r{payload};
+  ex.width = r.get<std::int32_t>(), ex.height = r.get<std::int32_t>();
+  ref::dvec4 clear;
+  clear.x = r.get<double>(), clear.y = r.get<double>(), clear.z = r.get<double>(), clear.w = r.get<double>();
+  if (!r.ok || ex.width <= 0 || ex.height <= 0 || ex.width > 8192 || ex.height > 8192) return false;
+  const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
+  std::vector<std::uint8_t> cov, explicit_px;
+  r.vec(cov, px);
+  r.vec(ex.undefined, px);
+  r.vec(explicit_px, px);
+  const auto n_explicit = r.get<std::uint64_t>();
+  if (!r.ok || cov.size() != px || explicit_px.size() != px || n_explicit > px ||
+      r.at + n_explicit * kPerPixel * sizeof(double) > payload.size())
+    return false;
+  for (const auto plane : kPlanes) {
+    std::vector<double>& v = ex.*plane;
+    v.resize(4 * px);
+    for (std::size_t i = 0; i < px; ++i)
+      for (int c = 0; c < 4; ++c) v[4 * i + static_cast<std::size_t>(c)] = clear[c];
+  }
+  const char* d = payload.data() + r.at;
+  std::size_t k = 0;
+  ex.coverage.resize(px);
+  for (std::size_t i = 0; i < px; ++i) {
+    if (cov[i] > 2 || explicit_px[i] > 1) return false;
+    ex.coverage[i] = static_cast<ref::Coverage>(cov[i]);
+    if (!explicit_px[i]) continue;
+    if (k == n_explicit) return false;
+    double tmp[kPerPixel];
+    std::memcpy(tmp, d + k * sizeof tmp, sizeof tmp);
+    for (std::size_t p = 0; p < 5; ++p)
+      for (std::size_t c = 0; c < 4; ++c) (ex.*kPlanes[p])[4 * i + c] = tmp[4 * p + c];
+    ++k;
+  }
+  if (k != n_explicit) return false;
+  r.at += static_cast<std::size_t>(n_explicit) * kPerPixel * sizeof(double);
+  ex.effects.mask = r.get<std::uint32_t>();
+  ex.effects.light_count = r.get<std::int32_t>();
+  ex.effects.infinite_viewer = r.get<std::uint8_t>() != 0;
+  ex.effects.specular_ungated = r.get<std::uint8_t>() != 0;
+  ex.effects.per_light_attenuation = r.get<std::uint8_t>() != 0;
+  return r.ok && r.at == payload.size() && (ex.undefined.empty() || ex.undefined.size() == px);
+}
+
+fs::path entry_path(const ReferenceCache& cache, const std::string& key) { return fs::path(cache.dir) / (key + ".ref"); }
+
+}  // namespace
+
+std::string expected_image_key(const CaseSpec& c, bool mediump_shader) {
+  const ref::Scene& s = c.scene;
+  Bytes k;
+  k.b = std::string("shadecheck reference ") + reference_build_hash() + '\0';
+  const Profile* p = builtin_profile(c.profile.empty() ? "native" : c.profile);
+  k.put(static_cast<std::uint8_t>(p && p->eye_space()));
+  k.put(static_cast<std::uint8_t>(mediump_shader ? 1 : c.precision == ref::Precision::mediump ? 1 : 0));
+  const auto v3s = [&](const std::vector<ref::dvec3>& v) {
+    k.put(static_cast<std::uint64_t>(v.size()));
+    for (const ref::dvec3& x : v) k.put3(x);
+  };
+  v3s(s.mesh.positions);
+  v3s(s.mesh.normals);
+  k.put(static_cast<std::uint64_t>(s.mesh.colors.size()));
+  for (const ref::dvec4& x : s.mesh.colors) k.put4(x);
+  k.vec(s.mesh.indices);
+  k.putm(s.model);
+  k.putm(s.camera.view), k.putm(s.camera.projection), k.put3(s.camera.eye);
+  k.put(static_cast<std::uint8_t>(s.camera.orthographic)), k.put(static_cast<std::uint8_t>(s.camera.infinite_viewer));
+  k.put(static_cast<std::uint64_t>(s.lights.size()));
+  for (const ref::Light& l : s.lights) {
+    k.put(static_cast<std::uint8_t>(l.kind)), k.put3(l.direction), k.put3(l.position), k.put3(l.ambient), k.put3(l.diffuse);
+    k.put3(l.specular), k.put(static_cast<std::uint8_t>(l.attenuation.enabled)), k.put(l.attenuation.a), k.put(l.attenuation.b);
+    k.put(l.attenuation.c);
+  }
+  const ref::Material& m = s.material;
+  k.put(static_cast<std::uint8_t>(m.base_from_vertex)), k.put3(m.ka), k.put3(m.kd), k.put3(m.ks), k.put(m.shininess), k.put(m.alpha);
+  k.put3(s.global_ambient);
+  k.put(static_cast<std::uint8_t>(s.attenuation.enabled)), k.put(s.attenuation.a), k.put(s.attenuation.b), k.put(s.attenuation.c);
+  k.put(static_cast<std::uint8_t>(s.specular_model)), k.put(static_cast<std::uint8_t>(s.specular_gated));
+  k.put(static_cast<std::uint8_t>(s.frequency)), k.put(static_cast<std::uint8_t>(s.two_sided)), k.put(static_cast<std::uint8_t>(s.cull));
+  k.put(static_cast<std::int32_t>(s.width)), k.put(static_cast<std::int32_t>(s.height)), k.put4(s.clear_color);
+  return fmt::format("{:016x}", fnv1a64(k.b)) + fmt::format("{:016x}", fnv1a64(k.b + "\x01"));
+}
+
+bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Expected& out, std::string& note) {
+  note.clear();
+  if (cache.dir.empty()) return false;
+  const fs::path path = entry_path(cache, key);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return false;
+  const auto ignored = [&](const std::string& why) {
+    note = fmt::format("reference cache entry {} ignored ({}); the expected image is computed again", path.string(), why);
+    return false;
+  };
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::streamoff length = in.tellg();
+  if (!in || length < 0 || length > (std::streamoff{1} << 34)) return ignored("it cannot be read");
+  std::string file(static_cast<std::size_t>(length), '\0');
+  in.seekg(0);
+  in.read(file.data(), length);
+  if (!in) return ignored("it cannot be read");
+  if (file.size() < sizeof kMagic || std::memcmp(file.data(), kMagic, sizeof kMagic) != 0)
+    return ignored("not a shadecheck reference cache entry");
+  Reader r{file};
+  r.at = sizeof kMagic;
+  const auto key_len = r.get<std::uint32_t>();
+  if (!r.ok || key_len != key.size() || r.at + key_len > file.size() || file.compare(r.at, key_len, key) != 0)
+    return ignored("its key is another's");
+  r.at += key_len;
+  const auto size = r.get<std::uint64_t>(), sum = r.get<std::uint64_t>();
+  if (!r.ok || size != file.size() - r.at) return ignored("truncated");
+  if (checksum(file.data() + r.at, static_cast<std::size_t>(size)) != sum) return ignored("its checksum does not match");
+  file.erase(0, r.at);
+  const std::string& payload = file;
+  ref::Expected ex;
+  if (!expected_of(payload, ex)) return ignored("its contents are malformed");
+  out = std::move(ex);
+  return true;
+}
+
+std::string store_expected(const ReferenceCache& cache, const std::string& key, const ref::Expected& ex,
+                           const ref::dvec4& clear) {
+  if (cache.dir.empty()) return {};
+  std::error_code ec;
+  fs::create_directories(cache.dir, ec);
+  const std::string payload = payload_of(ex, clear);
+  Bytes head;
+  head.b.append(kMagic, sizeof kMagic);
+  head.put(static_cast<std::uint32_t>(key.size()));
+  head.b += key;
+  head.put(static_cast<std::uint64_t>(payload.size())), head.put(checksum(payload.data(), payload.size()));
+  const fs::path path = entry_path(cache, key);
+  const fs::path tmp = path.string() + fmt::format(".tmp{}", static_cast<long>(getpid()));
+  {
+    std::ofstream o(tmp, std::ios::binary);
+    o << head.b << payload;
+    if (!o) {
+      fs::remove(tmp, ec);
+      return "reference cache: cannot write " + tmp.string();
+    }
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return "reference cache: cannot write " + path.string();
+  }
+  // The cap: oldest entries out first
+  std::vector<std::pair<fs::file_time_type, fs::path>> entries;
+  std::uint64_t total = 0;
+  for (const auto& e : fs::directory_iterator(cache.dir, ec)) {
+    if (!e.is_regular_file(ec) || e.path().extension() != ".ref") continue;
+    total += e.file_size(ec);
+    entries.emplace_back(e.last_write_time(ec), e.path());
+  }
+  std::sort(entries.begin(), entries.end());
+  for (const auto& [t, p] : entries) {
+    if (total <= cache.max_bytes) break;
+    const auto size = fs::file_size(p, ec);
+    if (fs::remove(p, ec)) total -= std::min<std::uint64_t>(total, size);
+  }
+  return {};
+}
+
+ref::Expected cached_expected_image(const ReferenceCache& cache, const CaseSpec& c, bool& hit, std::string& note) {
+  hit = false;
+  note.clear();
+  if (cache.dir.empty()) return expected_image(c);
+  const std::string key = expected_image_key(c);
+  ref::Expected ex;
+  if (load_expected(cache, key, ex, note)) {
+    hit = true;
+    return ex;
+  }
+  ex = expected_image(c);
+  const std::string why = store_expected(cache, key, ex, c.scene.clear_color);
+  if (!why.empty()) note += (note.empty() ? "" : "; ") + why;
+  return ex;
+}
+
+}  // namespace shadecheck

@@ -1,0 +1,86 @@
+// The reference cache keeps exactly what the verdict is judged against: every library case's
+// expected image, stored and read back, equals the one computed (value, both bands, coverage,
+// undefined flags, effects); keys differ where the image does; damage is refused.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "shadecheck/case_file.h"
+#include "shadecheck/reference_cache.h"
+#include "shadecheck/runner.h"
+#include "test_util.h"
+
+namespace shadecheck {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(ReferenceCache, EveryLibraryCaseReadsBackExactlyAsComputed) {
+  const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases"});
+  ASSERT_GE(suite.cases.size(), 100u);
+  testing::TempDir dir;
+  const ReferenceCache cache{dir.str() + "/cache"};
+  std::set<std::string> keys;
+  for (const CaseSpec& c : suite.cases) {
+    const ref::Expected ex = expected_image(c);
+    const std::string key = expected_image_key(c);
+    keys.insert(key);
+    ASSERT_EQ(store_expected(cache, key, ex, c.scene.clear_color), "") << c.name;
+    ref::Expected back;
+    std::string note;
+    ASSERT_TRUE(load_expected(cache, key, back, note)) << c.name << ": " << note;
+    EXPECT_EQ(back.width, ex.width);
+    EXPECT_EQ(back.height, ex.height);
+    EXPECT_TRUE(back.value == ex.value && back.lo == ex.lo && back.hi == ex.hi && back.loose_lo == ex.loose_lo &&
+                back.loose_hi == ex.loose_hi)
+        << c.name;
+    EXPECT_TRUE(back.coverage == ex.coverage) << c.name;
+    EXPECT_TRUE(back.undefined == ex.undefined) << c.name;
+    EXPECT_EQ(back.effects.describe(), ex.effects.describe()) << c.name;
+  }
+  // Cases whose scenes are the same share a key; the library has far more scenes than that
+  EXPECT_GE(keys.size(), suite.cases.size() - 10);
+  // The key follows what the image is computed from
+  CaseSpec c = suite.cases.front();
+  const std::string k0 = expected_image_key(c);
+  c.scene.lights.front().diffuse.x += 1e-12;
+  EXPECT_NE(expected_image_key(c), k0);
+  c = suite.cases.front();
+  c.scene.specular_gated = !c.scene.specular_gated;
+  EXPECT_NE(expected_image_key(c), k0);
+  EXPECT_NE(expected_image_key(suite.cases.front(), true), k0);  // mediump bands
+  // A truncated entry and one that is not an entry are refused, with the reason
+  const std::string path = dir.str() + "/cache/" + k0 + ".ref";
+  ASSERT_TRUE(fs::exists(path));
+  fs::resize_file(path, fs::file_size(path) / 2);
+  ref::Expected back;
+  std::string note;
+  EXPECT_FALSE(load_expected(cache, k0, back, note));
+  EXPECT_NE(note.find("ignored (truncated)"), std::string::npos) << note;
+  std::ofstream(path, std::ios::binary) << "not an entry";
+  EXPECT_FALSE(load_expected(cache, k0, back, note));
+  EXPECT_NE(note.find("not a shadecheck reference cache entry"), std::string::npos) << note;
+  EXPECT_FALSE(load_expected(cache, "0123", back, note));  // none: no note
+  EXPECT_EQ(note, "");
+}
+
+// Past its cap the folder loses its oldest entries
+TEST(ReferenceCache, TheFolderKeepsToItsCap) {
+  const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases/seed"});
+  testing::TempDir dir;
+  ReferenceCache cache{dir.str() + "/cache"};
+  const ref::Expected ex = expected_image(suite.cases.front());
+  ASSERT_EQ(store_expected(cache, "a", ex, suite.cases.front().scene.clear_color), "");
+  const auto one = fs::file_size(dir.str() + "/cache/a.ref");
+  cache.max_bytes = one + one / 2;
+  ASSERT_EQ(store_expected(cache, "b", ex, suite.cases.front().scene.clear_color), "");
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.str() + "/cache")) ++entries;
+  EXPECT_EQ(entries, 1u);
+  EXPECT_TRUE(fs::exists(dir.str() + "/cache/b.ref"));
+}
+
+}  // namespace
+}  // namespace shadecheck
