@@ -22,6 +22,23 @@ TEST(Api, AWrongShaderFailsWithAReadableMessage) {
   EXPECT_NE(r.message.find("beyond the loose band"), std::string::npos) << r.message;
 }
 
+// A profile file, as `check --profile FILE` takes it; loaded once, used again
+TEST(Api, AProfileFileServesAsTheProfile) {
+  const std::string d = std::string(SHADECHECK_SOURCE_DIR) + "/tests/data/profiles/ubo";
+  shadecheck::CheckOptions o;
+  o.profile = d + "/engine_profile.toml";
+  for (int i = 0; i < 2; ++i) {
+    const auto r = shadecheck::check_shader(kCases + "/sphere/phong_directional.toml", d + "/forward.vert", d + "/forward.frag", o);
+    EXPECT_TRUE(r.ok) << r.message;
+  }
+  const auto w = shadecheck::check_shader(kCases + "/sphere/backlit_rim.toml", d + "/forward.vert", d + "/wrong_ungated.frag", o);
+  EXPECT_FALSE(w.ok) << w.message;
+  o.profile = "/nonexistent/profile.toml";
+  const auto bad = shadecheck::check_shader(kCases + "/sphere/phong_directional.toml", d + "/forward.vert", d + "/forward.frag", o);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.message.find("/nonexistent/profile.toml: neither a built-in profile"), std::string::npos) << bad.message;
+}
+
 TEST(Api, BadInputIsAResultNotAnException) {
   const auto r = shadecheck::check_shader(kCases + "/seed/lighted_cube.toml", "/nonexistent.vert", "/nonexistent.frag");
   EXPECT_FALSE(r.ok);

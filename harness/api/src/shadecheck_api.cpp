@@ -1,5 +1,6 @@
 #include "shadecheck/shadecheck.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -9,6 +10,7 @@
 #include "shadecheck/case_file.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/golden.h"
+#include "shadecheck/profile.h"
 #include "shadecheck/reference/raster.h"
 #include "shadecheck/renderer.h"
 #include "shadecheck/runner.h"
@@ -35,7 +37,12 @@ CheckResult check_shader(const std::string& case_file, const std::string& vertex
     CaseSpec c = suite.cases.front();
     c.vertex = read_shader(vertex_path);
     c.fragment = read_shader(fragment_path);
-    if (!options.profile.empty()) c.profile = options.profile;
+    if (!options.profile.empty()) {
+      std::error_code ec;
+      c.profile = std::filesystem::is_regular_file(options.profile, ec) ? load_profile_file(options.profile) : options.profile;
+      if (!builtin_profile(c.profile))
+        throw InputError(options.profile, 0, "neither a built-in profile (webgl-guide, icg, learnopengl, native) nor a profile file");
+    }
     std::unique_ptr<Backend> backend = open_backend(options.backend, {});
     Renderer renderer(*backend);
     // The expected image run and grade judge against (the profile's frame, the case's precision)

@@ -347,12 +347,19 @@ std::vector<std::string> quantity_names() {
 std::string load_profile_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "no such profile file");
+  // The same file loaded again (a second check_shader with it): the profile it registered
+  const std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
+  {
+    const std::lock_guard<std::mutex> lock(registry_mutex);
+    for (const Profile& p : registry())
+      if (!canonical.empty() && p.source == canonical) return p.name;
+  }
   if (std::filesystem::file_size(path, ec) > (4u << 20)) throw InputError(path, 0, "a profile file over 4 MiB");
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
   Profile p = parse_profile(text.str(), path, true);
-  p.source = path;
+  p.source = canonical.empty() ? path : canonical;
   const std::lock_guard<std::mutex> lock(registry_mutex);
   registry().push_back(p);
   return p.name;

@@ -14,7 +14,8 @@
 namespace shadecheck {
 
 struct CheckOptions {
-  std::string profile;            // empty: the case's own profile
+  std::string profile;            // empty: the case's own profile; a built-in's name, or a profile
+                                  // file (.toml, docs/profiles.md), loaded once per process
   std::string backend = "osmesa"; // or "egl"
   Target target = Target::rgba32f;
 };
