@@ -1,6 +1,8 @@
-// The speed benchmark: three ratios measured side by side in one run (docs/benchmarks.md).
+// The speed benchmark: ratios measured side by side in one run (docs/benchmarks.md).
 //   1. The reference in float mode (fast_render.h: Highway SIMD, threads) against llvmpipe
-//      drawing the same scene through the golden shaders (colour pass and read-back), per case.
+//      drawing the same scene through the golden shaders (colour pass and read-back), per case;
+//      and the expected image with its bands (scalar, and on SIMD lanes: band_lanes.h) against
+//      the same draw, with the lanes' band width against the scalar band's.
 //   2. The comparator against OpenImageIO's idiff on the same pair of RGBA32F images: in memory,
 //      and reading both files first as idiff must.
 //   3. The whole suite on both backends, and where its time goes (context, loading, reference,
@@ -85,11 +87,11 @@ int main(int argc, char** argv) {
     // 1. Reference in float mode vs llvmpipe
     std::printf("1. Reference in float mode (Highway %s, %d lanes, 2 threads) vs llvmpipe (LP_NUM_THREADS=%s), ms per image\n",
                 ref::fast_simd_target(), ref::fast_simd_lanes(), std::getenv("LP_NUM_THREADS"));
-    std::printf("%-40s %10s %10s %8s | %10s %10s\n", "case (golden shaders)", "ref float", "llvmpipe", "ratio",
-                "ref double", "ref+bands");
-    double log_sum = 0.0;
+    std::printf("%-40s %10s %10s %8s | %10s %10s %10s %8s\n", "case (golden shaders)", "ref float", "llvmpipe", "ratio",
+                "ref double", "bands 1x1", "bands simd", "ratio");
+    double log_sum = 0.0, log_bands = 0.0, width_sum = 0.0, width_max = 0.0;
     int n = 0;
-    double worst = 1e300;
+    double worst = 1e300, worst_bands = 1e300;
     for (const CaseSpec& c : suite.cases) {
       if (c.profile != "native" || c.name.rfind("hard.", 0) == 0) continue;
       const std::string defines = effect_defines(ref::derive_effects(c.scene));
@@ -101,16 +103,38 @@ int main(int argc, char** argv) {
       ref::RasterOptions value_only;
       value_only.bands = false;
       const double td = median_time(std::max(1, reps / 3), [&] { (void)ref::render(c.scene, value_only); });
-      const double tb = median_time(std::max(1, reps / 3), [&] { (void)ref::render(c.scene); });
-      std::printf("%-40s %10.2f %10.2f %7.2fx | %10.2f %10.2f\n", c.name.c_str(), 1e3 * tf, 1e3 * tg, tg / tf, 1e3 * td,
-                  1e3 * tb);
+      // The expected image the verdict is judged against (value, tight and loose bands, coverage,
+      // undefined flags), as the runner computes it: scalar bands, and on the SIMD lanes
+      ref::Expected scalar, simd;
+      const double tb = median_time(std::max(1, reps / 3), [&] { scalar = expected_image(c, false, true); });
+      const double ts = median_time(std::max(1, reps / 3), [&] { simd = expected_image(c); });
+      std::printf("%-40s %10.2f %10.2f %7.2fx | %10.2f %10.2f %10.2f %7.2fx\n", c.name.c_str(), 1e3 * tf, 1e3 * tg, tg / tf,
+                  1e3 * td, 1e3 * tb, 1e3 * ts, tg / ts);
       log_sum += std::log(tg / tf);
       worst = std::min(worst, tg / tf);
+      log_bands += std::log(tg / ts);
+      worst_bands = std::min(worst_bands, tg / ts);
+      // The fast band's width against the scalar band's, over the full pixels
+      double ratio_sum = 0.0;
+      std::size_t px = 0;
+      for (std::size_t i = 0; i < simd.coverage.size(); ++i) {
+        if (simd.coverage[i] != ref::Coverage::full) continue;
+        for (std::size_t k = 4 * i; k < 4 * i + 3; ++k) {
+          const double w = scalar.hi[k] - scalar.lo[k];
+          const double q = w > 0.0 ? (simd.hi[k] - simd.lo[k]) / w : 1.0;
+          ratio_sum += q, width_max = std::max(width_max, q), ++px;
+        }
+      }
+      width_sum += px ? ratio_sum / static_cast<double>(px) : 1.0;
       ++n;
     }
     if (n == 0) throw InputError("", 0, "no golden cases under the given paths");
-    std::printf("llvmpipe / reference float: geometric mean %.2fx, lowest %.2fx over %d cases (goal: >= 1)\n\n",
+    std::printf("llvmpipe / reference float: geometric mean %.2fx, lowest %.2fx over %d cases (goal: >= 1)\n",
                 std::exp(log_sum / n), worst, n);
+    std::printf("bands vs llvmpipe: geometric mean %.2f, lowest %.2f over %d cases (goal: >= 1.0, >= 0.5)\n",
+                std::exp(log_bands / n), worst_bands, n);
+    std::printf("fast band width / scalar band width: mean %.4f, largest %.4f (goal: <= 1.5 on every case)\n\n",
+                width_sum / n, width_max);
 
     // 2. Comparator vs idiff on one RGBA32F pair
     const CaseSpec* pick = nullptr;

@@ -69,7 +69,7 @@ shadecheck_layer(check
   SOURCES check/src/case_file.cpp check/src/case_reader.cpp check/src/compare.cpp check/src/precision.cpp check/src/runner.cpp
           check/src/worker.cpp check/src/sensitivity.cpp check/src/reference_cache.cpp
   PUBLIC shadecheck::gl nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader)
+  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader shadecheck::fast)
 # The reference cache's entries are keyed by the reference's build: a hash of the sources of
 # reference/ (and of the profiles' and the runner's sources, which choose its options), taken
 # when CMake configures, which

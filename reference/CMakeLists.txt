@@ -23,7 +23,7 @@ target_link_libraries(shadecheck_oracle INTERFACE shadecheck::reference PkgConfi
 # target, so that the reference proper keeps to GLM. Highway is used with static dispatch for
 # x86-64-v2 (SSE4.2, 4 lanes), which every x86-64 CPU of the last decade has.
 pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy libhwy-contrib)
-add_library(shadecheck_fast fast/fast_render.cpp)
+add_library(shadecheck_fast fast/fast_render.cpp fast/band_lanes.cpp)
 add_library(shadecheck::fast ALIAS shadecheck_fast)
 target_link_libraries(shadecheck_fast PUBLIC shadecheck::reference PRIVATE PkgConfig::HWY Threads::Threads shadecheck_warnings)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

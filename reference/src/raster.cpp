@@ -8,10 +8,12 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <thread>
 #include <tuple>
 
 #include "shadecheck/reference/band.h"
+#include "shadecheck/reference/band_lanes.h"
 #include "shadecheck/reference/first_order.h"
 #include "shadecheck/reference/kernel_inputs.h"
 #include "shadecheck/reference/model.h"
@@ -679,6 +681,90 @@ class Rasterizer {
     }
   }
 
+  // Per-fragment band jobs waiting for the lanes: one per candidate surface of a pixel, and one
+  // more for its raw normal where both interpolations are allowed (evaluate_band)
+  template <typename R>
+  struct LaneQueue {
+    BandLaneFn<R> fn = nullptr;
+    BandLaneBatch<R> batch;
+    std::size_t pix[kBandLanesMax] = {};
+    bool first[kBandLanesMax] = {};  // the pixel's first candidate: its band starts here
+    bool alt[kBandLanesMax] = {};    // the raw-normal variant: hulled in where defined
+  };
+  template <typename R>
+  std::unique_ptr<LaneQueue<R>> lane_queue(const LightingT<Band<R>>& L) const {
+    auto q = std::make_unique<LaneQueue<R>>();
+    q->fn = band_lane_fn<R>(*opt_.band_lanes);
+    q->batch.lighting = &L;
+    q->batch.mask = fx_.mask;
+    q->batch.material = material_for(s_, Vec3<Band<R>>(Band<R>(0.0)), Band<R>::input);
+    q->batch.base_from_vertex = s_.material.base_from_vertex;
+    return q;
+  }
+  template <typename R>
+  void flush(LaneQueue<R>& q, std::vector<double>& lo, std::vector<double>& hi, std::vector<std::uint8_t>& undef) const {
+    BandLaneBatch<R>& b = q.batch;
+    if (b.n == 0) return;
+    q.fn(b);
+    for (int j = 0; j < b.n; ++j) {
+      if (b.undefined[j]) {
+        if (q.alt[j]) continue;  // an undefined alternative is not allowed, not a mark
+        undef[q.pix[j]] = 1;
+      }
+      const Band<R> rgb[3] = {b.rgb[j].x, b.rgb[j].y, b.rgb[j].z};
+      for (std::size_t c = 0; c < 3; ++c) {
+        double& l = lo[4 * q.pix[j] + c];
+        double& h = hi[4 * q.pix[j] + c];
+        l = q.first[j] ? rgb[c].lo : std::min(l, rgb[c].lo);
+        h = q.first[j] ? rgb[c].hi : std::max(h, rgb[c].hi);
+      }
+    }
+    b.n = 0;
+  }
+  template <typename R>
+  void push(LaneQueue<R>& q, std::size_t pix, bool first, bool alt, const Vec3<Band<R>>& p, const Vec3<Band<R>>& n,
+            const Vec3<Band<R>>& color, std::vector<double>& lo, std::vector<double>& hi,
+            std::vector<std::uint8_t>& undef) const {
+    if (q.batch.n == kBandLanesMax) flush(q, lo, hi, undef);
+    const int j = q.batch.n++;
+    q.batch.p[j] = p;
+    q.batch.normal[j] = n;
+    q.batch.color[j] = color;
+    q.pix[j] = pix;
+    q.first[j] = first;
+    q.alt[j] = alt;
+  }
+
+  // pixel_band for per-fragment scenes, on the lanes: the interpolation here, the kernel there
+  template <typename R>
+  void pixel_band_lanes(const std::vector<const Entry*>& cand, const std::vector<VertexBand<R>>& vb, LaneQueue<R>& q,
+                        std::size_t pix, std::vector<double>& lo, std::vector<double>& hi,
+                        std::vector<std::uint8_t>& undef) const {
+    using B = Band<R>;
+    const auto& idx = s_.mesh.indices;
+    for (std::size_t k = 0; k < cand.size(); ++k) {
+      const Entry& en = *cand[k];
+      const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
+      const bool back = fx_.has(kTwoSided) && !en.front;
+      const Interp ip{en.bary, en.db, en.kappa, en.reach};
+      const Vec3<B> p = interpolate(v[0]->world_pos, v[1]->world_pos, v[2]->world_pos, ip);
+      Vec3<B> n = interpolate(v[0]->world_normal, v[1]->world_normal, v[2]->world_normal, ip);
+      if (back) n = -n;
+      const Vec3<B> color = interpolate(v[0]->color, v[1]->color, v[2]->color, ip);
+      push(q, pix, k == 0, false, p, n, color, lo, hi, undef);
+      if (raw_normals_differ_) {
+        Vec3<B> nr = interpolate(v[0]->world_normal_raw, v[1]->world_normal_raw, v[2]->world_normal_raw, ip);
+        if (back) nr = -nr;
+        push(q, pix, false, true, p, nr, color, lo, hi, undef);
+      }
+      const B alpha = interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, ip);
+      double& l = lo[4 * pix + 3];
+      double& h = hi[4 * pix + 3];
+      l = k == 0 ? alpha.lo : std::min(l, alpha.lo);
+      h = k == 0 ? alpha.hi : std::max(h, alpha.hi);
+    }
+  }
+
   // 6.-7. Depth and the coverage class of every pixel
   Expected resolve() {
     Expected ex;
@@ -710,6 +796,10 @@ class Rasterizer {
     const auto rows = [&](int row0, int row1) {
     std::vector<const Entry*> cand;
     Tape tape;
+    // The per-fragment bands go to the SIMD lanes in batches (band_lanes.h), where given
+    const bool use_lanes = opt_.band_lanes && bands_ && fx_.has(kPerFragment);
+    const std::unique_ptr<LaneQueue<TR>> lanes_t = use_lanes ? lane_queue<TR>(Lt_) : nullptr;
+    const std::unique_ptr<LaneQueue<LR>> lanes_l = use_lanes ? lane_queue<LR>(Ll_) : nullptr;
     for (int py = row0; py < row1; ++py) {
       for (int px = 0; px < s_.width; ++px) {
         const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
@@ -770,9 +860,17 @@ class Rasterizer {
           ex.lo[k] = ex.loose_lo[k] = lo[c];
           ex.hi[k] = ex.loose_hi[k] = hi[c];
         }
+        ex.undefined[out_pix] = undefined ? 1 : 0;
         if (bands_ && ex.coverage[out_pix] == Coverage::full) {
-          pixel_band(cand, vt_, Lt_, kernel_t_, out_pix, ex.lo, ex.hi, undefined);
-          pixel_band(cand, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, undefined);
+          if (lanes_t) {
+            pixel_band_lanes(cand, vt_, *lanes_t, out_pix, ex.lo, ex.hi, ex.undefined);
+            pixel_band_lanes(cand, vl_, *lanes_l, out_pix, ex.loose_lo, ex.loose_hi, ex.undefined);
+          } else {
+            bool band_undefined = false;
+            pixel_band(cand, vt_, Lt_, kernel_t_, out_pix, ex.lo, ex.hi, band_undefined);
+            pixel_band(cand, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, band_undefined);
+            if (band_undefined) ex.undefined[out_pix] = 1;
+          }
           if (opt_.first_order) {
             dvec3 flo(HUGE_VAL), fhi(-HUGE_VAL);
             bool kink = false;
@@ -792,8 +890,11 @@ class Rasterizer {
           ex.diffuse[3 * out_pix + static_cast<std::size_t>(c)] = wv.diffuse[c];
           ex.specular[3 * out_pix + static_cast<std::size_t>(c)] = wv.specular[c];
         }
-        ex.undefined[out_pix] = undefined ? 1 : 0;
       }
+    }
+    if (lanes_t) {
+      flush(*lanes_t, ex.lo, ex.hi, ex.undefined);
+      flush(*lanes_l, ex.loose_lo, ex.loose_hi, ex.undefined);
     }
     };
     int threads = opt_.threads > 0 ? opt_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

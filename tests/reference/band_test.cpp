@@ -28,6 +28,26 @@ TEST(Band, Ulp32IsTheSpacingOfFloats) {
   EXPECT_EQ(ulp32(1e-40), 0x1p-149);
 }
 
+// ulp32 reads the exponent bits; it must give what frexp and ldexp give, over the whole range
+TEST(Band, Ulp32FromTheExponentBitsIsFrexpsAnswer) {
+  const auto by_frexp = [](double m) {
+    if (!(m >= kMinNormal32)) return 0x1p-149;
+    int e = 0;
+    std::frexp(m, &e);
+    return std::ldexp(1.0, e - 24);
+  };
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> mant(0.5, 1.0);
+  std::uniform_int_distribution<int> ex(-130, 1023);
+  for (int i = 0; i < 200000; ++i) {
+    const double m = std::ldexp(mant(rng), ex(rng));
+    ASSERT_EQ(ulp32(m), by_frexp(m)) << m;
+  }
+  for (const double m : {0.0, -1.0, kMinNormal32, std::nextafter(kMinNormal32, 0.0), 1.0, std::nextafter(1.0, 0.0), 0x1p127,
+                         3.4e38, 1.7976931348623157e308, HUGE_VAL, std::nan("")})
+    EXPECT_EQ(ulp32(m), by_frexp(m)) << m;
+}
+
 TEST(Band, ArithmeticContainsTheFloatResult) {
   std::mt19937 rng(1234);
   std::uniform_real_distribution<float> d(-10.0f, 10.0f);

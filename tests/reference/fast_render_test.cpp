@@ -2,11 +2,13 @@
 // every full pixel and the same values to binary32 accuracy, on scenes of every frequency.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "scenes.h"
+#include "shadecheck/reference/band_lanes.h"
 #include "shadecheck/reference/fast_render.h"
 #include "shadecheck/reference/mesh.h"
 #include "shadecheck/reference/raster.h"
@@ -59,6 +61,57 @@ TEST(FastRender, OneThreadAndManyGiveTheSameImage) {
   const Scene s = sphere(Frequency::per_fragment, false, 3);
   EXPECT_EQ(render_float(s, 1).rgba, render_float(s, 3).rgba);
   EXPECT_GE(fast_simd_lanes(), 1);
+}
+
+// The bands on SIMD lanes are the scalar bands bit for bit, on scenes that take every branch of
+// the band kernel: both light kinds and both specular models, two-sided lighting, normals of
+// differing lengths (both interpolations allowed), zero normals (undefined), a light's own
+// distance term, the ungated specular, an infinite viewer, the eye's frame, mediump rules.
+void expect_lanes_same(const Scene& s, RasterOptions o = {}) {
+  const Expected a = render(s, o);
+  o.band_lanes = &simd_band_lanes();
+  const Expected b = render(s, o);
+  ASSERT_EQ(a.lo.size(), b.lo.size());
+  std::size_t differ = 0, full = 0;
+  for (std::size_t i = 0; i < a.lo.size(); ++i)
+    differ += a.lo[i] != b.lo[i] || a.hi[i] != b.hi[i] || a.loose_lo[i] != b.loose_lo[i] || a.loose_hi[i] != b.loose_hi[i];
+  for (const Coverage c : a.coverage) full += c == Coverage::full;
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(a.undefined, b.undefined);
+  EXPECT_GT(full, 1000u);
+  EXPECT_GE(simd_band_lanes().lanes, 1);
+}
+
+TEST(BandLanes, MixedLightsTwoSidedAndAStretchedModelGiveTheScalarBands) {
+  expect_lanes_same(sphere(Frequency::per_fragment, true, 8));
+}
+TEST(BandLanes, BlinnWithLightsOfTheirOwnDistanceTermsGivesTheScalarBands) {
+  Scene s = sphere(Frequency::per_fragment, false, 3);
+  s.specular_model = SpecularModel::blinn;
+  s.lights[0].attenuation = {true, 1.0, 0.2, 0.05};
+  expect_lanes_same(s);
+}
+TEST(BandLanes, UngatedSpecularAndAnInfiniteViewerGiveTheScalarBands) {
+  Scene s = sphere(Frequency::per_fragment, false, 2);
+  s.specular_gated = false;
+  s.camera.infinite_viewer = true;
+  expect_lanes_same(s);
+}
+TEST(BandLanes, ZeroNormalsMarkTheSamePixelsUndefined) {
+  Scene s = sphere(Frequency::per_fragment, false, 2);
+  for (std::size_t i = 0; i < s.mesh.normals.size(); i += 3) s.mesh.normals[i] = dvec3(0.0);
+  const Expected ex = render(s);
+  EXPECT_GT(std::count(ex.undefined.begin(), ex.undefined.end(), 1), 100);
+  expect_lanes_same(s);
+}
+TEST(BandLanes, TheEyesFrameAndMediumpGiveTheScalarBands) {
+  const Scene s = sphere(Frequency::per_fragment, true, 3);
+  RasterOptions eye;
+  eye.eye_space = true;
+  expect_lanes_same(s, eye);
+  RasterOptions mediump;
+  mediump.precision = Precision::mediump;
+  expect_lanes_same(s, mediump);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 
 #include "shadecheck/golden.h"
 #include "shadecheck/profile.h"
+#include "shadecheck/reference/band_lanes.h"
 #include "shadecheck/reference/raster.h"
 #include "shadecheck/process.h"
 #include "worker.h"
@@ -448,12 +449,13 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
   }
 }
 
-ref::Expected expected_image(const CaseSpec& c, bool mediump_shader) {
+ref::Expected expected_image(const CaseSpec& c, bool mediump_shader, bool scalar_bands) {
   ref::RasterOptions ropt;
   ropt.precision = mediump_shader ? ref::Precision::mediump : c.precision;
   // Built from what the case's profile uploads: eye-space inputs for an eye-space profile
   const Profile* p = builtin_profile(c.profile.empty() ? "native" : c.profile);
   ropt.eye_space = p && p->eye_space();
+  if (!scalar_bands) ropt.band_lanes = &ref::simd_band_lanes();
   return ref::render(c.scene, ropt);
 }
 

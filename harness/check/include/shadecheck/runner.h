@@ -120,8 +120,10 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
 
 // The expected image of a case (value, bands, coverage): what `run` and `grade` both judge
 // against. Mediump bands where the case asks for them ([shader] precision = "mediump") or where
-// the shader computes in mediump in an ES context (precision.h).
-ref::Expected expected_image(const CaseSpec& c, bool mediump_shader = false);
+// the shader computes in mediump in an ES context (precision.h). The per-fragment bands are
+// computed on SIMD lanes (band_lanes.h); `scalar_bands` takes the scalar path they are checked
+// against, which gives the same image bit for bit.
+ref::Expected expected_image(const CaseSpec& c, bool mediump_shader = false, bool scalar_bands = false);
 
 // Loads the suite and runs it. Throws EnvironmentError when no context can be made; input errors
 // of single files are collected in the report and the rest goes on.

@@ -21,7 +21,9 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "shadecheck/reference/model.h"
 
@@ -57,11 +59,18 @@ inline constexpr double kMaxFloat32 = 3.40282346638528859812e+38;
 inline constexpr double kMaxDivisor32 = 0x1p126;
 
 // One binary32 ULP at magnitude m (m >= 0): the spacing of floats in m's binade.
+// From m's exponent bits: 2^(floor(log2 m) - 23), what frexp and ldexp give (m = f 2^e with f in
+// [0.5, 1): 2^(e - 24)), at a fraction of their cost; they stay for infinity, whose exponent
+// frexp leaves unspecified.
 inline double ulp32(double m) {
   if (!(m >= kMinNormal32)) return 0x1p-149;
-  int e = 0;
-  std::frexp(m, &e);  // m = f 2^e, f in [0.5, 1): the float exponent is e - 1
-  return std::ldexp(1.0, e - 24);
+  if (!(m <= 1.79769313486231570815e+308)) {
+    int e = 0;
+    std::frexp(m, &e);
+    return std::ldexp(1.0, e - 24);
+  }
+  const std::uint64_t exponent = std::bit_cast<std::uint64_t>(m) & 0x7ff0000000000000ULL;
+  return std::bit_cast<double>(exponent - (std::uint64_t{23} << 52));
 }
 
 // One rounding of rules R at magnitude m: a binary32 ULP, or the relative precision.

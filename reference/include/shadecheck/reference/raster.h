@@ -76,6 +76,9 @@ struct RasterOptions {
   // differ (a non-uniform scale) the two differ within the band. The catalogue draws a mistake
   // both ways to match a shader's image.
   bool raw_normals = false;
+  // The per-fragment bands on SIMD lanes (band_lanes.h: simd_band_lanes() of shadecheck::fast),
+  // bit for bit the scalar path's; null: the scalar path.
+  const struct BandLanes* band_lanes = nullptr;
 };
 
 // The expected image. Images are stored top row first (as written to files); x right, y down.
