@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 
 #include "bench_util.h"
+#include "shadecheck/process.h"
 #include "shadecheck/case_file.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/reference/model.h"
@@ -67,6 +68,7 @@ double megapixel(ref::KernelFn<double> k, const ref::LightingT<double>& L, const
 
 int main(int argc, char** argv) {
   const auto [paths, reps] = shadecheck::bench::parse_args(argc, argv, 5);
+  shadecheck::keep_freed_memory();  // as the shadecheck program does
   Suite suite;
   try {
     suite = load_suite(paths);

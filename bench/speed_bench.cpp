@@ -33,6 +33,7 @@
 #include "shadecheck/compare.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/golden.h"
+#include "shadecheck/process.h"
 #include "shadecheck/profile.h"
 #include "shadecheck/reference/fast_render.h"
 #include "shadecheck/reference/raster.h"
@@ -75,6 +76,7 @@ Image read_exr(const std::string& path) {
 
 int main(int argc, char** argv) {
   const auto [paths, reps] = shadecheck::bench::parse_args(argc, argv, 9);
+  shadecheck::keep_freed_memory();  // as the shadecheck program does
   if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
   try {
     const Suite suite = load_suite(paths);

@@ -30,11 +30,13 @@ using VD = hn::Vec<DD>;
 using MD = hn::Mask<DD>;
 constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
 
-VD S(double x) { return hn::Set(DD(), x); }
-VD smin(VD a, VD b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }  // std::min(a, b)
-VD smax(VD a, VD b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }  // std::max(a, b)
-MD none() { return hn::Lt(S(0.0), S(0.0)); }
-MD all() { return hn::Eq(S(0.0), S(0.0)); }
+#define SC_INLINE inline __attribute__((always_inline))
+
+SC_INLINE VD S(double x) { return hn::Set(DD(), x); }
+SC_INLINE VD smin(VD a, VD b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }  // std::min(a, b)
+SC_INLINE VD smax(VD a, VD b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }  // std::max(a, b)
+SC_INLINE MD none() { return hn::Lt(S(0.0), S(0.0)); }
+SC_INLINE MD all() { return hn::Eq(S(0.0), S(0.0)); }
 
 // The kernel's "undefined" per lane, and the lanes the current branch runs in
 struct LaneFlags {
@@ -63,7 +65,7 @@ template <typename F> VD per_lane2(VD x, VD y, F f) {
 
 // ulp32 (band.h) per lane, from the exponent bits; 2^-24 for infinity (glibc's frexp gives an
 // exponent of 0 there), 2^-149 below the normal range and for NaN
-VD ulp32v(VD m) {
+SC_INLINE VD ulp32v(VD m) {
   const DD d;
   const DU du;
   const auto bits = hn::And(hn::BitCast(du, m), hn::Set(du, 0x7ff0000000000000ULL));
@@ -71,7 +73,7 @@ VD ulp32v(VD m) {
   u = hn::IfThenElse(hn::Le(m, S(1.79769313486231570815e+308)), u, S(0x1p-24));
   return hn::IfThenElse(hn::Ge(m, S(kMinNormal32)), u, S(0x1p-149));
 }
-template <typename R> VD rounding_v(VD m) {
+template <typename R> SC_INLINE VD rounding_v(VD m) {
   if constexpr (R::relative > 0.0) return hn::Mul(S(R::relative), m);
   else return ulp32v(m);
 }
@@ -93,7 +95,7 @@ struct VBand {
   [[nodiscard]] VD mag() const { return smax(hn::Abs(lo), hn::Abs(hi)); }
 
   // Band::widened(ulps, at) with `at` >= 0 taken, else mag(); ulps per lane
-  [[nodiscard]] VBand widened_v(VD ulps, VD at) const {
+  [[nodiscard]] SC_INLINE VBand widened_v(VD ulps, VD at) const {
     const VD m = hn::IfThenElse(hn::Ge(at, S(0.0)), at, mag());
     const VD d = hn::Add(hn::Mul(hn::Mul(ulps, S(R::scale)), rounding_v<R>(m)), S(kMinNormal32));
     const MD over = hn::Not(hn::Le(mag(), S(R::range)));
@@ -102,11 +104,11 @@ struct VBand {
     h = hn::IfThenElse(over, smin(h, S(kMaxFloat32)), h);
     return {l, h, hn::Or(undef, over)};
   }
-  [[nodiscard]] VBand widened(double ulps) const { return widened_v(S(ulps), S(-1.0)); }
-  [[nodiscard]] VBand widened(double ulps, VD at) const { return widened_v(S(ulps), at); }
+  [[nodiscard]] SC_INLINE VBand widened(double ulps) const { return widened_v(S(ulps), S(-1.0)); }
+  [[nodiscard]] SC_INLINE VBand widened(double ulps, VD at) const { return widened_v(S(ulps), at); }
 };
 
-template <typename R> VBand<R> select(MD m, const VBand<R>& a, const VBand<R>& b) {
+template <typename R> SC_INLINE VBand<R> select(MD m, const VBand<R>& a, const VBand<R>& b) {
   VBand<R> r(hn::IfThenElse(m, a.lo, b.lo), hn::IfThenElse(m, a.hi, b.hi),
              hn::Or(hn::And(m, a.undef), hn::AndNot(m, b.undef)));
   r.slack = hn::IfThenElse(m, a.slack, b.slack);
@@ -114,31 +116,31 @@ template <typename R> VBand<R> select(MD m, const VBand<R>& a, const VBand<R>& b
   return r;
 }
 
-template <typename R> VBand<R> hull(const VBand<R>& a, const VBand<R>& b) {
+template <typename R> SC_INLINE VBand<R> hull(const VBand<R>& a, const VBand<R>& b) {
   return {smin(a.lo, b.lo), smax(a.hi, b.hi), hn::Or(a.undef, b.undef)};
 }
-template <typename R> VBand<R> intersect(const VBand<R>& a, const VBand<R>& b) {
+template <typename R> SC_INLINE VBand<R> intersect(const VBand<R>& a, const VBand<R>& b) {
   return {smax(a.lo, b.lo), smin(a.hi, b.hi), hn::Or(a.undef, b.undef)};
 }
 
-template <typename R> VBand<R> operator+(const VBand<R>& a, const VBand<R>& b) {
+template <typename R> SC_INLINE VBand<R> operator+(const VBand<R>& a, const VBand<R>& b) {
   return VBand<R>(hn::Add(a.lo, b.lo), hn::Add(a.hi, b.hi), hn::Or(a.undef, b.undef)).widened(R::add);
 }
-template <typename R> VBand<R> operator-(const VBand<R>& a, const VBand<R>& b) {
+template <typename R> SC_INLINE VBand<R> operator-(const VBand<R>& a, const VBand<R>& b) {
   return VBand<R>(hn::Sub(a.lo, b.hi), hn::Sub(a.hi, b.lo), hn::Or(a.undef, b.undef)).widened(R::add);
 }
-template <typename R> VBand<R> operator-(const VBand<R>& a) {
+template <typename R> SC_INLINE VBand<R> operator-(const VBand<R>& a) {
   VBand<R> r(hn::Neg(a.hi), hn::Neg(a.lo), a.undef);
   r.slack = a.slack;
   r.radius = a.radius;
   return r;
 }
-template <typename R> VBand<R> operator*(const VBand<R>& a, const VBand<R>& b) {
+template <typename R> SC_INLINE VBand<R> operator*(const VBand<R>& a, const VBand<R>& b) {
   const VD p0 = hn::Mul(a.lo, b.lo), p1 = hn::Mul(a.lo, b.hi), p2 = hn::Mul(a.hi, b.lo), p3 = hn::Mul(a.hi, b.hi);
   return VBand<R>(smin(smin(smin(p0, p1), p2), p3), smax(smax(smax(p0, p1), p2), p3), hn::Or(a.undef, b.undef))
       .widened(R::mul);
 }
-template <typename R> VBand<R> operator/(const VBand<R>& a, const VBand<R>& b) {
+template <typename R> SC_INLINE VBand<R> operator/(const VBand<R>& a, const VBand<R>& b) {
   const MD tiny = hn::And(hn::Le(b.lo, S(kMinNormal32)), hn::Ge(b.hi, S(-kMinNormal32)));
   const MD bad = hn::Or(tiny, hn::Gt(b.mag(), S(kMaxDivisor32)));
   const VD q0 = hn::Div(a.lo, b.lo), q1 = hn::Div(a.lo, b.hi), q2 = hn::Div(a.hi, b.lo), q3 = hn::Div(a.hi, b.hi);
@@ -148,14 +150,14 @@ template <typename R> VBand<R> operator/(const VBand<R>& a, const VBand<R>& b) {
   return select(bad, VBand<R>(S(0.0), S(0.0), all()), q);
 }
 
-template <typename R> VBand<R> max0(const VBand<R>& a) { return {smax(a.lo, S(0.0)), smax(a.hi, S(0.0)), a.undef}; }
+template <typename R> SC_INLINE VBand<R> max0(const VBand<R>& a) { return {smax(a.lo, S(0.0)), smax(a.hi, S(0.0)), a.undef}; }
 
-template <typename R> VBand<R> inversesqrt(const VBand<R>& x) {
+template <typename R> SC_INLINE VBand<R> inversesqrt(const VBand<R>& x) {
   const MD bad = hn::Not(hn::Gt(x.lo, S(kMinNormal32)));
   const VBand<R> r = VBand<R>(hn::Div(S(1.0), hn::Sqrt(x.hi)), hn::Div(S(1.0), hn::Sqrt(x.lo)), x.undef).widened(R::isqrt);
   return select(bad, VBand<R>(S(0.0), S(0.0), all()), r);
 }
-template <typename R> VBand<R> sqrt(const VBand<R>& x) {
+template <typename R> SC_INLINE VBand<R> sqrt(const VBand<R>& x) {
   const MD bad = hn::Lt(x.hi, S(0.0));
   const VBand<R> r = VBand<R>(hn::Sqrt(smax(x.lo, S(0.0))), hn::Sqrt(x.hi), hn::Or(x.undef, hn::Lt(x.lo, S(0.0))))
                          .widened(R::isqrt + R::div);
@@ -164,7 +166,7 @@ template <typename R> VBand<R> sqrt(const VBand<R>& x) {
 
 template <typename R> using V3 = Vec3<VBand<R>>;
 
-VD norm3(VD x, VD y, VD z) { return hn::Sqrt(hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z))); }
+SC_INLINE VD norm3(VD x, VD y, VD z) { return hn::Sqrt(hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z))); }
 VD angle3(const VD a[3], const VD b[3]) {
   const VD c0 = hn::Sub(hn::Mul(a[1], b[2]), hn::Mul(a[2], b[1]));
   const VD c1 = hn::Sub(hn::Mul(a[2], b[0]), hn::Mul(a[0], b[2]));

@@ -15,9 +15,11 @@
 #include <vector>
 
 #include "commands.h"
+#include "shadecheck/process.h"
 
 int main(int argc, char** argv) {
   namespace cli = shadecheck::cli;
+  shadecheck::keep_freed_memory();
   CLI::App app{"shadecheck: conformance harness for Phong lighting shaders"};
   app.set_version_flag("--version", std::string("shadecheck ") + SHADECHECK_VERSION);
   app.require_subcommand(1);

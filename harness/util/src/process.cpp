@@ -1,6 +1,7 @@
 #include "shadecheck/process.h"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <sys/prctl.h>
 #include <unistd.h>
 
@@ -19,6 +20,13 @@ namespace fs = std::filesystem;
 void die_with_parent(pid_t parent) {
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != parent) _exit(1);  // the parent ended between fork() and prctl()
+}
+
+void keep_freed_memory() {
+  // Blocks up to glibc's largest mmap threshold (32 MiB: a 1024x1024 image's array) come from
+  // the heap, and the heap's top is not trimmed below 1 GiB of free memory
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
 namespace {

@@ -13,6 +13,13 @@ namespace shadecheck {
 // now if it already has.
 void die_with_parent(pid_t parent);
 
+// Keeps the memory of freed images in the process for the next one: a reference render holds
+// some 400 bytes a pixel in fresh arrays, and allocated from new pages each time (glibc returns
+// large freed blocks to the kernel at once) it spent more time in page faults than in
+// rasterising (a 256x256 per-vertex case: 18 ms against 6 ms with the memory kept). Called by
+// the programs' main(), not by the libraries.
+void keep_freed_memory();
+
 // Writes `text` to a temporary file beside `path`, then renames it over `path`: a reader sees
 // the old file or the new one, never half of one. Creates the folder. Throws EnvironmentError.
 void write_file_atomic(const std::string& path, const std::string& text);
