@@ -35,6 +35,7 @@
 #include "shadecheck/golden.h"
 #include "shadecheck/process.h"
 #include "shadecheck/profile.h"
+#include "shadecheck/reference/band_lanes.h"
 #include "shadecheck/reference/fast_render.h"
 #include "shadecheck/reference/raster.h"
 #include "shadecheck/renderer.h"
@@ -89,8 +90,10 @@ int main(int argc, char** argv) {
     // 1. Reference in float mode vs llvmpipe
     std::printf("1. Reference in float mode (Highway %s, %d lanes, 2 threads) vs llvmpipe (LP_NUM_THREADS=%s), ms per image\n",
                 ref::fast_simd_target(), ref::fast_simd_lanes(), std::getenv("LP_NUM_THREADS"));
+    std::printf("   the expected image with its bands: scalar, and on SIMD lanes (Highway %s, %d doubles), against llvmpipe\n",
+                ref::simd_band_lanes().target, ref::simd_band_lanes().lanes);
     std::printf("%-40s %10s %10s %8s | %10s %10s %10s %8s\n", "case (golden shaders)", "ref float", "llvmpipe", "ratio",
-                "ref double", "bands 1x1", "bands simd", "ratio");
+                "ref double", "bands scal", "bands simd", "ratio");
     double log_sum = 0.0, log_bands = 0.0, width_sum = 0.0, width_max = 0.0;
     int n = 0;
     double worst = 1e300, worst_bands = 1e300;

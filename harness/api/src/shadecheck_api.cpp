@@ -1,9 +1,5 @@
 #include "shadecheck/shadecheck.h"
 
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
 #include <fmt/format.h>
 
 #include "shadecheck/backend.h"
@@ -17,16 +13,6 @@
 
 namespace shadecheck {
 
-namespace {
-ShaderFile read_shader(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot read the shader");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ShaderFile(path, ss.str());
-}
-}  // namespace
-
 CheckResult check_shader(const std::string& case_file, const std::string& vertex_path, const std::string& fragment_path,
                          const CheckOptions& options) {
   CheckResult out;
@@ -35,14 +21,9 @@ CheckResult check_shader(const std::string& case_file, const std::string& vertex
     load_file(case_file, suite);
     if (suite.cases.empty()) throw InputError(case_file, 0, "not a case file");
     CaseSpec c = suite.cases.front();
-    c.vertex = read_shader(vertex_path);
-    c.fragment = read_shader(fragment_path);
-    if (!options.profile.empty()) {
-      std::error_code ec;
-      c.profile = std::filesystem::is_regular_file(options.profile, ec) ? load_profile_file(options.profile) : options.profile;
-      if (!builtin_profile(c.profile))
-        throw InputError(options.profile, 0, "neither a built-in profile (webgl-guide, icg, learnopengl, native) nor a profile file");
-    }
+    c.vertex = read_shader_file(vertex_path);
+    c.fragment = read_shader_file(fragment_path);
+    if (!options.profile.empty()) c.profile = resolve_profile(options.profile);
     std::unique_ptr<Backend> backend = open_backend(options.backend, {});
     Renderer renderer(*backend);
     // The expected image run and grade judge against (the profile's frame, the case's precision)

@@ -4,7 +4,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include <unistd.h>
@@ -22,7 +24,7 @@ const char* reference_build_hash() { return SHADECHECK_REFERENCE_HASH; }
 
 namespace {
 
-constexpr char kMagic[8] = {'S', 'C', 'R', 'E', 'F', '0', '0', '2'};
+constexpr char kMagic[8] = {'S', 'C', 'R', 'E', 'F', '0', '0', '3'};
 
 // Bytes appended field by field (never a struct's padding)
 struct Bytes {
@@ -44,7 +46,7 @@ struct Bytes {
 
 // Reads back what Bytes wrote; every read is bounds-checked
 struct Reader {
-  const std::string& b;
+  std::string_view b;
   std::size_t at = 0;
   bool ok = true;
   template <typename T> T get() {
@@ -75,18 +77,24 @@ std::uint64_t fnv1a64(const std::string& s) {
   return h;
 }
 
-// The entry's checksum: FNV-1a over 64-bit words (then the tail bytes), fast enough to check a
-// few megabytes per case on every read
+// The entry's checksum: FNV-1a over 64-bit words in four interleaved lanes (one multiply's
+// latency per four words, not per word: a warm run reads some 400 MB of entries), then the tail,
+// then the lanes folded into one
 std::uint64_t checksum(const char* p, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
+  constexpr std::uint64_t kBasis = 1469598103934665603ull, kPrime = 1099511628211ull;
+  std::uint64_t h[4] = {kBasis, kBasis ^ 1, kBasis ^ 2, kBasis ^ 3};
   std::size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, p + i, 8);
-    h = (h ^ w) * 1099511628211ull;
+  for (; i + 32 <= n; i += 32) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      std::uint64_t w;
+      std::memcpy(&w, p + i + 8 * k, 8);
+      h[k] = (h[k] ^ w) * kPrime;
+    }
   }
-  for (; i < n; ++i) h = (h ^ static_cast<unsigned char>(p[i])) * 1099511628211ull;
-  return h;
+  for (; i < n; ++i) h[0] = (h[0] ^ static_cast<unsigned char>(p[i])) * kPrime;
+  std::uint64_t r = kBasis;
+  for (const std::uint64_t x : h) r = (r ^ x) * kPrime;
+  return r;
 }
 
 // What a pixel holds: value, tight band, loose band (RGBA each)
@@ -134,7 +142,7 @@ std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear) {
   return o.b;
 }
 
-bool expected_of(const std::string& payload, ref::Expected& ex) {
+bool expected_of(std::string_view payload, ref::Expected& ex) {
   Reader r{payload};
   ex.width = r.get<std::int32_t>(), ex.height = r.get<std::int32_t>();
   ref::dvec4 clear;
@@ -187,9 +195,9 @@ std::string expected_image_key(const CaseSpec& c, bool mediump_shader) {
   const ref::Scene& s = c.scene;
   Bytes k;
   k.b = std::string("shadecheck reference ") + reference_build_hash() + '\0';
-  const Profile* p = builtin_profile(c.profile.empty() ? "native" : c.profile);
-  k.put(static_cast<std::uint8_t>(p && p->eye_space()));
-  k.put(static_cast<std::uint8_t>(mediump_shader ? 1 : c.precision == ref::Precision::mediump ? 1 : 0));
+  const ref::RasterOptions o = reference_options(c, mediump_shader);
+  k.put(static_cast<std::uint8_t>(o.eye_space));
+  k.put(static_cast<std::uint8_t>(o.precision == ref::Precision::mediump ? 1 : 0));
   const auto v3s = [&](const std::vector<ref::dvec3>& v) {
     k.put(static_cast<std::uint64_t>(v.size()));
     for (const ref::dvec3& x : v) k.put3(x);
@@ -231,10 +239,12 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   const std::streamoff length = in.tellg();
   if (!in || length < 0 || length > (std::streamoff{1} << 34)) return ignored("it cannot be read");
-  std::string file(static_cast<std::size_t>(length), '\0');
+  // Read once, into memory nothing initialises first, and parsed in place
+  const std::unique_ptr<char[]> buffer(new char[static_cast<std::size_t>(length)]);
   in.seekg(0);
-  in.read(file.data(), length);
+  in.read(buffer.get(), length);
   if (!in) return ignored("it cannot be read");
+  const std::string_view file(buffer.get(), static_cast<std::size_t>(length));
   if (file.size() < sizeof kMagic || std::memcmp(file.data(), kMagic, sizeof kMagic) != 0)
     return ignored("not a shadecheck reference cache entry");
   Reader r{file};
@@ -246,8 +256,7 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
   const auto size = r.get<std::uint64_t>(), sum = r.get<std::uint64_t>();
   if (!r.ok || size != file.size() - r.at) return ignored("truncated");
   if (checksum(file.data() + r.at, static_cast<std::size_t>(size)) != sum) return ignored("its checksum does not match");
-  file.erase(0, r.at);
-  const std::string& payload = file;
+  const std::string_view payload = file.substr(r.at);
   ref::Expected ex;
   if (!expected_of(payload, ex)) return ignored("its contents are malformed");
   out = std::move(ex);

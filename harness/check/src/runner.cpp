@@ -8,7 +8,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <tuple>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -96,10 +95,8 @@ std::string light_kind_mismatch(const Program& p, const Profile& profile, const 
   if (s.lights.size() > 1)
     return "profile " + profile.name + " takes single-light cases in this shader (it declares no array of lights); the case has " +
            std::to_string(s.lights.size()) + " lights";
-  for (const Quantity q : {Quantity::light_position}) {
-    if (const std::string pos = active_uniform(p, profile, q); !pos.empty() && !fx.has(ref::kPoint))
-      return "the shader takes a point light (" + pos + ") and the case's light is directional: it has no position";
-  }
+  if (const std::string pos = active_uniform(p, profile, Quantity::light_position); !pos.empty() && !fx.has(ref::kPoint))
+    return "the shader takes a point light (" + pos + ") and the case's light is directional: it has no position";
   for (const Quantity q : {Quantity::light_direction, Quantity::light_ray_direction}) {
     if (const std::string dir = active_uniform(p, profile, q); !dir.empty() && !fx.has(ref::kDirectional))
       return "the shader takes a directional light (" + dir + ") and the case's light is a point light: it has no single "
@@ -111,6 +108,7 @@ std::string light_kind_mismatch(const Program& p, const Profile& profile, const 
 // What a case may call for and the quantities that can carry it (any one of them will do)
 struct Need {
   const char* what;
+  bool called_for;  // whether this case calls for it
   std::vector<Quantity> any;
   const char* left_out = nullptr;  // the catalogue's mistake where its uniform is declared but unused
 };
@@ -184,49 +182,37 @@ std::string not_applicable_reason(const Program& p, const Profile& profile, cons
   // Per-light distance terms that differ need a uniform per light
   bool differ = false;
   if (fx.per_light_attenuation) {
-    std::vector<std::tuple<double, double, double>> seen;
+    std::vector<ref::dvec3> seen;
     for (const ref::Light& l : s.lights)
       if (l.kind == ref::LightKind::point) {
-        const auto c = l.attenuation.enabled ? std::make_tuple(l.attenuation.a, l.attenuation.b, l.attenuation.c)
-                       : s.attenuation.enabled ? std::make_tuple(s.attenuation.a, s.attenuation.b, s.attenuation.c)
-                                               : std::make_tuple(1.0, 0.0, 0.0);
+        const ref::dvec3 c = ref::distance_coefficients(s, l);
         differ = differ || (!seen.empty() && c != seen.front());
         seen.push_back(c);
       }
   }
   const bool specular = fx.has(ref::kSpecular);
+  const bool point = fx.has(ref::kPoint), directional = fx.has(ref::kDirectional), att = fx.has(ref::kAttenuation);
   const std::vector<Need> needs = {
-      {"ambient light", {Quantity::ambient_light, Quantity::ambient_product, Quantity::lights_ambient}, "no_ambient"},
-      {"global ambient light", {Quantity::ambient_light, Quantity::ambient_product, Quantity::global_ambient}, "no_ambient"},
-      {"a diffuse light colour", {Quantity::light_color, Quantity::diffuse_product, Quantity::lights_diffuse}},
-      {"a specular term", {Quantity::specular_light, Quantity::specular_product, Quantity::light_specular, Quantity::lights_specular}, "no_specular"},
-      {"a specular reflectance k_s", {Quantity::specular_light, Quantity::specular_product, Quantity::material_ks}, "no_specular"},
-      {"a shininess", {Quantity::shininess}},
-      {"the eye position", {Quantity::eye_position}},
-      {"a point light's position", {Quantity::light_position, Quantity::light_position_eye, Quantity::light_position4,
-                                    Quantity::lights_position, Quantity::lights_position3}},
-      {"a directional light", {Quantity::light_direction, Quantity::light_position_eye, Quantity::light_position4,
-                               Quantity::lights_position, Quantity::light_ray_direction}},
-      {"a distance term", {Quantity::attenuation, Quantity::light_constant, Quantity::light_linear, Quantity::light_quadratic,
-                           Quantity::lights_attenuation, Quantity::lights_constant, Quantity::lights_linear,
-                           Quantity::lights_quadratic}, "no_attenuation"},
-      {"a distance term per light (the case's lights have their own, which differ)",
+      {"ambient light", fx.has(ref::kAmbient), {Quantity::ambient_light, Quantity::ambient_product, Quantity::lights_ambient}, "no_ambient"},
+      {"global ambient light", fx.has(ref::kGlobalAmbient), {Quantity::ambient_light, Quantity::ambient_product, Quantity::global_ambient}, "no_ambient"},
+      {"a diffuse light colour", fx.has(ref::kDiffuse), {Quantity::light_color, Quantity::diffuse_product, Quantity::lights_diffuse}},
+      {"a specular term", specular, {Quantity::specular_light, Quantity::specular_product, Quantity::light_specular, Quantity::lights_specular}, "no_specular"},
+      {"a specular reflectance k_s", specular, {Quantity::specular_light, Quantity::specular_product, Quantity::material_ks}, "no_specular"},
+      {"a shininess", specular, {Quantity::shininess}},
+      {"the eye position", specular && world, {Quantity::eye_position}},
+      {"a point light's position", point, {Quantity::light_position, Quantity::light_position_eye, Quantity::light_position4,
+                                           Quantity::lights_position, Quantity::lights_position3}},
+      {"a directional light", directional && fx.has(ref::kDiffuse),
+       {Quantity::light_direction, Quantity::light_position_eye, Quantity::light_position4, Quantity::lights_position,
+        Quantity::light_ray_direction}},
+      {"a distance term", att, {Quantity::attenuation, Quantity::light_constant, Quantity::light_linear, Quantity::light_quadratic,
+                                Quantity::lights_attenuation, Quantity::lights_constant, Quantity::lights_linear,
+                                Quantity::lights_quadratic}, "no_attenuation"},
+      {"a distance term per light (the case's lights have their own, which differ)", att && differ,
        {Quantity::lights_attenuation, Quantity::lights_constant, Quantity::lights_linear, Quantity::lights_quadratic}},
   };
-  const bool needed[] = {fx.has(ref::kAmbient),
-                         fx.has(ref::kGlobalAmbient),
-                         fx.has(ref::kDiffuse),
-                         specular,
-                         specular,
-                         specular,
-                         specular && world,
-                         fx.has(ref::kPoint),
-                         fx.has(ref::kDirectional) && fx.has(ref::kDiffuse),
-                         fx.has(ref::kAttenuation),
-                         fx.has(ref::kAttenuation) && differ};
-  for (std::size_t k = 0; k < needs.size(); ++k) {
-    const Need& n = needs[k];
-    if (!needed[k] || has_any(n.any)) continue;
+  for (const Need& n : needs) {
+    if (!n.called_for || has_any(n.any)) continue;
     if (std::any_of(n.any.begin(), n.any.end(),
                     [&](Quantity q) { return std::find(fixed.begin(), fixed.end(), quantity_name(q)) != fixed.end(); }))
       continue;
@@ -449,14 +435,18 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
   }
 }
 
-ref::Expected expected_image(const CaseSpec& c, bool mediump_shader, bool scalar_bands) {
+ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader, bool scalar_bands) {
   ref::RasterOptions ropt;
   ropt.precision = mediump_shader ? ref::Precision::mediump : c.precision;
   // Built from what the case's profile uploads: eye-space inputs for an eye-space profile
   const Profile* p = builtin_profile(c.profile.empty() ? "native" : c.profile);
   ropt.eye_space = p && p->eye_space();
   if (!scalar_bands) ropt.band_lanes = &ref::simd_band_lanes();
-  return ref::render(c.scene, ropt);
+  return ropt;
+}
+
+ref::Expected expected_image(const CaseSpec& c, bool mediump_shader, bool scalar_bands) {
+  return ref::render(c.scene, reference_options(c, mediump_shader, scalar_bands));
 }
 
 RunReport run_suite(const RunOptions& opt) {

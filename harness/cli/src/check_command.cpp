@@ -1,8 +1,5 @@
 // shadecheck check: a renderer developer's own shader pair over the library's cases, through a
 // profile (a built-in one or a profile file), with the verdict of every case it can express.
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -16,20 +13,6 @@
 #include "shadecheck/safety.h"
 
 namespace shadecheck::cli {
-
-namespace {
-
-ShaderFile read_shader(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "no such shader file");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (!in && !in.eof()) throw InputError(path, 0, "cannot read the shader");
-  return ShaderFile(path, ss.str());
-}
-
-}  // namespace
 
 struct CheckCommand {
   std::string profile = "native", vertex, fragment, backend = "egl", target = "rgba32f", filter = "*";
@@ -63,12 +46,8 @@ struct CheckCommand {
     if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
     return guarded([&] {
       // A profile by name, or from its file (which registers it)
-      std::string name = profile;
-      std::error_code ec;
-      if (std::filesystem::is_regular_file(profile, ec)) name = load_profile_file(profile);
-      else if (!builtin_profile(profile))
-        throw InputError(profile, 0, "neither a built-in profile (webgl-guide, icg, learnopengl, native) nor a profile file");
-      const ShaderFile vs = read_shader(vertex), fs = read_shader(fragment);
+      const std::string name = resolve_profile(profile);
+      const ShaderFile vs = read_shader_file(vertex), fs = read_shader_file(fragment);
       const Suite suite = load_suite(cases);
       BackendOptions bo;
       bo.api = backend == "egl" ? context_for_shaders(name, vs, fs) : ContextApi::gl_compat;

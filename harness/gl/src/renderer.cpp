@@ -5,10 +5,23 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 
 namespace shadecheck {
+
+ShaderFile read_shader_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "no such shader file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (!in && !in.eof()) throw InputError(path, 0, "cannot read the shader");
+  return ShaderFile(path, ss.str());
+}
 
 namespace {
 
@@ -312,7 +325,8 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
   }
   std::vector<std::string> names;
   for (const ActiveVar& u : prog.uniforms) names.push_back(u.name);
-  const bool apart = lights_apart(profile, names);
+  const std::optional<LightsApart> apart =
+      lights_apart(profile, names) ? std::optional<LightsApart>(split_lights(scene)) : std::nullopt;
   const auto check = [&](const ActiveVar& v, bool attribute) {
     int line = 0;
     const std::string& file = where(v.name, line);
@@ -329,7 +343,7 @@ void Renderer::check_interface(const Program& prog, const Profile& profile, cons
                                          e->meaning + ")"});
     }
     if (!attribute && e->quantity != Quantity::pinned) {
-      const Supplied s = supply_entry(*e, scene, 0, apart);
+      const Supplied s = supply_entry(*e, scene, 0, apart ? &*apart : nullptr);
       if (!s.why_not.empty())
         throw InputError(case_file, 0,
                          "the case cannot supply uniform '" + v.name + "' (" + e->meaning + ") declared at " + file +
@@ -394,7 +408,8 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
   for (const UniformBlock& b : blocks) block_data[static_cast<std::size_t>(b.index)].assign(static_cast<std::size_t>(std::max(b.size, 0)), 0);
   std::vector<std::string> names;
   for (const ActiveVar& u : unis) names.push_back(u.name);
-  const bool apart = lights_apart(profile, names);
+  const std::optional<LightsApart> apart =
+      lights_apart(profile, names) ? std::optional<LightsApart>(split_lights(scene)) : std::nullopt;
   for (const ActiveVar& u : unis) {
     int element = 0;
     const ProfileEntry* e = profile.find(u.name, &element);
@@ -403,7 +418,7 @@ void Renderer::draw_pass(unsigned program, const std::vector<ActiveVar>& attrs, 
     // shader whose active array is shorter than the case's lights reads fewer lights than it
     // must: the image shows it. An element of an array of structs takes its own light's value.
     const std::size_t size = static_cast<std::size_t>(std::max(u.size, 1));
-    Supplied s = supply_entry(*e, scene, static_cast<std::size_t>(element) + size, apart);
+    Supplied s = supply_entry(*e, scene, static_cast<std::size_t>(element) + size, apart ? &*apart : nullptr);
     const int per = u.type == GL_FLOAT_VEC2 ? 2 : u.type == GL_FLOAT_VEC3 ? 3 : u.type == GL_FLOAT_VEC4 ? 4
                     : u.type == GL_FLOAT_MAT3 ? 9 : u.type == GL_FLOAT_MAT4 ? 16 : 1;
     const std::size_t first = static_cast<std::size_t>(element) * static_cast<std::size_t>(per);

@@ -268,11 +268,7 @@ const ref::Light* single_light(const ref::Scene& s, std::string& why) {
 }
 
 // A light's distance coefficients: its own, the scene's, or none (1, 0, 0)
-dvec3 coefficients(const ref::Scene& s, const ref::Light& l) {
-  if (l.attenuation.enabled) return {l.attenuation.a, l.attenuation.b, l.attenuation.c};
-  if (s.attenuation.enabled) return {s.attenuation.a, s.attenuation.b, s.attenuation.c};
-  return {1.0, 0.0, 0.0};
-}
+dvec3 coefficients(const ref::Scene& s, const ref::Light& l) { return ref::distance_coefficients(s, l); }
 
 // The mesh's base colour as one uniform, where it is one colour
 Supplied vertex_base(const ref::Scene& s) {
@@ -342,6 +338,14 @@ std::vector<std::string> quantity_names() {
   for (const QuantityInfo& i : kQuantities) out.emplace_back(i.name);
   for (const auto& [n, q] : kSynonyms) out.emplace_back(n);
   return out;
+}
+
+std::string resolve_profile(const std::string& name_or_file) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(name_or_file, ec)) return load_profile_file(name_or_file);
+  if (!builtin_profile(name_or_file))
+    throw InputError(name_or_file, 0, "neither a built-in profile (webgl-guide, icg, learnopengl, native) nor a profile file");
+  return name_or_file;
 }
 
 std::string load_profile_file(const std::string& path) {
@@ -744,17 +748,21 @@ bool lights_apart(const Profile& profile, const std::vector<std::string>& active
   return array && directional;
 }
 
-Supplied supply_entry(const ProfileEntry& e, const ref::Scene& given, std::size_t elements, bool apart) {
-  if (e.quantity == Quantity::pinned) return {e.pin, {}};
-  ref::Scene view;
-  if (apart) {  // the lights the entry speaks of: the point lights for an array, else the directional one
-    view = given;
-    view.lights.clear();
-    for (const ref::Light& l : given.lights)
-      if ((l.kind == ref::LightKind::point) == e.per_light) view.lights.push_back(l);
-    if (!e.per_light && view.lights.empty()) view.lights.push_back(ref::Light{});  // dark, toward +z
+LightsApart split_lights(const ref::Scene& given) {
+  LightsApart out;
+  for (ref::Scene* v : {&out.points, &out.directional}) {
+    *v = given;  // the mesh too: a base colour from the vertices is read from it
+    v->lights.clear();
   }
-  const ref::Scene& scene = apart ? view : given;
+  for (const ref::Light& l : given.lights) (l.kind == ref::LightKind::point ? out.points : out.directional).lights.push_back(l);
+  if (out.directional.lights.empty()) out.directional.lights.push_back(ref::Light{});  // dark, toward +z
+  return out;
+}
+
+Supplied supply_entry(const ProfileEntry& e, const ref::Scene& given, std::size_t elements, const LightsApart* apart) {
+  if (e.quantity == Quantity::pinned) return {e.pin, {}};
+  // the lights the entry speaks of: the point lights for an array, else the directional one
+  const ref::Scene& scene = apart ? (e.per_light ? apart->points : apart->directional) : given;
   Supplied s = supply_uniform(e.quantity, scene);
   if (!s.why_not.empty()) return s;
   const QuantityInfo* info = info_of(e.quantity);

@@ -124,6 +124,9 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
 // computed on SIMD lanes (band_lanes.h); `scalar_bands` takes the scalar path they are checked
 // against, which gives the same image bit for bit.
 ref::Expected expected_image(const CaseSpec& c, bool mediump_shader = false, bool scalar_bands = false);
+// The reference's options for that image (precision, frame, lanes): what the reference cache's
+// key reads too.
+ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader = false, bool scalar_bands = false);
 
 // Loads the suite and runs it. Throws EnvironmentError when no context can be made; input errors
 // of single files are collected in the report and the rest goes on.

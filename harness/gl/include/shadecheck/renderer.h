@@ -42,6 +42,10 @@ struct ShaderFile {
   ShaderFile(std::string p, std::string t, LineMap l = {}) : path(std::move(p)), text(std::move(t)), lines(l) {}
 };
 
+// A shader file as a user names it (check, the C++ API); InputError naming it when it is not a
+// readable file.
+ShaderFile read_shader_file(const std::string& path);
+
 // A shader that does not compile or link, or whose interface the profile cannot bind. Bad input
 // of the shader's, carrying the verdict it earns.
 class ShaderError : public InputError {

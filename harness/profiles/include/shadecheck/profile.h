@@ -91,6 +91,9 @@ std::vector<std::string> builtin_profile_names();
 // the entry says another ({ quantity = "light_color", type = "vec4" }). Registers the profile
 // (so builtin_profile finds it) and returns its name. Throws InputError naming the file and line.
 std::string load_profile_file(const std::string& path);
+// What a user's --profile names: a profile file (loaded, its registered name returned) or a
+// built-in's name; InputError naming it when it is neither.
+std::string resolve_profile(const std::string& name_or_file);
 // The parse alone, from text already read (`path` names it in errors); registers nothing: what
 // load_profile_file does before registering, and what the fuzz target drives.
 Profile parse_profile_text(const std::string& text, const std::string& path);
@@ -107,14 +110,20 @@ Supplied supply_uniform(Quantity q, const ref::Scene& scene);
 // point's w), a vec4 one declared vec3 loses its fourth; per-light quantities beyond the case's
 // lights, up to `elements`, are dark lights (no colour, a = 1, far away) so that a shader that
 // loops over a fixed count adds nothing for them.
-// `apart` (lights_apart): the shader takes one directional light in single-light uniforms beside
-// an array of point lights; the single ones get the case's directional light (or a dark one),
-// the arrays its point lights.
-Supplied supply_entry(const ProfileEntry& e, const ref::Scene& scene, std::size_t elements = 0, bool apart = false);
+// `apart` (lights_apart, split_lights): the shader takes one directional light in single-light
+// uniforms beside an array of point lights; the single ones get the case's directional light (or
+// a dark one), the arrays its point lights.
+struct LightsApart {
+  ref::Scene points, directional;  // the case's scene with only those lights
+};
+Supplied supply_entry(const ProfileEntry& e, const ref::Scene& scene, std::size_t elements = 0,
+                      const LightsApart* apart = nullptr);
 // Whether a shader whose active uniforms are `active` takes its lights apart: a directional light
 // in single-light uniforms (light_direction, light_ray_direction) and point lights in per-light
 // arrays, as LearnOpenGL's Multiple Lights (dirLight, pointLights[]).
 bool lights_apart(const Profile& profile, const std::vector<std::string>& active);
+// The scene's lights split so, once per draw (not once per uniform).
+LightsApart split_lights(const ref::Scene& scene);
 // Floats per element of a quantity as the model gives it (3 for a vec3, 16 for a mat4).
 int quantity_components(Quantity q);
 // Quantities a profile file can name, and the names of their synonyms ("light_ambient" for

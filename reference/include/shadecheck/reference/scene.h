@@ -107,6 +107,13 @@ struct Scene {
   dvec4 clear_color{0.0, 0.0, 0.0, 1.0};
 };
 
+// A light's distance coefficients (a, b, c): its own, else the scene's, else none (1, 0, 0).
+inline dvec3 distance_coefficients(const Scene& s, const Light& l) {
+  if (l.attenuation.enabled) return {l.attenuation.a, l.attenuation.b, l.attenuation.c};
+  if (s.attenuation.enabled) return {s.attenuation.a, s.attenuation.b, s.attenuation.c};
+  return {1.0, 0.0, 0.0};
+}
+
 // transpose(inverse(upper-left 3x3 of m)): how normals are carried by m.
 dmat3 normal_matrix(const dmat4& m);
 
