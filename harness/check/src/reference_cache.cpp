@@ -71,18 +71,12 @@ struct Reader {
   }
 };
 
-std::uint64_t fnv1a64(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const unsigned char ch : s) h = (h ^ ch) * 1099511628211ull;
-  return h;
-}
-
 // The entry's checksum: FNV-1a over 64-bit words in four interleaved lanes (one multiply's
 // latency per four words, not per word: a warm run reads some 400 MB of entries), then the tail,
 // then the lanes folded into one
-std::uint64_t checksum(const char* p, std::size_t n) {
+std::uint64_t checksum(const char* p, std::size_t n, std::uint64_t seed = 0) {
   constexpr std::uint64_t kBasis = 1469598103934665603ull, kPrime = 1099511628211ull;
-  std::uint64_t h[4] = {kBasis, kBasis ^ 1, kBasis ^ 2, kBasis ^ 3};
+  std::uint64_t h[4] = {kBasis ^ seed, kBasis ^ 1, kBasis ^ 2, kBasis ^ 3};
   std::size_t i = 0;
   for (; i + 32 <= n; i += 32) {
     for (std::size_t k = 0; k < 4; ++k) {
@@ -157,25 +151,26 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
   if (!r.ok || cov.size() != px || explicit_px.size() != px || n_explicit > px ||
       r.at + n_explicit * kPerPixel * sizeof(double) > payload.size())
     return false;
-  for (const auto plane : kPlanes) {
-    std::vector<double>& v = ex.*plane;
-    v.resize(4 * px);
-    for (std::size_t i = 0; i < px; ++i)
-      for (int c = 0; c < 4; ++c) v[4 * i + static_cast<std::size_t>(c)] = clear[c];
+  // One pass over the pixels: each written from its stored values or the clear colour
+  double* planes[5];
+  for (std::size_t p = 0; p < 5; ++p) {
+    (ex.*kPlanes[p]).resize(4 * px);
+    planes[p] = (ex.*kPlanes[p]).data();
   }
+  const double background[4] = {clear.x, clear.y, clear.z, clear.w};
   const char* d = payload.data() + r.at;
   std::size_t k = 0;
   ex.coverage.resize(px);
   for (std::size_t i = 0; i < px; ++i) {
     if (cov[i] > 2 || explicit_px[i] > 1) return false;
     ex.coverage[i] = static_cast<ref::Coverage>(cov[i]);
-    if (!explicit_px[i]) continue;
-    if (k == n_explicit) return false;
-    double tmp[kPerPixel];
-    std::memcpy(tmp, d + k * sizeof tmp, sizeof tmp);
-    for (std::size_t p = 0; p < 5; ++p)
-      for (std::size_t c = 0; c < 4; ++c) (ex.*kPlanes[p])[4 * i + c] = tmp[4 * p + c];
-    ++k;
+    if (explicit_px[i]) {
+      if (k == n_explicit) return false;
+      const char* at = d + kPerPixel * sizeof(double) * k++;  // 20 doubles, not aligned: by memcpy
+      for (std::size_t p = 0; p < 5; ++p) std::memcpy(planes[p] + 4 * i, at + 4 * p * sizeof(double), 4 * sizeof(double));
+    } else {
+      for (std::size_t p = 0; p < 5; ++p) std::memcpy(planes[p] + 4 * i, background, sizeof background);
+    }
   }
   if (k != n_explicit) return false;
   r.at += static_cast<std::size_t>(n_explicit) * kPerPixel * sizeof(double);
@@ -223,7 +218,9 @@ std::string expected_image_key(const CaseSpec& c, bool mediump_shader) {
   k.put(static_cast<std::uint8_t>(s.specular_model)), k.put(static_cast<std::uint8_t>(s.specular_gated));
   k.put(static_cast<std::uint8_t>(s.frequency)), k.put(static_cast<std::uint8_t>(s.two_sided)), k.put(static_cast<std::uint8_t>(s.cull));
   k.put(static_cast<std::int32_t>(s.width)), k.put(static_cast<std::int32_t>(s.height)), k.put4(s.clear_color);
-  return fmt::format("{:016x}", fnv1a64(k.b)) + fmt::format("{:016x}", fnv1a64(k.b + "\x01"));
+  // 128 bits: the word-wise hash with two seeds (the key holds the whole mesh: megabytes)
+  return fmt::format("{:016x}{:016x}", checksum(k.b.data(), k.b.size()),
+                     checksum(k.b.data(), k.b.size(), 0x9e3779b97f4a7c15ull));
 }
 
 bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Expected& out, std::string& note) {
