@@ -1,16 +1,20 @@
 // The bands on SIMD lanes (band_lanes.h) against the scalar path they replace: every library
 // case's expected image, at the precision and in the frame the runner judges it in and under
-// mediump rules too, is the same bit for bit (value, both bands, coverage, undefined flags). The
-// verdicts, worst pixels and band use of every case's and every mutant's runs are computed from
-// that image alone, so they are the same on both paths.
+// mediump rules too, is the same bit for bit (value, both bands, coverage, undefined flags), and
+// every run of the library (each case's own shaders and its mutants, on each target, drawn by
+// OSMesa) gets the same verdict, worst pixel, band use and counts of pixels outside the bands
+// against either image.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <tuple>
 
+#include "shadecheck/backend.h"
 #include "shadecheck/case_file.h"
+#include "shadecheck/renderer.h"
 #include "shadecheck/runner.h"
 
 namespace shadecheck {
@@ -37,10 +41,21 @@ std::string first_difference(const ref::Expected& a, const ref::Expected& b) {
   return "";
 }
 
+// What a run's verdict is made of, every number to the last bit
+std::string outcome(const CaseResult& r) {
+  const CompareResult& m = r.cmp;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s max %.17g at %d,%d,%d band use %.17g outside %zu/%zu", verdict_name(r.verdict),
+                m.max_error, m.worst.x, m.worst.y, m.worst.channel, m.max_band_use, m.over_fail, m.over_warn);
+  return buf;
+}
+
 TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
   const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases"});
   ASSERT_GE(suite.cases.size(), 100u);
-  int per_fragment = 0, undefined_cases = 0;
+  std::unique_ptr<Backend> gl = open_backend("osmesa", {});
+  Renderer renderer(*gl);
+  int per_fragment = 0, undefined_cases = 0, runs = 0, mutant_runs = 0;
   for (const CaseSpec& c : suite.cases) {
     const bool pf = ref::derive_effects(c.scene).has(ref::kPerFragment);
     per_fragment += pf;
@@ -48,12 +63,30 @@ TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
       if (mediump && !pf) continue;  // per-vertex bands never reach the lanes
       const ref::Expected lanes = expected_image(c, mediump), scalar = expected_image(c, mediump, true);
       EXPECT_EQ(first_difference(lanes, scalar), "") << c.name << (mediump ? " (mediump)" : "");
-      if (!mediump) undefined_cases += std::count(lanes.undefined.begin(), lanes.undefined.end(), 1) > 0;
+      if (mediump) continue;
+      undefined_cases += std::count(lanes.undefined.begin(), lanes.undefined.end(), 1) > 0;
+      // Every run of the case, its own shaders' and its mutants', judged against either image
+      for (const Target t : c.targets) {
+        std::vector<const MutantSpec*> shaders = {nullptr};
+        for (const MutantSpec& m : suite.mutants)
+          if (m.profile == c.profile &&
+              std::any_of(m.case_patterns.begin(), m.case_patterns.end(), [&](const std::string& g) { return glob_match(g, c.name); }))
+            shaders.push_back(&m);
+        for (const MutantSpec* m : shaders) {
+          const CaseResult a = run_case(renderer, c, lanes, m, t, {}, nullptr);
+          const CaseResult b = run_case(renderer, c, scalar, m, t, {}, nullptr);
+          EXPECT_EQ(outcome(a), outcome(b)) << a.id;
+          ++runs;
+          mutant_runs += m != nullptr;
+        }
+      }
     }
   }
-  // The library exercises the lanes: per-fragment cases, and cases with undefined pixels
+  // The library exercises the lanes: per-fragment cases, cases with undefined pixels, mutants
   EXPECT_GE(per_fragment, 50);
   EXPECT_GE(undefined_cases, 5);
+  EXPECT_GE(mutant_runs, 100);
+  EXPECT_GE(runs, 300);
 }
 
 TEST(BandLanes, TheComparisonSeesASingleBitOfDifference) {
