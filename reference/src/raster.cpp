@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <thread>
@@ -252,8 +253,27 @@ class Rasterizer {
 
   Expected run() {
     vertex_stage();
-    const auto& idx = s_.mesh.indices;
-    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) primitive(static_cast<std::uint32_t>(t / 3));
+    // Rows in bands over threads, the same bands for rasterising and resolving: each thread walks
+    // every triangle in draw order over its own rows, into its own entries, so a pixel's list
+    // is what one thread in draw order gives (the triangles' numbers too: every thread counts
+    // them all)
+    int threads = opt_.threads > 0 ? opt_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::clamp(threads, 1, std::max(1, s_.height / 8));
+    rows_.resize(static_cast<std::size_t>(threads));
+    for (int k = 0; k < threads; ++k) {
+      RowBand& rb = rows_[static_cast<std::size_t>(k)];
+      rb.y0 = s_.height * k / threads;
+      rb.y1 = s_.height * (k + 1) / threads;
+      rb.entries.reserve(static_cast<std::size_t>(rb.y1 - rb.y0) * static_cast<std::size_t>(s_.width));  // about one a pixel
+    }
+    const auto walk = [this](RowBand& rb) {
+      const auto& idx = s_.mesh.indices;
+      for (std::size_t t = 0; t + 2 < idx.size(); t += 3) primitive(static_cast<std::uint32_t>(t / 3), rb);
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t k = 1; k < rows_.size(); ++k) pool.emplace_back(walk, std::ref(rows_[k]));
+    walk(rows_[0]);
+    for (std::thread& t : pool) t.join();
     return resolve();
   }
 
@@ -355,7 +375,14 @@ class Rasterizer {
   }
 
   // 2.-5. Clip, project, snap, and find the pixels each piece may cover
-  void primitive(std::uint32_t prim) {
+  // One thread's rows and the entries of their pixels
+  struct RowBand {
+    int y0 = 0, y1 = 0;
+    std::vector<Entry> entries;
+    std::uint32_t next_tri = 0;
+  };
+
+  void primitive(std::uint32_t prim, RowBand& rb) {
     const auto& idx = s_.mesh.indices;
     Polygon poly = {{verts_[idx[3 * prim]].clip, {1, 0, 0}},
                     {verts_[idx[3 * prim + 1]].clip, {0, 1, 0}},
@@ -389,11 +416,11 @@ class Rasterizer {
       w.bary = cv.bary;
       win.push_back(w);
     }
-    for (std::size_t k = 1; k + 1 < win.size(); ++k) triangle(prim, win[0], win[k], win[k + 1]);
+    for (std::size_t k = 1; k + 1 < win.size(); ++k) triangle(prim, win[0], win[k], win[k + 1], rb);
   }
 
-  void triangle(std::uint32_t prim, WinVertex a, WinVertex b, WinVertex c) {
-    const std::uint32_t tri = next_tri_++;
+  void triangle(std::uint32_t prim, WinVertex a, WinVertex b, WinVertex c, RowBand& rb) {
+    const std::uint32_t tri = rb.next_tri++;
     std::int64_t area = (b.X - a.X) * (c.Y - a.Y) - (b.Y - a.Y) * (c.X - a.X);
     if (area == 0) return;  // zero area: no fragments
     // Counter-clockwise in window space (y up) is front facing (glFrontFace(GL_CCW))
@@ -439,7 +466,8 @@ class Rasterizer {
       return static_cast<int>(std::ceil((static_cast<double>(hi) + margin) / kSubpixel - 0.5));
     };
     const int x0 = std::max(0, px_lo(minX)), x1 = std::min(s_.width - 1, px_hi(maxX));
-    const int y0 = std::max(0, px_lo(minY)), y1 = std::min(s_.height - 1, px_hi(maxY));
+    const int y0 = std::max(rb.y0, px_lo(minY)), y1 = std::min(rb.y1 - 1, px_hi(maxY));
+    if (y0 > y1) return;  // not in this thread's rows
     // Barycentrics from the unsnapped positions
     const double area_f = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
     const double inv_area = 1.0 / area_f;
@@ -506,8 +534,8 @@ class Rasterizer {
         const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
                                 static_cast<std::size_t>(px);
         en.next = heads_[pix];
-        heads_[pix] = static_cast<std::int32_t>(entries_.size());
-        entries_.push_back(en);
+        heads_[pix] = static_cast<std::int32_t>(rb.entries.size());
+        rb.entries.push_back(en);
       }
     }
   }
@@ -793,7 +821,9 @@ class Rasterizer {
       ex.fo_hi = ex.value;
       ex.fo_kink.assign(n, 0);
     }
-    const auto rows = [&](int row0, int row1) {
+    const auto rows = [&](const RowBand& rb) {
+    const int row0 = rb.y0, row1 = rb.y1;
+    const std::vector<Entry>& entries = rb.entries;
     std::vector<const Entry*> cand;
     Tape tape;
     // The per-fragment bands go to the SIMD lanes in batches (band_lanes.h), where given
@@ -807,13 +837,13 @@ class Rasterizer {
         if (heads_[pix] < 0) continue;
         // The nearest surface sure to cover the centre hides whatever lies behind it.
         double z_sure = std::numeric_limits<double>::infinity();
-        for (std::int32_t k = heads_[pix]; k >= 0; k = entries_[static_cast<std::size_t>(k)].next) {
-          const Entry& en = entries_[static_cast<std::size_t>(k)];
+        for (std::int32_t k = heads_[pix]; k >= 0; k = entries[static_cast<std::size_t>(k)].next) {
+          const Entry& en = entries[static_cast<std::size_t>(k)];
           if (en.sure) z_sure = std::min(z_sure, en.z);
         }
         cand.clear();
-        for (std::int32_t k = heads_[pix]; k >= 0; k = entries_[static_cast<std::size_t>(k)].next) {
-          const Entry& en = entries_[static_cast<std::size_t>(k)];
+        for (std::int32_t k = heads_[pix]; k >= 0; k = entries[static_cast<std::size_t>(k)].next) {
+          const Entry& en = entries[static_cast<std::size_t>(k)];
           if (en.z <= z_sure + opt_.depth_margin) cand.push_back(&en);
         }
         bool covered = z_sure < std::numeric_limits<double>::infinity();
@@ -897,11 +927,9 @@ class Rasterizer {
       flush(*lanes_l, ex.loose_lo, ex.loose_hi, ex.undefined);
     }
     };
-    int threads = opt_.threads > 0 ? opt_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::clamp(threads, 1, std::max(1, s_.height / 8));
     std::vector<std::thread> pool;
-    for (int k = 1; k < threads; ++k) pool.emplace_back(rows, s_.height * k / threads, s_.height * (k + 1) / threads);
-    rows(0, s_.height / threads);
+    for (std::size_t k = 1; k < rows_.size(); ++k) pool.emplace_back(rows, std::cref(rows_[k]));
+    rows(rows_[0]);
     for (std::thread& t : pool) t.join();
     return ex;
   }
@@ -922,9 +950,8 @@ class Rasterizer {
   std::vector<dvec3> light_vecs_;  // VertexMistake::light_vector_per_vertex: per vertex, per light
   std::vector<VertexBand<TR>> vt_;
   std::vector<VertexBand<LR>> vl_;
-  std::vector<Entry> entries_;
-  std::vector<std::int32_t> heads_;
-  std::uint32_t next_tri_ = 0;
+  std::vector<RowBand> rows_;       // per thread: its rows, and the entries of their pixels
+  std::vector<std::int32_t> heads_;  // per pixel: its last entry in its rows' band, or -1
 };
 
 }  // namespace
