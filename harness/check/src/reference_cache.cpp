@@ -182,6 +182,18 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
   return r.ok && r.at == payload.size() && (ex.undefined.empty() || ex.undefined.size() == px);
 }
 
+}  // namespace
+
+std::string expected_payload(const ref::Expected& ex, const ref::dvec4& clear) { return payload_of(ex, clear); }
+bool expected_from_payload(std::string_view payload, ref::Expected& out) {
+  ref::Expected ex;
+  if (!expected_of(payload, ex)) return false;
+  out = std::move(ex);
+  return true;
+}
+
+namespace {
+
 fs::path entry_path(const ReferenceCache& cache, const std::string& key) { return fs::path(cache.dir) / (key + ".ref"); }
 
 }  // namespace

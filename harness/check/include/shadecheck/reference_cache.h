@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "shadecheck/case_file.h"
 #include "shadecheck/reference/raster.h"
@@ -22,7 +23,7 @@ struct ReferenceCache {
   std::uint64_t max_bytes = 2ull << 30;    // the folder's cap
 };
 
-// The key of a case's expected image: hex of a 64-bit hash over its inputs and the reference's
+// The key of a case's expected image: hex of a 128-bit hash over its inputs and the reference's
 // build.
 std::string expected_image_key(const CaseSpec& c, bool mediump_shader = false);
 // The reference build's hash, as compiled in.
@@ -35,6 +36,12 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
 // Failures to write cost the cache its entry, never the run: they are returned as a note.
 // `clear`: the scene's clear colour, which background pixels hold (they are stored by a bit).
 std::string store_expected(const ReferenceCache& cache, const std::string& key, const ref::Expected& ex, const ref::dvec4& clear);
+
+// An entry's payload (what follows its header: sizes, planes, flags) and its parser, which
+// load_expected runs on an entry whose checksum holds; the parser checks every size and index
+// itself (the fuzz target drives it with damaged payloads). `clear`: as for store_expected.
+std::string expected_payload(const ref::Expected& ex, const ref::dvec4& clear);
+bool expected_from_payload(std::string_view payload, ref::Expected& out);
 
 // The expected image through the cache: loaded where a sound entry exists, else computed and
 // stored. `hit` says which; `note` carries what a user should hear (an entry ignored).

@@ -1,0 +1,49 @@
+// libFuzzer target: the reference cache's entry parser (reference_cache.h), on damaged payloads.
+// Random bytes would never pass an entry's checksum, so the input is read as edits of a sound
+// payload (a small library case's expected image): a length to cut it to, then (offset, byte)
+// pairs written over it. A payload the parser accepts must be a usable image: every plane and
+// flag array the size of the image.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "shadecheck/case_file.h"
+#include "shadecheck/reference_cache.h"
+#include "shadecheck/runner.h"
+
+namespace {
+const std::string& sound_payload() {
+  static const std::string p = [] {
+    shadecheck::Suite suite = shadecheck::load_suite({SHADECHECK_SOURCE_DIR "/cases/sphere/coarse_per_vertex.toml"});
+    shadecheck::CaseSpec& c = suite.cases.at(0);
+    c.scene.width = c.scene.height = 24;  // small: the parser, not the reference, is under test
+    return shadecheck::expected_payload(shadecheck::expected_image(c), c.scene.clear_color);
+  }();
+  return p;
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::string payload = sound_payload();
+  std::size_t at = 0;
+  if (size >= 4) {  // the length to keep, as a fraction of the payload's
+    const std::uint32_t cut = static_cast<std::uint32_t>(data[0]) | static_cast<std::uint32_t>(data[1]) << 8 |
+                              static_cast<std::uint32_t>(data[2]) << 16 | static_cast<std::uint32_t>(data[3]) << 24;
+    if (cut % 4 == 0) payload.resize(static_cast<std::size_t>(cut / 4) % (payload.size() + 1));
+    at = 4;
+  }
+  for (; at + 3 <= size && !payload.empty(); at += 3) {
+    const std::size_t off = (static_cast<std::size_t>(data[at]) | static_cast<std::size_t>(data[at + 1]) << 8) * 7 % payload.size();
+    payload[off] = static_cast<char>(data[at + 2]);
+  }
+  shadecheck::ref::Expected ex;
+  if (shadecheck::expected_from_payload(payload, ex)) {
+    const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
+    if (ex.value.size() != 4 * px || ex.lo.size() != 4 * px || ex.hi.size() != 4 * px || ex.loose_lo.size() != 4 * px ||
+        ex.loose_hi.size() != 4 * px || ex.coverage.size() != px || (!ex.undefined.empty() && ex.undefined.size() != px))
+      __builtin_trap();
+    for (const shadecheck::ref::Coverage c : ex.coverage)
+      if (static_cast<int>(c) > 2) __builtin_trap();
+  }
+  return 0;
+}
