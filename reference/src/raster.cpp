@@ -578,42 +578,62 @@ class Rasterizer {
     return out;
   }
 
+  // A surface's inputs at a pixel, interpolated in bands of rules R: what the per-fragment kernel
+  // lights (the raw normal where both interpolations are allowed), and the alpha
+  template <typename R>
+  struct FragmentBands {
+    Vec3<Band<R>> p, n, n_raw, color;
+    Band<R> alpha;
+  };
+  template <typename R>
+  FragmentBands<R> fragment_bands(const Entry& en, const std::vector<VertexBand<R>>& vb) const {
+    const auto& idx = s_.mesh.indices;
+    const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
+    const bool back = fx_.has(kTwoSided) && !en.front;
+    const Interp ip{en.bary, en.db, en.kappa, en.reach};
+    FragmentBands<R> f;
+    f.p = interpolate(v[0]->world_pos, v[1]->world_pos, v[2]->world_pos, ip);
+    f.n = interpolate(v[0]->world_normal, v[1]->world_normal, v[2]->world_normal, ip);
+    if (back) f.n = -f.n;
+    if (raw_normals_differ_) {
+      f.n_raw = interpolate(v[0]->world_normal_raw, v[1]->world_normal_raw, v[2]->world_normal_raw, ip);
+      if (back) f.n_raw = -f.n_raw;
+    }
+    f.color = interpolate(v[0]->color, v[1]->color, v[2]->color, ip);
+    f.alpha = interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, ip);
+    return f;
+  }
+
   // The band of one surface at one pixel, in rules R: RGBA.
   template <typename R>
   std::array<Band<R>, 4> evaluate_band(const Entry& en, const std::vector<VertexBand<R>>& vb,
                                        const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, bool& undefined) const {
     using B = Band<R>;
-    const auto& idx = s_.mesh.indices;
-    const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
-    const bool back = fx_.has(kTwoSided) && !en.front;
-    const Interp ip{en.bary, en.db, en.kappa, en.reach};
-    Vec3<B> rgb;
     if (!fx_.has(kPerFragment)) {
-      rgb = back ? interpolate(v[0]->back, v[1]->back, v[2]->back, ip)
-                 : interpolate(v[0]->front, v[1]->front, v[2]->front, ip);
-    } else {
-      const Vec3<B> p = interpolate(v[0]->world_pos, v[1]->world_pos, v[2]->world_pos, ip);
-      Vec3<B> n = interpolate(v[0]->world_normal, v[1]->world_normal, v[2]->world_normal, ip);
-      if (back) n = -n;
-      const Vec3<B> color = interpolate(v[0]->color, v[1]->color, v[2]->color, ip);
-      const Shade<B> sh = kernel(L, material_for(s_, color, B::input), p, n);
-      undefined = undefined || sh.undefined;
-      rgb = sh.total();
-      // Whether the normal is normalised before it is interpolated is the shader's choice (the
-      // textbooks do both); where the vertex normals' lengths differ, both results are allowed
-      if (raw_normals_differ_) {
-        Vec3<B> nr = interpolate(v[0]->world_normal_raw, v[1]->world_normal_raw, v[2]->world_normal_raw, ip);
-        if (back) nr = -nr;
-        const Shade<B> alt = kernel(L, material_for(s_, color, B::input), p, nr);
-        if (!alt.undefined) {
-          const Vec3<B> t = alt.total();
-          rgb = {hull(rgb.x, t.x), hull(rgb.y, t.y), hull(rgb.z, t.z)};
-        }
+      const auto& idx = s_.mesh.indices;
+      const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
+      const bool back = fx_.has(kTwoSided) && !en.front;
+      const Interp ip{en.bary, en.db, en.kappa, en.reach};
+      const Vec3<B> rgb = back ? interpolate(v[0]->back, v[1]->back, v[2]->back, ip)
+                               : interpolate(v[0]->front, v[1]->front, v[2]->front, ip);
+      if (rgb.x.undef || rgb.y.undef || rgb.z.undef) undefined = true;
+      return {rgb.x, rgb.y, rgb.z, interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, ip)};
+    }
+    const FragmentBands<R> f = fragment_bands(en, vb);
+    const Shade<B> sh = kernel(L, material_for(s_, f.color, B::input), f.p, f.n);
+    undefined = undefined || sh.undefined;
+    Vec3<B> rgb = sh.total();
+    // Whether the normal is normalised before it is interpolated is the shader's choice (the
+    // textbooks do both); where the vertex normals' lengths differ, both results are allowed
+    if (raw_normals_differ_) {
+      const Shade<B> alt = kernel(L, material_for(s_, f.color, B::input), f.p, f.n_raw);
+      if (!alt.undefined) {
+        const Vec3<B> t = alt.total();
+        rgb = {hull(rgb.x, t.x), hull(rgb.y, t.y), hull(rgb.z, t.z)};
       }
     }
-    const B alpha = interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, ip);
     if (rgb.x.undef || rgb.y.undef || rgb.z.undef) undefined = true;
-    return {rgb.x, rgb.y, rgb.z, alpha};
+    return {rgb.x, rgb.y, rgb.z, f.alpha};
   }
 
   // The first-order bound (first_order.h) of one surface at one pixel, per RGB channel: the
@@ -768,24 +788,11 @@ class Rasterizer {
   void pixel_band_lanes(const std::vector<const Entry*>& cand, const std::vector<VertexBand<R>>& vb, LaneQueue<R>& q,
                         std::size_t pix, std::vector<double>& lo, std::vector<double>& hi,
                         std::vector<std::uint8_t>& undef) const {
-    using B = Band<R>;
-    const auto& idx = s_.mesh.indices;
     for (std::size_t k = 0; k < cand.size(); ++k) {
-      const Entry& en = *cand[k];
-      const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
-      const bool back = fx_.has(kTwoSided) && !en.front;
-      const Interp ip{en.bary, en.db, en.kappa, en.reach};
-      const Vec3<B> p = interpolate(v[0]->world_pos, v[1]->world_pos, v[2]->world_pos, ip);
-      Vec3<B> n = interpolate(v[0]->world_normal, v[1]->world_normal, v[2]->world_normal, ip);
-      if (back) n = -n;
-      const Vec3<B> color = interpolate(v[0]->color, v[1]->color, v[2]->color, ip);
-      push(q, pix, k == 0, false, p, n, color, lo, hi, undef);
-      if (raw_normals_differ_) {
-        Vec3<B> nr = interpolate(v[0]->world_normal_raw, v[1]->world_normal_raw, v[2]->world_normal_raw, ip);
-        if (back) nr = -nr;
-        push(q, pix, false, true, p, nr, color, lo, hi, undef);
-      }
-      const B alpha = interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, ip);
+      const FragmentBands<R> f = fragment_bands(*cand[k], vb);
+      push(q, pix, k == 0, false, f.p, f.n, f.color, lo, hi, undef);
+      if (raw_normals_differ_) push(q, pix, false, true, f.p, f.n_raw, f.color, lo, hi, undef);
+      const Band<R>& alpha = f.alpha;
       double& l = lo[4 * pix + 3];
       double& h = hi[4 * pix + 3];
       l = k == 0 ? alpha.lo : std::min(l, alpha.lo);

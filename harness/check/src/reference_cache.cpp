@@ -265,10 +265,7 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
   const auto size = r.get<std::uint64_t>(), sum = r.get<std::uint64_t>();
   if (!r.ok || size != file.size() - r.at) return ignored("truncated");
   if (checksum(file.data() + r.at, static_cast<std::size_t>(size)) != sum) return ignored("its checksum does not match");
-  const std::string_view payload = file.substr(r.at);
-  ref::Expected ex;
-  if (!expected_of(payload, ex)) return ignored("its contents are malformed");
-  out = std::move(ex);
+  if (!expected_from_payload(file.substr(r.at), out)) return ignored("its contents are malformed");
   return true;
 }
 
