@@ -121,7 +121,7 @@ void write_run_html(const RunReport& rep, const RunInfo& info,
       h += "<td></td><td></td>";
     h += fmt::format("<td class=\"n\">{:.3f}</td><td>", r.time.total());
     if (const auto t = trends.find(r.id); t != trends.end() && !t->second.empty())
-      h += trend_svg(t->second, 160, 28) + fmt::format(" <small>{} runs</small>", t->second.size());
+      h += trend_svg(t->second, 160, 28) + fmt::format(" <small>{} run{}</small>", t->second.size(), t->second.size() == 1 ? "" : "s");
     h += "</td><td>";
     for (const std::string& f : r.images)
       if (fs::path(f).extension() == ".png")
