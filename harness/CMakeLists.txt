@@ -5,6 +5,7 @@
 #   util      errors, output-path safety, processes and atomic files
 #   profiles  shader interface profiles: names -> model quantities
 #   gl        GL backends (OSMesa, EGL), GL entry points, the renderer, the golden GLSL
+#   browser   whole WebGL pages in headless Chromium: what a page hands WebGL, and its canvas
 #   check     case files, the comparator, the runner (worker processes)
 #   report    terminal lines, results.json, JUnit, CSV, the case images
 #   bench     what accuracy costs (shadecheck bench accuracy)
@@ -65,6 +66,17 @@ foreach(_inc IN LISTS _osmesa_inc _egl_inc)
   endif()
 endforeach()
 
+# Whole WebGL pages in headless Chromium (DevTools protocol on a pipe); the capture script is
+# compiled into the binary like the profiles.
+set(_capture_js ${CMAKE_CURRENT_SOURCE_DIR}/browser/js/capture.js)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_capture_js})
+file(READ ${_capture_js} SHADECHECK_CAPTURE_JS)
+configure_file(browser/src/capture_js.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/capture_js.cpp @ONLY)
+shadecheck_layer(browser
+  SOURCES browser/src/browser.cpp ${CMAKE_CURRENT_BINARY_DIR}/capture_js.cpp
+  PUBLIC shadecheck::gl
+  PRIVATE nlohmann_json::nlohmann_json)
+
 shadecheck_layer(check
   SOURCES check/src/case_file.cpp check/src/case_reader.cpp check/src/compare.cpp check/src/precision.cpp check/src/runner.cpp
           check/src/worker.cpp check/src/sensitivity.cpp check/src/reference_cache.cpp
@@ -101,9 +113,9 @@ shadecheck_layer(bench
   PRIVATE shadecheck::oracle shadecheck::fast)
 
 shadecheck_layer(grade
-  SOURCES grade/src/assignment.cpp grade/src/feedback.cpp grade/src/grade.cpp grade/src/js_scan.cpp grade/src/submission.cpp
+  SOURCES grade/src/assignment.cpp grade/src/feedback.cpp grade/src/grade.cpp grade/src/page_grade.cpp grade/src/page_scene.cpp grade/src/js_scan.cpp grade/src/submission.cpp
   PUBLIC shadecheck::report
-  PRIVATE tomlplusplus::tomlplusplus)
+  PRIVATE tomlplusplus::tomlplusplus shadecheck::browser)
 
 shadecheck_layer(track
   SOURCES track/src/history.cpp track/src/diff.cpp track/src/history_report.cpp track/src/baseline.cpp track/src/merge.cpp

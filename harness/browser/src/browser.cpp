@@ -1,0 +1,628 @@
+#include "shadecheck/browser.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "shadecheck/errors.h"
+#include "shadecheck/process.h"
+
+namespace shadecheck::browser_text {
+extern const char* const kCaptureJs;
+}
+
+namespace shadecheck {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+const char* page_status_name(PageStatus s) {
+  switch (s) {
+    case PageStatus::drawn: return "drawn";
+    case PageStatus::js_exception: return "js-exception";
+    case PageStatus::no_webgl: return "no-webgl";
+    case PageStatus::nothing_drawn: return "nothing-drawn";
+    case PageStatus::too_few_frames: return "too-few-frames";
+    case PageStatus::timeout: return "timeout";
+    case PageStatus::browser_error: return "browser-error";
+  }
+  return "?";
+}
+
+const CapturedUniform* CapturedDraw::uniform(const std::string& name) const {
+  for (const CapturedUniform& u : uniforms)
+    if (u.name == name) return &u;
+  return nullptr;
+}
+const CapturedAttribute* CapturedDraw::attribute(const std::string& name) const {
+  for (const CapturedAttribute& a : attributes)
+    if (a.name == name) return &a;
+  return nullptr;
+}
+
+std::string find_chromium(const std::string& given) {
+  const auto runnable = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(p, ec) && access(p.c_str(), X_OK) == 0;
+  };
+  if (!given.empty()) {
+    if (runnable(given)) return given;
+    throw EnvironmentError(fmt::format("--chromium {}: no such program (Debian's package: chromium-headless-shell)", given));
+  }
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  for (const char* name : {"chromium-headless-shell", "chromium"}) {
+    std::size_t start = 0;
+    while (start <= dirs.size()) {
+      const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+      const fs::path p = fs::path(dirs.substr(start, end - start)) / name;
+      if (end > start && runnable(p)) return p.string();
+      start = end + 1;
+    }
+  }
+  throw EnvironmentError(
+      "no headless Chromium on PATH (chromium-headless-shell or chromium): install Debian's package "
+      "chromium-headless-shell (apt-get install chromium-headless-shell), or name the program with --chromium");
+}
+
+namespace {
+
+// ---- base64 (the protocol carries bodies and the page's pixels so) ----
+const char* const kB64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+std::string base64_encode(const std::string& in) {
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
+                       static_cast<unsigned char>(in[i + 2]);
+    out += kB64[(v >> 18) & 63];
+    out += kB64[(v >> 12) & 63];
+    out += kB64[(v >> 6) & 63];
+    out += kB64[v & 63];
+  }
+  if (i < in.size()) {
+    unsigned v = static_cast<unsigned char>(in[i]) << 16;
+    if (i + 1 < in.size()) v |= static_cast<unsigned char>(in[i + 1]) << 8;
+    out += kB64[(v >> 18) & 63];
+    out += kB64[(v >> 12) & 63];
+    out += i + 1 < in.size() ? kB64[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+std::vector<std::uint8_t> base64_decode(const std::string& in) {
+  std::vector<std::uint8_t> out;
+  out.reserve(in.size() / 4 * 3);
+  unsigned v = 0;
+  int bits = 0;
+  for (const char c : in) {
+    int d;
+    if (c >= 'A' && c <= 'Z') d = c - 'A';
+    else if (c >= 'a' && c <= 'z') d = c - 'a' + 26;
+    else if (c >= '0' && c <= '9') d = c - '0' + 52;
+    else if (c == '+') d = 62;
+    else if (c == '/') d = 63;
+    else if (c == '=') break;
+    else throw std::runtime_error("not base64");
+    v = (v << 6) | static_cast<unsigned>(d);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<std::uint8_t>((v >> bits) & 0xff));
+    }
+  }
+  return out;
+}
+
+const char* const kOrigin = "http://submission.shadecheck.invalid";
+
+std::string content_type(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".html" || ext == ".htm") return "text/html; charset=utf-8";
+  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
+  if (ext == ".json") return "application/json";
+  if (ext == ".css") return "text/css";
+  if (ext == ".png") return "image/png";
+  if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
+  if (ext == ".gif") return "image/gif";
+  if (ext == ".svg") return "image/svg+xml";
+  return "text/plain; charset=utf-8";
+}
+
+std::string percent_decode(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
+      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+// A file under `dir` (no link out of it, no "..", a regular file), or nothing
+std::optional<fs::path> inside(const fs::path& dir, const std::string& rel) {
+  if (rel.empty() || rel.find('\0') != std::string::npos) return std::nullopt;
+  for (const auto& part : fs::path(rel))
+    if (part == "..") return std::nullopt;
+  std::error_code ec;
+  const fs::path base = fs::canonical(dir, ec);
+  if (ec) return std::nullopt;
+  const fs::path p = fs::weakly_canonical(base / rel, ec);
+  if (ec || !fs::is_regular_file(p, ec)) return std::nullopt;
+  const auto [b, q] = std::mismatch(base.begin(), base.end(), p.begin(), p.end());
+  if (b != base.end()) return std::nullopt;
+  return p;
+}
+
+std::string read_all(const fs::path& p, std::uintmax_t limit) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(p, ec);
+  if (ec || size > limit) return {};
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The browser: its process and the two ends of the protocol's pipe
+class Chromium {
+ public:
+  Chromium(const std::string& program, const BrowserOptions& opt) {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string t = std::string(tmp && *tmp ? tmp : "/tmp") + "/shadecheck-browser-XXXXXX";
+    if (!mkdtemp(t.data())) throw EnvironmentError(fmt::format("cannot make a folder for the browser's profile in {}: {}",
+                                                               tmp && *tmp ? tmp : "/tmp", std::strerror(errno)));
+    dir_ = t;
+    int to_browser[2], from_browser[2];
+    if (pipe2(to_browser, O_CLOEXEC) != 0 || pipe2(from_browser, O_CLOEXEC) != 0)
+      throw EnvironmentError(std::string("cannot make the browser's pipes: ") + std::strerror(errno));
+    std::vector<std::string> args = {program,
+                                     "--headless",
+                                     "--remote-debugging-pipe",
+                                     "--user-data-dir=" + dir_ + "/profile",
+                                     "--no-first-run",
+                                     "--no-default-browser-check",
+                                     "--disable-background-networking",
+                                     "--disable-component-update",
+                                     "--disable-default-apps",
+                                     "--disable-extensions",
+                                     "--disable-sync",
+                                     "--disable-breakpad",
+                                     "--mute-audio",
+                                     "--hide-scrollbars",
+                                     // offline: nothing the page asks for leaves the machine (the harness
+                                     // answers every request itself, below)
+                                     "--host-resolver-rules=MAP * ~NOTFOUND",
+                                     "--proxy-server=127.0.0.1:9",
+                                     "--window-size=1024,1024"};
+    if (opt.gl == "egl") {
+      args.emplace_back("--use-angle=gl-egl");
+      args.emplace_back("--use-gl=angle");
+    } else {
+      args.emplace_back("--use-angle=swiftshader");
+      args.emplace_back("--enable-unsafe-swiftshader");
+    }
+    if (geteuid() == 0) args.emplace_back("--no-sandbox");  // Chromium refuses root with its sandbox
+    args.emplace_back("about:blank");
+    const std::string log = dir_ + "/stderr.txt";
+    const pid_t parent = getpid();
+    pid_ = fork();
+    if (pid_ < 0) throw EnvironmentError(std::string("cannot start the browser: ") + std::strerror(errno));
+    if (pid_ == 0) {
+      setpgid(0, 0);
+      die_with_parent(parent);
+      // fd 3: what the browser reads (our commands); fd 4: what it writes
+      const int in = dup(to_browser[0]), out = dup(from_browser[1]);
+      dup2(in, 3);
+      dup2(out, 4);
+      const int devnull = open("/dev/null", O_RDONLY);
+      if (devnull >= 0) dup2(devnull, 0);
+      const int err = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+      if (err >= 0) {
+        dup2(err, 1);
+        dup2(err, 2);
+      }
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    setpgid(pid_, pid_);
+    close(to_browser[0]);
+    close(from_browser[1]);
+    write_fd_ = to_browser[1];
+    read_fd_ = from_browser[0];
+    signal(SIGPIPE, SIG_IGN);
+  }
+  Chromium(const Chromium&) = delete;
+  Chromium& operator=(const Chromium&) = delete;
+  ~Chromium() {
+    if (write_fd_ >= 0) close(write_fd_);
+    if (read_fd_ >= 0) close(read_fd_);
+    if (pid_ > 0) {
+      // closing the pipe ends a well browser; a stuck one (a page looping) is killed with its children
+      const auto until = Clock::now() + std::chrono::milliseconds(1500);
+      int status = 0;
+      while (waitpid(pid_, &status, WNOHANG) == 0) {
+        if (Clock::now() > until) {
+          kill(-pid_, SIGKILL);
+          kill(pid_, SIGKILL);
+          waitpid(pid_, &status, 0);
+          break;
+        }
+        usleep(20000);
+      }
+      kill(-pid_, SIGKILL);  // helpers left in the group
+    }
+    std::error_code ec;
+    if (!dir_.empty()) fs::remove_all(dir_, ec);
+  }
+
+  void send(const json& msg) {
+    std::string text = msg.dump(-1, ' ', false, json::error_handler_t::replace);
+    text.push_back('\0');
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t n = write(write_fd_, text.data() + done, text.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw std::runtime_error("the browser closed its pipe");
+      done += static_cast<std::size_t>(n);
+    }
+  }
+  // The next message, or nothing by the deadline; throws when the browser has gone
+  std::optional<json> receive(Clock::time_point deadline) {
+    for (;;) {
+      const std::size_t z = buffer_.find('\0');
+      if (z != std::string::npos) {
+        std::string one = buffer_.substr(0, z);
+        buffer_.erase(0, z + 1);
+        return json::parse(one, nullptr, false);
+      }
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+      if (left <= 0) return std::nullopt;
+      pollfd p{read_fd_, POLLIN, 0};
+      const int r = poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) continue;
+      char chunk[65536];
+      const ssize_t n = read(read_fd_, chunk, sizeof chunk);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw std::runtime_error("the browser ended" + stderr_tail());
+      buffer_.append(chunk, static_cast<std::size_t>(n));
+    }
+  }
+  [[nodiscard]] std::string stderr_tail() const {
+    std::string text = read_all(dir_ + "/stderr.txt", 1 << 20);
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);)
+      if (l.find("WARNING:") == std::string::npos && !l.empty()) lines.push_back(l);
+    if (lines.empty()) return {};
+    return ": " + lines.back();
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int write_fd_ = -1, read_fd_ = -1;
+  std::string dir_, buffer_;
+};
+
+// The protocol's calls and events, and the page's requests answered from the folders served
+class Session {
+ public:
+  Session(Chromium& b, PageCapture& cap, const fs::path& root, const BrowserOptions& opt, Clock::time_point deadline)
+      : b_(b), cap_(cap), root_(root), opt_(opt), deadline_(deadline) {}
+
+  json call(const std::string& method, json params = json::object(), bool on_page = true) {
+    const int id = ++next_id_;
+    json msg = {{"id", id}, {"method", method}, {"params", std::move(params)}};
+    if (on_page && !session_.empty()) msg["sessionId"] = session_;
+    b_.send(msg);
+    for (;;) {
+      std::optional<json> m = b_.receive(deadline_);
+      if (!m) throw Timeout{};
+      if (m->contains("id") && (*m)["id"] == id) {
+        if (m->contains("error"))
+          throw std::runtime_error(fmt::format("{}: {}", method, (*m)["error"].value("message", std::string("failed"))));
+        return m->value("result", json::object());
+      }
+      event(*m);
+    }
+  }
+  // Events until the capture script reports; false at the deadline
+  bool wait_for_report() {
+    while (report_.empty()) {
+      std::optional<json> m = b_.receive(deadline_);
+      if (!m) return false;
+      event(*m);
+    }
+    return true;
+  }
+  struct Timeout {};
+  void set_session(std::string s) { session_ = std::move(s); }
+  [[nodiscard]] const std::string& report() const { return report_; }
+
+ private:
+  std::string relative(const std::string& url) const {
+    const std::string origin = std::string(kOrigin) + "/";
+    if (url.rfind(origin, 0) == 0) return percent_decode(url.substr(origin.size()));
+    return url;
+  }
+  void event(const json& m) {
+    const std::string method = m.value("method", std::string());
+    const json& p = m.contains("params") ? m["params"] : json::object();
+    if (method == "Fetch.requestPaused") {
+      serve(p);
+    } else if (method == "Runtime.bindingCalled" && p.value("name", std::string()) == "__shadecheckDone") {
+      report_ = p.value("payload", std::string());
+      if (report_.empty()) report_ = "{}";
+    } else if (method == "Runtime.exceptionThrown") {
+      const json& d = p.contains("exceptionDetails") ? p["exceptionDetails"] : json::object();
+      ConsoleLine l;
+      l.level = "exception";
+      l.text = d.value("text", std::string("Uncaught"));
+      if (d.contains("exception") && d["exception"].is_object()) {
+        const std::string desc = d["exception"].value("description", std::string());
+        if (!desc.empty()) l.text = desc.substr(0, desc.find('\n'));
+      }
+      l.file = relative(d.value("url", std::string()));
+      l.line = d.value("lineNumber", -1) + 1;
+      cap_.console.push_back(l);
+    } else if (method == "Runtime.consoleAPICalled") {
+      ConsoleLine l;
+      l.level = p.value("type", std::string("log"));
+      if (p.contains("args") && p["args"].is_array())
+        for (const json& a : p["args"]) {
+          if (!l.text.empty()) l.text += ' ';
+          if (a.contains("value")) l.text += a["value"].is_string() ? a["value"].get<std::string>() : a["value"].dump();
+          else l.text += a.value("description", a.value("type", std::string()));
+        }
+      if (p.contains("stackTrace") && p["stackTrace"].contains("callFrames") && !p["stackTrace"]["callFrames"].empty()) {
+        const json& f = p["stackTrace"]["callFrames"][0];
+        l.file = relative(f.value("url", std::string()));
+        l.line = f.value("lineNumber", -1) + 1;
+      }
+      if (cap_.console.size() < 200) cap_.console.push_back(l);
+    }
+  }
+  void serve(const json& p) {
+    const std::string rid = p.value("requestId", std::string());
+    const std::string url = p.contains("request") ? p["request"].value("url", std::string()) : std::string();
+    const std::string origin = std::string(kOrigin) + "/";
+    std::optional<fs::path> file;
+    std::string rel;
+    if (url.rfind(origin, 0) == 0) {
+      rel = relative(url);
+      rel = rel.substr(0, rel.find_first_of("?#"));
+      file = inside(root_, rel);
+      if (!file && rel.rfind("lib/", 0) == 0)
+        for (const std::string& lib : opt_.lib_dirs)
+          if ((file = inside(lib, rel.substr(4)))) break;
+    }
+    if (file) {
+      const std::string body = read_all(*file, 16u << 20);
+      b_.send({{"id", ++next_id_},
+               {"sessionId", session_},
+               {"method", "Fetch.fulfillRequest"},
+               {"params",
+                {{"requestId", rid},
+                 {"responseCode", 200},
+                 {"responseHeaders", json::array({{{"name", "Content-Type"}, {"value", content_type(*file)}},
+                                                  {{"name", "Cache-Control"}, {"value", "no-store"}}})},
+                 {"body", base64_encode(body)}}}});
+      return;
+    }
+    if (rel != "favicon.ico")
+      cap_.blocked.push_back(url.rfind(origin, 0) == 0 ? rel + " (not in the submission's folder or the libraries supplied)"
+                                                        : url + " (the browser runs offline)");
+    b_.send({{"id", ++next_id_},
+             {"sessionId", session_},
+             {"method", "Fetch.failRequest"},
+             {"params", {{"requestId", rid}, {"errorReason", "BlockedByClient"}}}});
+  }
+
+  Chromium& b_;
+  PageCapture& cap_;
+  fs::path root_;
+  const BrowserOptions& opt_;
+  Clock::time_point deadline_;
+  std::string session_, report_;
+  int next_id_ = 0;
+};
+
+std::vector<double> numbers_of(const json& j) {
+  std::vector<double> v;
+  if (j.is_number()) v.push_back(j.get<double>());
+  else if (j.is_boolean()) v.push_back(j.get<bool>() ? 1.0 : 0.0);
+  else if (j.is_array())
+    for (const json& e : j) v.push_back(e.is_number() ? e.get<double>() : e.is_boolean() && e.get<bool>() ? 1.0 : 0.0);
+  return v;
+}
+
+}  // namespace
+
+void parse_capture_report(const std::string& text, PageCapture& out) {
+  const json r = json::parse(text);  // throws on bad JSON
+  if (!r.is_object()) throw std::runtime_error("the capture report is not an object");
+  const std::string status = r.value("status", std::string());
+  out.context_type = r.value("contextType", std::string());
+  out.frames = r.value("frames", 0);
+  if (r.contains("forced"))
+    for (const json& f : r["forced"]) out.forced.push_back(f.is_string() ? f.get<std::string>() : f.dump());
+  if (r.contains("unsupported"))
+    for (const json& f : r["unsupported"]) out.unsupported.push_back(f.is_string() ? f.get<std::string>() : f.dump());
+  out.message = r.value("message", std::string());
+  if (status == "no-webgl") out.status = PageStatus::no_webgl;
+  else if (status == "nothing-drawn") out.status = PageStatus::nothing_drawn;
+  else if (status == "too-few-frames") out.status = PageStatus::too_few_frames;
+  else if (status != "drawn") {
+    out.status = PageStatus::browser_error;
+    if (out.message.empty()) out.message = "the capture script reported '" + status + "'";
+    return;
+  }
+  if (status != "drawn") return;
+  out.renderer = r.value("renderer", std::string());
+  out.version = r.value("version", std::string());
+  const int w = r.value("width", 0), h = r.value("height", 0);
+  if (w <= 0 || h <= 0 || w > 16384 || h > 16384) throw std::runtime_error("the canvas has no size");
+  const std::vector<std::uint8_t> px = base64_decode(r.value("pixels", std::string()));
+  if (px.size() != static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4)
+    throw std::runtime_error("the canvas's pixels do not fill its size");
+  out.canvas = Image(w, h);
+  for (int y = 0; y < h; ++y)  // GL's rows bottom first; the image's top first
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 4; ++c)
+        out.canvas.at(x, h - 1 - y)[c] = static_cast<float>(px[4 * (static_cast<std::size_t>(y) * w + x) + c]) / 255.0f;
+  out.covered.assign(out.canvas.pixels(), 0);
+  if (r.contains("coverage") && r["coverage"].is_string()) {
+    const std::vector<std::uint8_t> cov = base64_decode(r["coverage"].get<std::string>());
+    if (cov.size() != out.canvas.pixels()) throw std::runtime_error("the coverage does not fill the canvas");
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) out.covered[static_cast<std::size_t>(h - 1 - y) * w + x] = cov[static_cast<std::size_t>(y) * w + x];
+  }
+  if (r.contains("buffers") && r["buffers"].is_object())
+    for (const auto& [id, data] : r["buffers"].items())
+      out.buffers[std::stoi(id)] = base64_decode(data.is_string() ? data.get<std::string>() : std::string());
+  if (!r.contains("draws") || !r["draws"].is_array()) throw std::runtime_error("the capture report has no draws");
+  for (const json& d : r["draws"]) {
+    CapturedDraw cd;
+    cd.kind = d.value("kind", std::string());
+    cd.mode = d.value("mode", 0u);
+    cd.first = d.value("first", std::int64_t{0});
+    cd.count = d.value("count", std::int64_t{0});
+    cd.offset = d.value("offset", std::int64_t{0});
+    cd.index_type = d.value("indexType", 0u);
+    cd.no_program = d.value("noProgram", false);
+    if (d.contains("shaders"))
+      for (const json& s : d["shaders"])
+        (s.value("type", 0u) == 0x8B31u ? cd.vertex_source : cd.fragment_source) = s.value("source", std::string());
+    if (d.contains("uniforms"))
+      for (const json& u : d["uniforms"])
+        cd.uniforms.push_back({u.value("name", std::string()), u.value("type", 0u), numbers_of(u.value("value", json()))});
+    if (d.contains("attributes"))
+      for (const json& a : d["attributes"]) {
+        CapturedAttribute ca;
+        ca.name = a.value("name", std::string());
+        ca.type = a.value("type", 0u);
+        ca.location = a.value("location", -1);
+        ca.enabled = a.value("enabled", false);
+        ca.buffer = a.value("buffer", 0);
+        ca.size = a.value("size", 4);
+        ca.component_type = a.value("componentType", 0u);
+        ca.normalized = a.value("normalized", false);
+        ca.stride = a.value("stride", 0);
+        ca.offset = a.value("offset", std::int64_t{0});
+        ca.current = numbers_of(a.value("current", json()));
+        cd.attributes.push_back(std::move(ca));
+      }
+    cd.element_buffer = d.value("elementBuffer", 0);
+    cd.framebuffer = d.value("framebuffer", false);
+    const std::vector<double> vp = numbers_of(d.value("viewport", json()));
+    for (std::size_t i = 0; i < 4 && i < vp.size(); ++i) cd.viewport[i] = static_cast<int>(vp[i]);
+    const std::vector<double> cc = numbers_of(d.value("clearColor", json()));
+    for (std::size_t i = 0; i < 4 && i < cc.size(); ++i) cd.clear_color[i] = cc[i];
+    cd.depth_test = d.value("depthTest", false);
+    cd.depth_func = d.value("depthFunc", 0u);
+    cd.cull_face = d.value("cullFace", false);
+    cd.cull_mode = d.value("cullMode", 0u);
+    cd.front_face = d.value("frontFace", 0u);
+    cd.blend = d.value("blend", false);
+    cd.scissor = d.value("scissor", false);
+    out.draws.push_back(std::move(cd));
+  }
+  out.status = PageStatus::drawn;
+}
+
+PageCapture capture_page(const std::string& page, const std::string& root, const BrowserOptions& opt) {
+  const auto t0 = Clock::now();
+  PageCapture cap;
+  const std::string program = find_chromium(opt.chromium);
+  std::error_code ec;
+  const fs::path root_path = fs::canonical(root, ec);
+  if (ec) throw EnvironmentError(fmt::format("{}: cannot open the folder: {}", root, ec.message()));
+  const fs::path page_path = fs::weakly_canonical(page, ec);
+  cap.page = fs::relative(page_path, root_path, ec).generic_string();
+  if (ec || cap.page.empty() || cap.page.rfind("..", 0) == 0)
+    throw EnvironmentError(fmt::format("{}: the page is not inside {}", page, root));
+  const auto deadline = t0 + std::chrono::milliseconds(static_cast<long long>(opt.timeout_seconds * 1000.0));
+  std::string script = browser_text::kCaptureJs;
+  const auto put = [&script](const std::string& key, const std::string& value) {
+    for (std::size_t at; (at = script.find(key)) != std::string::npos;) script.replace(at, key.size(), value);
+  };
+  put("SHADECHECK_SETTLE_MS", std::to_string(opt.settle_ms));
+  put("SHADECHECK_FRAME", std::to_string(std::max(1, opt.frame)));
+  Chromium browser(program, opt);
+  Session s(browser, cap, root_path, opt, deadline);
+  try {
+    const json version = s.call("Browser.getVersion", json::object(), false);
+    cap.browser = version.value("product", std::string());
+    const json target = s.call("Target.createTarget", {{"url", "about:blank"}}, false);
+    const json attached =
+        s.call("Target.attachToTarget", {{"targetId", target.value("targetId", std::string())}, {"flatten", true}}, false);
+    s.set_session(attached.value("sessionId", std::string()));
+    s.call("Fetch.enable", {{"patterns", json::array({{{"urlPattern", "*"}}})}});
+    s.call("Runtime.enable");
+    s.call("Page.enable");
+    s.call("Runtime.addBinding", {{"name", "__shadecheckDone"}});
+    s.call("Page.addScriptToEvaluateOnNewDocument", {{"source", script}});
+    std::string url = std::string(kOrigin) + "/";
+    for (const char c : cap.page) {
+      if (std::isalnum(static_cast<unsigned char>(c)) || std::strchr("/-_.~", c)) url += c;
+      else url += fmt::format("%{:02X}", static_cast<unsigned char>(c));
+    }
+    const json nav = s.call("Page.navigate", {{"url", url}});
+    if (nav.contains("errorText") && !nav["errorText"].get<std::string>().empty())
+      throw std::runtime_error(fmt::format("the page could not be opened: {}", nav["errorText"].get<std::string>()));
+    if (!s.wait_for_report()) throw Session::Timeout{};
+    try {
+      parse_capture_report(s.report(), cap);
+    } catch (const std::exception& e) {
+      cap.status = PageStatus::browser_error;
+      cap.message = std::string("the capture's report could not be read: ") + e.what();
+    }
+  } catch (const Session::Timeout&) {
+    cap.status = PageStatus::timeout;
+    cap.message = fmt::format("the page did not finish frame {} within {:g} s (a loop that never ends?)", opt.frame,
+                              opt.timeout_seconds);
+  } catch (const std::exception& e) {
+    cap.status = PageStatus::browser_error;
+    cap.message = e.what();
+  }
+  // A page that threw and drew nothing is said as the exception it threw
+  if (cap.status == PageStatus::nothing_drawn || cap.status == PageStatus::no_webgl)
+    for (const ConsoleLine& l : cap.console)
+      if (l.level == "exception") {
+        cap.status = PageStatus::js_exception;
+        cap.message = fmt::format("{}{}: {}", l.file, l.line > 0 ? fmt::format(":{}", l.line) : std::string(), l.text);
+        break;
+      }
+  cap.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return cap;
+}
+
+}  // namespace shadecheck
