@@ -105,7 +105,7 @@ ref::Mesh load_obj(const std::string& path, const Reader& r, const toml::node* w
 
 ref::Mesh read_mesh(const Reader& r, const toml::table& t) {
   r.only(t, "[mesh]",
-         {"kind", "color", "stacks", "slices", "divisions", "major", "minor", "rings", "sides", "file", "normal"});
+         {"kind", "color", "stacks", "slices", "divisions", "major", "minor", "rings", "sides", "file", "normal", "half_size"});
   const std::string kind = r.choice(t, "kind", {"cube", "sphere", "plane", "torus", "obj"}, "cube");
   ref::Mesh m;
   // Generated meshes of at most kMaxVertices vertices (a 4096 x 4096 sphere would be 16.8 million)
@@ -116,6 +116,10 @@ ref::Mesh read_mesh(const Reader& r, const toml::table& t) {
   };
   if (kind == "cube") {
     m = ref::make_cube();
+    // The Guide's point-lit cubes are 4 units across (vertices at +-2), its other cubes 2
+    const double half = r.number(t, "half_size", 1.0);
+    if (!(half > 0.0 && half <= 1e6)) r.fail_line(Reader::line_of(t), "a cube's half_size must lie in (0, 1e6]");
+    for (ref::dvec3& p : m.positions) p *= half;
   } else if (kind == "sphere") {
     const int stacks = r.integer(t, "stacks", 16, 2, 4096), slices = r.integer(t, "slices", 32, 3, 4096);
     grid("stacks", stacks, "slices", slices);

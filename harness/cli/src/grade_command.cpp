@@ -52,6 +52,14 @@ struct GradeCommand {
         ->check(CLI::IsMember({"osmesa", "egl"}))
         ->capture_default_str();
     grade->add_flag("--no-images", grade_no_images, "no images in the reports");
+    grade->add_option("--runtime", gopt.runtime,
+                      "gl: the submission's shaders, drawn by the harness; browser: the whole page in headless Chromium "
+                      "(default: the assignment's runtime)")
+        ->check(CLI::IsMember({"gl", "browser"}));
+    grade->add_option("--chromium", gopt.chromium, "the browser for --runtime browser (default: chromium-headless-shell on PATH)");
+    grade->add_option("--browser-gl", gopt.browser_gl, "what the browser's WebGL draws with: swiftshader or egl (Mesa, through ANGLE)")
+        ->check(CLI::IsMember({"swiftshader", "egl"}))
+        ->capture_default_str();
     grade->add_flag("--check", check_only,
                     "check the assignment alone: its file, its cases, and which catalogued mistakes none of its cases can "
                     "tell from a correct shader (exit 1 where some)");

@@ -63,7 +63,8 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
   if (!t) throw InputError(path, 1, "an assignment file needs an [assignment] table");
   for (const auto& [k, v] : *t) {
     static const char* known[] = {"title", "profile", "profile_file", "specular", "frequency", "cases_dir", "target",
-                                  "timeout", "memory_mb", "precision", "constants", "specular_gate"};
+                                  "timeout", "memory_mb", "precision", "constants", "specular_gate",
+                                  "runtime", "page", "lib", "frame", "page_timeout"};
     const std::string_view key = k.str();
     if (std::none_of(std::begin(known), std::end(known), [&](const char* x) { return key == x; }))
       throw InputError(path, line_of(&v), fmt::format("unknown key '{}' in [assignment]", k.str()));
@@ -146,6 +147,29 @@ Assignment load_assignment_text(const std::string& text, const std::string& path
                                  "for llvmpipe's context and code before any shader runs",
                                  kMinChildMemoryMb, kMinChildMemoryMb));
   a.cases_dir = (fs::path(path).parent_path() / str(*t, "cases_dir").value_or("cases")).lexically_normal().string();
+  if (auto rt = str(*t, "runtime")) {
+    if (*rt != "gl" && *rt != "browser")
+      throw InputError(path, line_of(t->get("runtime")),
+                       "'runtime' is gl (the shaders, drawn by the harness) or browser (the whole page, in headless Chromium)");
+    a.runtime = *rt;
+  }
+  a.page = str(*t, "page").value_or("");
+  if (a.page.find('/') != std::string::npos || a.page == "." || a.page == "..")
+    throw InputError(path, line_of(t->get("page")), "'page' is a file name (\"LightedCube.html\"), not a path");
+  if (auto lib = str(*t, "lib")) {
+    a.lib_dir = (fs::path(path).parent_path() / *lib).lexically_normal().string();
+    std::error_code ec;
+    if (!fs::is_directory(a.lib_dir, ec))
+      throw InputError(path, line_of(t->get("lib")), fmt::format("'lib': {} is not a folder", a.lib_dir));
+  }
+  if (auto fr = num(*t, "frame")) {
+    if (!(*fr >= 1.0 && *fr <= 1000.0 && *fr == std::floor(*fr)))
+      throw InputError(path, line_of(t->get("frame")), "'frame' is a whole number in [1, 1000] (1: the first frame drawn)");
+    a.frame = static_cast<int>(*fr);
+  }
+  a.page_timeout_seconds = num(*t, "page_timeout").value_or(30.0);
+  if (!(a.page_timeout_seconds >= 1.0 && a.page_timeout_seconds <= 600.0))
+    throw InputError(path, line_of(t->get("page_timeout")), "'page_timeout' must lie in [1, 600] seconds");
   const toml::node* cn = doc.get("case");
   const toml::array* cases = cn ? cn->as_array() : nullptr;
   if (!cases || cases->empty() || !cases->is_array_of_tables())

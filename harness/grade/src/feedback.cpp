@@ -255,4 +255,31 @@ std::string nonfinite_reason(const ref::Scene& scene, const ref::Expected& ex, c
                      fx >= 0 ? fmt::format(", first at ({}, {})", fx, fy) : std::string(), cause);
 }
 
+void describe_drawing(const ref::Scene& scene, const ref::Expected& ex, const CompareResult& cmp, const Image& actual,
+                      Target target, bool eye_space, bool ok, CaseGrade& g) {
+  g.max_error = cmp.max_error;
+  static const char* ch = "RGBA";
+  for (const PixelError& w : cmp.worst_pixels)
+    if (w.error > 0.0)
+      g.worst.push_back(fmt::format("({}, {}, {}): expected {:.6g}, yours {}", w.x, w.y, ch[w.channel], w.expected,
+                                    std::isnan(w.actual)   ? std::string("NaN")
+                                    : std::isinf(w.actual) ? std::string(w.actual > 0 ? "Inf" : "-Inf")
+                                                           : fmt::format("{:.6g}", w.actual)));
+  if (cmp.nonfinite > 0) {
+    // NaN or Inf: named as what it is, where it is, and what usually makes it
+    g.summary = nonfinite_reason(scene, ex, actual, cmp.nonfinite);
+    g.reason = g.summary + " (" + g.reason + ")";
+    return;
+  }
+  const Attribution at = attribute_terms(ex, actual);
+  g.attribution = at.describe();
+  if (ok) return;
+  const NamedMistake nm = name_the_mistake(scene, ex, actual, target, eye_space);
+  g.mistake = nm.what;
+  g.fix = nm.fix;
+  for (ref::Mistake m : nm.mistakes) g.mistake_names.emplace_back(ref::mistake_name(m));
+  g.where = where_wrong(ex, actual, target);
+  g.summary = student_summary(nm, at);
+}
+
 }  // namespace shadecheck

@@ -19,6 +19,12 @@ std::string student_summary(const NamedMistake& nm, const Attribution& at);
 // ... and about a case that passes: "correct", or correct within the looser band (warn)
 std::string student_pass(Verdict v);
 
+// What the comparison of a drawing says, into `g` (whose reason is the comparator's): the worst
+// pixels, NaN or Inf named where they are, the terms' fit, and for a drawing that is not `ok`
+// the catalogued mistake it looks like, where it is wrong and the summary a student reads.
+void describe_drawing(const ref::Scene& scene, const ref::Expected& ex, const CompareResult& cmp, const Image& actual,
+                      Target target, bool eye_space, bool ok, CaseGrade& g);
+
 std::string nonfinite_reason(const ref::Scene& scene, const ref::Expected& ex, const Image& act, std::size_t count);
 
 }  // namespace shadecheck

@@ -22,6 +22,7 @@
 #include <toml++/toml.h>
 
 #include "shadecheck/backend.h"
+#include "shadecheck/browser.h"
 #include "shadecheck/case_file.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/profile.h"
@@ -33,6 +34,7 @@
 #include "shadecheck/precision.h"
 #include "shadecheck/process.h"
 #include "feedback.h"
+#include "page_grade.h"
 #include "shadecheck/safety.h"
 #include "shadecheck/submission.h"
 
@@ -58,7 +60,8 @@ nlohmann::json to_json(const CaseGrade& g) {
   return {{"name", g.name},     {"points", g.points},         {"max_points", g.max_points},      {"verdict", g.verdict},
           {"reason", g.reason}, {"attribution", g.attribution}, {"log", g.log},                  {"max_error", number_json(g.max_error)},
           {"images", g.images}, {"seconds", g.seconds},       {"mistake", g.mistake},            {"worst", g.worst},
-          {"summary", g.summary}, {"where", g.where},         {"fix", g.fix},                    {"mistake_names", g.mistake_names}};
+          {"summary", g.summary}, {"where", g.where},         {"fix", g.fix},                    {"mistake_names", g.mistake_names},
+          {"scene_findings", g.scene_findings}, {"drawing", g.drawing}};
 }
 // What a child sends as one line; a line that is not such a record is a message of its own,
 // never an exception in the parent.
@@ -98,7 +101,7 @@ std::optional<CaseGrade> from_json(const std::string& line, std::string& why) {
   const bool ok = text("name", g.name) && text("verdict", g.verdict) && text("reason", g.reason) &&
                   text("attribution", g.attribution) && text("log", g.log) && text("mistake", g.mistake) &&
                   text("summary", g.summary) && text("where", g.where) && text("fix", g.fix) &&
-                  texts("mistake_names", g.mistake_names) &&
+                  texts("mistake_names", g.mistake_names) && texts("scene_findings", g.scene_findings) && text("drawing", g.drawing) &&
                   number("points", g.points) && number("max_points", g.max_points) && number("max_error", g.max_error) &&
                   number("seconds", g.seconds) && texts("images", g.images) && texts("worst", g.worst);
   if (!ok || g.verdict.empty() || !std::isfinite(g.points) || !std::isfinite(g.max_points)) {
@@ -187,32 +190,7 @@ std::string mediump_stage(const Assignment& a, const GradeOptions& opt, const Su
       g.log = r.log;
       g.images = r.images;
       const bool ok = r.verdict == Verdict::pass || r.verdict == Verdict::warn || r.verdict == Verdict::undefined_only;
-      if (r.has_compare) {
-        g.max_error = r.cmp.max_error;
-        static const char* ch = "RGBA";
-        for (const PixelError& w : r.cmp.worst_pixels)
-          if (w.error > 0.0)
-            g.worst.push_back(fmt::format("({}, {}, {}): expected {:.6g}, yours {}", w.x, w.y, ch[w.channel], w.expected,
-                                          std::isnan(w.actual)   ? std::string("NaN")
-                                          : std::isinf(w.actual) ? std::string(w.actual > 0 ? "Inf" : "-Inf")
-                                                                 : fmt::format("{:.6g}", w.actual)));
-        if (r.cmp.nonfinite > 0) {
-          // NaN or Inf: named as what it is, where it is, and what usually makes it
-          g.summary = nonfinite_reason(c.scene, ex, r.actual, r.cmp.nonfinite);
-          g.reason = g.summary + " (" + r.reason + ")";
-        } else {
-          const Attribution at = attribute_terms(ex, r.actual);
-          g.attribution = at.describe();
-          if (!ok) {
-            const NamedMistake nm = name_the_mistake(c.scene, ex, r.actual, a.target, builtin_profile(a.profile)->eye_space());
-            g.mistake = nm.what;
-            g.fix = nm.fix;
-            for (ref::Mistake m : nm.mistakes) g.mistake_names.emplace_back(ref::mistake_name(m));
-            g.where = where_wrong(ex, r.actual, a.target);
-            g.summary = student_summary(nm, at);
-          }
-        }
-      }
+      if (r.has_compare) describe_drawing(c.scene, ex, r.cmp, r.actual, a.target, builtin_profile(a.profile)->eye_space(), ok, g);
       if (!r.term_left_out.empty()) {
         // the term's uniform is declared and unused: the shader leaves the term out
         for (ref::Mistake m : ref::all_mistakes())
@@ -307,11 +285,13 @@ std::string verdict_word(const CaseGrade& c) {
 // What a student reads about one case: what is wrong, where, what to change; a mistake already
 // said for the submission is referred to, not repeated
 std::string student_line(const CaseGrade& c) {
+  if (!c.drawing.empty()) return c.summary;  // a whole page: its scene and its drawing, said apart
   if (!c.mistake.empty() && c.points < c.max_points) return "your image shows the known mistake named at the top";
   return c.summary.empty() ? c.reason : c.summary;
 }
 std::string student_text(const CaseGrade& c) {
   std::string out = verdict_word(c) + ": " + student_line(c);
+  for (const std::string& f : c.scene_findings) out += "\nYour program's scene: " + f;
   if (!c.where.empty()) out += "\nWhere: " + c.where;
   return out;
 }
@@ -416,6 +396,12 @@ std::string html_report(const Assignment& a, const SubmissionGrade& g, const Sub
     h += "<h3 class=\"" + std::string(ok ? "pass" : "fail") + "\">" + html_escape(c.name) + ": " + html_escape(verdict_word(c)) +
          fmt::format(" ({:g} / {:g})", c.points, c.max_points) + "</h3>\n";
     h += "<p>" + html_escape(student_line(c)) + "</p>\n";
+    if (!c.scene_findings.empty()) {
+      h += "<p><b>Your program's scene, against the assignment's:</b></p><ul>";
+      for (const std::string& f : c.scene_findings) h += "<li>" + html_escape(f) + "</li>";
+      h += "</ul>\n";
+    }
+    if (!c.drawing.empty()) h += "<p><b>The drawing:</b> " + html_escape(c.drawing) + "</p>\n";
     if (!c.where.empty()) h += "<p><b>Where:</b> " + html_escape(c.where) + "</p>\n";
     std::string imgs;
     bool heat = false;
@@ -568,6 +554,8 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
   for (const std::string& p : paths)
     for (const std::string& s : list_submissions(p, opt.single)) subs.push_back(s);
   std::vector<SubmissionGrade> grades;
+  const bool browser = (opt.runtime.empty() ? a.runtime : opt.runtime) == "browser";
+  if (browser) (void)find_chromium(opt.chromium);  // no browser: exit 2 with the package's name, before any grade
   // Folder names unique in the batch and safe (bob.js, bob.html and a folder bob are three
   // submissions: bob, bob-2, bob-3); the gradebook's own file name is taken
   std::set<std::string> taken{"gradebook.csv"};
@@ -589,7 +577,10 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
     g.name = unique_folder_name(fs::path(path).stem().string(), taken);
     for (const AssignmentCase& ac : a.cases) g.max_score += ac.points;
     std::optional<Submission> sub;
-    try {
+    const std::string sub_dir = confined_path(opt.out_dir, g.name);
+    if (browser) {
+      grade_page(a, cases, path, opt, sub_dir, g, sub);
+    } else try {
       sub = load_submission(path);
       g.notes = sub->notes;
       if (const std::string m = mediump_stage(a, opt, *sub); !m.empty())
@@ -609,8 +600,7 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
         g.cases.push_back(c);
       }
     }
-    const std::string sub_dir = confined_path(opt.out_dir, g.name);
-    if (sub) run_isolated(a, cases, *sub, opt, sub_dir, g);
+    if (sub && !browser) run_isolated(a, cases, *sub, opt, sub_dir, g);
     say_once(g);
     collect_findings(g);
     for (const CaseGrade& c : g.cases) g.score += c.points;

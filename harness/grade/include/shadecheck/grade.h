@@ -41,6 +41,13 @@ struct Assignment {
   double memory_mb = 2048.0;                   // address-space limit of each child
   bool highp_required = false;                 // precision = "highp-required": a mediump shader fails
   AssignmentConstants constants;
+  // runtime = "browser": a submission is a whole WebGL page, opened in headless Chromium
+  // (browser.h); its program's scene and its drawing are graded (docs/grading.md, "Whole pages")
+  std::string runtime = "gl";                  // gl | browser
+  std::string page;                            // the page's file name in a submission (empty: its one .html)
+  std::string lib_dir;                         // a folder served at the page's ../lib/ (the book's lib/), if any
+  int frame = 1;                               // the frame of the page judged
+  double page_timeout_seconds = 30.0;          // the browser's whole capture of one page
 };
 
 // The assignment's cases from its library, with the model it requires and its constants applied.
@@ -78,6 +85,10 @@ struct CaseGrade {
   double max_error = 0.0;
   std::vector<std::string> images;  // relative to the submission's output folder
   double seconds = 0.0;
+  // A whole page (runtime browser): what its program's scene gets wrong against the case's, each
+  // in words that name the quantity, and the drawing's own verdict against the page's scene
+  std::vector<std::string> scene_findings;
+  std::string drawing;      // "correct", "wrong: ...", "not judged: ..."; empty for shaders alone
 };
 
 // A mistake the submission's images show, said once for the submission with the cases it shows in
@@ -104,6 +115,9 @@ struct GradeOptions {
   std::string backend = "egl";  // egl: the profile's own API (webgl-guide: GLES 2, icg: GLES 3)
   bool images = true;
   bool single = false;  // every path is one submission, even a folder of folders (--gradescope)
+  std::string runtime;  // gl | browser; empty: the assignment's
+  std::string chromium; // the browser's program (empty: chromium-headless-shell on PATH)
+  std::string browser_gl = "swiftshader";  // swiftshader | egl: what ANGLE draws with in the browser
 };
 
 // Grades every submission under the paths (one per subfolder, or the path itself); writes
