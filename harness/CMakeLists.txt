@@ -114,8 +114,8 @@ shadecheck_layer(bench
 
 shadecheck_layer(grade
   SOURCES grade/src/assignment.cpp grade/src/feedback.cpp grade/src/grade.cpp grade/src/page_grade.cpp grade/src/page_scene.cpp grade/src/js_scan.cpp grade/src/submission.cpp
-  PUBLIC shadecheck::report
-  PRIVATE tomlplusplus::tomlplusplus shadecheck::browser)
+  PUBLIC shadecheck::report shadecheck::browser
+  PRIVATE tomlplusplus::tomlplusplus)
 
 shadecheck_layer(track
   SOURCES track/src/history.cpp track/src/diff.cpp track/src/history_report.cpp track/src/baseline.cpp track/src/merge.cpp

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -335,8 +336,9 @@ class Chromium {
 // The protocol's calls and events, and the page's requests answered from the folders served
 class Session {
  public:
-  Session(Chromium& b, PageCapture& cap, const fs::path& root, const BrowserOptions& opt, Clock::time_point deadline)
-      : b_(b), cap_(cap), root_(root), opt_(opt), deadline_(deadline) {}
+  Session(Chromium& b, PageCapture& cap, const fs::path& root, const BrowserOptions& opt, Clock::time_point deadline,
+          std::string binding, std::string token)
+      : b_(b), cap_(cap), root_(root), opt_(opt), deadline_(deadline), binding_(std::move(binding)), token_(std::move(token)) {}
 
   json call(const std::string& method, json params = json::object(), bool on_page = true) {
     const int id = ++next_id_;
@@ -378,9 +380,12 @@ class Session {
     const json& p = m.contains("params") ? m["params"] : json::object();
     if (method == "Fetch.requestPaused") {
       serve(p);
-    } else if (method == "Runtime.bindingCalled" && p.value("name", std::string()) == "__shadecheckDone") {
-      report_ = p.value("payload", std::string());
-      if (report_.empty()) report_ = "{}";
+    } else if (method == "Runtime.bindingCalled" && p.value("name", std::string()) == binding_) {
+      // Only the capture script's own report counts, once
+      const std::string payload = p.value("payload", std::string());
+      const json r = json::parse(payload, nullptr, false);
+      if (r.is_object() && r.value("token", std::string()) == token_) report_ = payload;
+      else forged_ = true;
     } else if (method == "Runtime.exceptionThrown") {
       const json& d = p.contains("exceptionDetails") ? p["exceptionDetails"] : json::object();
       ConsoleLine l;
@@ -451,8 +456,13 @@ class Session {
   fs::path root_;
   const BrowserOptions& opt_;
   Clock::time_point deadline_;
+  std::string binding_, token_;
   std::string session_, report_;
+  bool forged_ = false;
   int next_id_ = 0;
+
+ public:
+  [[nodiscard]] bool forged() const { return forged_; }
 };
 
 std::vector<double> numbers_of(const json& j) {
@@ -574,10 +584,17 @@ PageCapture capture_page(const std::string& page, const std::string& root, const
   const auto put = [&script](const std::string& key, const std::string& value) {
     for (std::size_t at; (at = script.find(key)) != std::string::npos;) script.replace(at, key.size(), value);
   };
+  // Fresh for every page: the page cannot call the binding (taken off its window before it runs)
+  // nor forge a report (it cannot know the token)
+  std::random_device rd;
+  const std::string binding = fmt::format("__shadecheck_{:08x}{:08x}", rd(), rd());
+  const std::string token = fmt::format("{:08x}{:08x}{:08x}{:08x}", rd(), rd(), rd(), rd());
+  put("SHADECHECK_BINDING", binding);
+  put("SHADECHECK_TOKEN", token);
   put("SHADECHECK_SETTLE_MS", std::to_string(opt.settle_ms));
   put("SHADECHECK_FRAME", std::to_string(std::max(1, opt.frame)));
   Chromium browser(program, opt);
-  Session s(browser, cap, root_path, opt, deadline);
+  Session s(browser, cap, root_path, opt, deadline, binding, token);
   try {
     const json version = s.call("Browser.getVersion", json::object(), false);
     cap.browser = version.value("product", std::string());
@@ -588,7 +605,7 @@ PageCapture capture_page(const std::string& page, const std::string& root, const
     s.call("Fetch.enable", {{"patterns", json::array({{{"urlPattern", "*"}}})}});
     s.call("Runtime.enable");
     s.call("Page.enable");
-    s.call("Runtime.addBinding", {{"name", "__shadecheckDone"}});
+    s.call("Runtime.addBinding", {{"name", binding}});
     s.call("Page.addScriptToEvaluateOnNewDocument", {{"source", script}});
     std::string url = std::string(kOrigin) + "/";
     for (const char c : cap.page) {
@@ -613,6 +630,7 @@ PageCapture capture_page(const std::string& page, const std::string& root, const
     cap.status = PageStatus::browser_error;
     cap.message = e.what();
   }
+  if (s.forged()) cap.console.push_back({"error", "the page called the harness's binding with a report it did not write: ignored", "", 0});
   // A page that threw and drew nothing is said as the exception it threw
   if (cap.status == PageStatus::nothing_drawn || cap.status == PageStatus::no_webgl)
     for (const ConsoleLine& l : cap.console)
