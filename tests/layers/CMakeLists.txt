@@ -16,7 +16,9 @@ set(_probes
   "report    history.h               no"
   "grade     history.h               no"
   "track     grade.h                 no"
-  "api       grade.h                 no")
+  "api       grade.h                 no"
+  "browser   case_file.h             no"   # the browser captures; reading a capture as a case is grade's
+  "grade     browser.h               yes")
 foreach(_p IN LISTS _probes)
   string(REGEX REPLACE " +" ";" _f "${_p}")
   list(GET _f 0 _layer)

@@ -415,7 +415,7 @@ std::string html_report(const Assignment& a, const SubmissionGrade& g, const Sub
               html_escape(caption) + "</figcaption></figure>";
     }
     if (!imgs.empty()) h += "<div>" + imgs + "</div>\n";
-    if (heat) h += heat_legend(a.target) + "\n";
+    if (heat) h += heat_legend(a.runtime == "browser" ? Target::rgba8 : a.target) + "\n";  // a page: its 8-bit canvas
     const std::string staff = staff_text(c);
     if (!staff.empty() || !c.log.empty())
       h += "<details><summary>Details (the comparator's numbers)</summary><pre>" + html_escape(staff + c.log) + "</pre></details>\n";
@@ -551,10 +551,15 @@ std::vector<SubmissionGrade> grade(const Assignment& a, const std::vector<std::s
   // The assignment's cases, from the library, with the model it requires and its constants
   const std::vector<CaseSpec> cases = assignment_cases(a);
   std::vector<std::string> subs;
-  for (const std::string& p : paths)
-    for (const std::string& s : list_submissions(p, opt.single)) subs.push_back(s);
-  std::vector<SubmissionGrade> grades;
   const bool browser = (opt.runtime.empty() ? a.runtime : opt.runtime) == "browser";
+  for (const std::string& p : paths)
+    for (const std::string& s : list_submissions(p, opt.single)) {
+      // A batch of pages beside the book's lib/ (batch/alice, batch/bob, batch/lib): the pages'
+      // library, served to each, not a submission
+      if (browser && fs::path(s).filename() == "lib" && fs::is_directory(s)) continue;
+      subs.push_back(s);
+    }
+  std::vector<SubmissionGrade> grades;
   if (browser) (void)find_chromium(opt.chromium);  // no browser: exit 2 with the package's name, before any grade
   // Folder names unique in the batch and safe (bob.js, bob.html and a folder bob are three
   // submissions: bob, bob-2, bob-3); the gradebook's own file name is taken

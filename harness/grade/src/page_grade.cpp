@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "feedback.h"
-#include "page.h"
+#include "shadecheck/page_scene.h"
 #include "page_grade.h"
 #include "shadecheck/errors.h"
 #include "shadecheck/precision.h"
@@ -159,6 +159,19 @@ void grade_page(const Assignment& a, const std::vector<CaseSpec>& cases, const s
       const ref::Expected ex = ref::render(pc.scene, ro);
       const Tolerance& tol = pc.tolerance(Target::rgba8);
       const CompareResult cmp = compare(ex, cap.canvas, cap.covered, Target::rgba8, tol);
+      if (cmp.full == 0) {
+        // Nothing of the scene is in view (a wrong matrix can put it all behind the eye): there is
+        // no drawing to judge
+        cg.drawing = "not judged: the scene your page set up puts nothing on the canvas (every triangle is outside the view)";
+        cg.reason = cg.drawing;
+        const bool scene_ok = ps.findings.empty();
+        cg.points = scene_ok ? cg.max_points / 2.0 : 0.0;
+        cg.verdict = "fail";
+        cg.summary = (scene_ok ? std::string("your program's scene is the assignment's") : "your program's scene differs from the assignment's: " + ps.findings.front()) +
+                     "; the drawing: " + cg.drawing;
+        g.cases.push_back(std::move(cg));
+        continue;
+      }
       verdict = cmp.verdict;
       drawing_ok = verdict == Verdict::pass || verdict == Verdict::warn || verdict == Verdict::undefined_only;
       cg.reason = cmp.reason;

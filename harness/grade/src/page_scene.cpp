@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 #include <glm/gtc/matrix_inverse.hpp>
 
-#include "page.h"
+#include "shadecheck/page_scene.h"
 
 namespace shadecheck {
 
@@ -142,8 +142,8 @@ std::optional<std::vector<std::uint32_t>> triangles(const PageCapture& cap, cons
   return tri;
 }
 
-// The corners of a mesh's triangles, one attribute, sorted: two meshes with the same triangles
-// in any order and numbering give the same list
+// The values one attribute takes at the corners of a mesh's triangles, sorted, each once: two
+// meshes of the same surface in any order, numbering and triangulation give the same list
 // (triangles of no area, which draw nothing, left out: the book's spheres have them at the poles)
 std::vector<std::uint32_t> drawn_corners(const ref::Mesh& m) {
   std::vector<std::uint32_t> out;
@@ -164,7 +164,9 @@ std::vector<dvec4> corners(const ref::Mesh& m, int which) {
   const auto key = [](const dvec4& v) {
     return std::array<long long, 4>{std::llround(v.x * 1e4), std::llround(v.y * 1e4), std::llround(v.z * 1e4), std::llround(v.w * 1e4)};
   };
+  // Each value once: a quad split along its other diagonal is the same surface
   std::sort(out.begin(), out.end(), [&](const dvec4& a, const dvec4& b) { return key(a) < key(b); });
+  out.erase(std::unique(out.begin(), out.end(), [&](const dvec4& a, const dvec4& b) { return key(a) == key(b); }), out.end());
   return out;
 }
 
@@ -337,6 +339,12 @@ PageScene page_scene(const PageCapture& cap, const Profile& profile, const CaseS
       if (which == 2 && (!col || c.scene.mesh.colors.empty())) continue;
       const CapturedAttribute* a = which == 0 ? pos : which == 1 ? nor : col;
       const std::vector<dvec4> got = corners(mesh, which), want = corners(c.scene.mesh, which);
+      if (got.size() != want.size()) {
+        ps.findings.push_back(fmt::format("{} ({}) take {} different values over the triangles; the assignment's {} has {}; "
+                                          "check the data and gl.vertexAttribPointer's size, stride and offset",
+                                          a->name, kAttributeWords[which], got.size(), c.scene.mesh.name, want.size()));
+        continue;
+      }
       std::size_t differ = 0, first = got.size();
       for (std::size_t i = 0; i < got.size(); ++i) {
         const dvec4 g = which == 2 && a->size == 3 ? dvec4(dvec3(got[i]), want[i].w) : got[i];
@@ -347,7 +355,7 @@ PageScene page_scene(const PageCapture& cap, const Profile& profile, const CaseS
       }
       if (differ > 0)
         ps.findings.push_back(fmt::format(
-            "{} ({}) differ from the assignment's {} at {} of {} triangle corners (sorted, the first: {}, the case's {}); "
+            "{} ({}) differ from the assignment's {} in {} of their {} values (sorted, the first: {}, the case's {}); "
             "check the data and gl.vertexAttribPointer's size, stride and offset",
             a->name, kAttributeWords[which], c.scene.mesh.name, differ, got.size(),
             numbers({got[first].x, got[first].y, got[first].z}), numbers({want[first].x, want[first].y, want[first].z})));
@@ -380,7 +388,7 @@ PageScene page_scene(const PageCapture& cap, const Profile& profile, const CaseS
   page.camera.view = dmat4(1.0);
   page.camera.projection = clip * glm::inverse(page.model);
   if (eye) page.camera.eye = *eye;
-  if (normal4 && !close(doubles(*normal4), doubles(glm::transpose(glm::inverse(page.model))), 1e-4))
+  if (normal4 && !close(doubles(dmat4(glm::dmat3(*normal4))), doubles(dmat4(ref::normal_matrix(page.model))), 1e-4))
     ps.notes.push_back("the page's normal matrix is not the inverse transpose of its model matrix; the drawing is judged "
                        "against the normals the model matrix calls for");
   // ---- the light ----

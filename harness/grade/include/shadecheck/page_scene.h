@@ -1,4 +1,4 @@
-// A whole page's capture (browser.h) read as a scene (private to the grade layer): the scene the
+// A whole page's capture (browser.h) read as a scene: the scene the
 // page asked for, which the drawing is judged against, and the scene check, which holds it to the
 // assignment's case quantity by quantity, in a student's words.
 #pragma once
