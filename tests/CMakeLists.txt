@@ -19,13 +19,15 @@ gtest_discover_tests(reference_tests)
 add_executable(harness_tests util/safety_test.cpp gl/renderer_test.cpp gl/gl_coverage_test.cpp check/case_file_test.cpp check/reference_cache_test.cpp
                              check/compare_test.cpp check/sensitivity_test.cpp check/hard_cases_test.cpp check/hostile_input_test.cpp check/precision_test.cpp
                              grade/submission_test.cpp grade/hostile_submission_test.cpp track/history_test.cpp
-                             track/baseline_test.cpp api/api_test.cpp profiles/profile_file_test.cpp check/band_lanes_test.cpp)
+                             track/baseline_test.cpp api/api_test.cpp profiles/profile_file_test.cpp check/band_lanes_test.cpp
+                             track/reports_in_browser_test.cpp)
 target_link_libraries(harness_tests PRIVATE shadecheck::harness SQLite::SQLite3 GTest::gtest_main shadecheck_warnings)
 target_compile_definitions(harness_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 gtest_discover_tests(harness_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
 
 # End to end: the shadecheck binary in a child process, as a user runs it.
-add_executable(cli_tests cli/cli_test.cpp cli/hostile_cli_test.cpp cli/eye_space_test.cpp cli/profiles_test.cpp grade/grade_test.cpp grade/intake_test.cpp grade/corpus_test.cpp)
+add_executable(cli_tests cli/cli_test.cpp cli/hostile_cli_test.cpp cli/eye_space_test.cpp cli/profiles_test.cpp grade/grade_test.cpp grade/intake_test.cpp grade/corpus_test.cpp
+                         grade/page_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json pugixml::pugixml shadecheck_warnings)
 target_compile_definitions(cli_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 add_dependencies(cli_tests shadecheck)
