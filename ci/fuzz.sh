@@ -26,10 +26,11 @@ seed fuzz_obj cases/meshes -- '*.obj'
 seed fuzz_submission tests/data/grading tests/data/corpus cases -- '*.js' '*.html' '*.vert' '*.frag'
 seed fuzz_assignment tests/data/grading assignments -- '*.toml'
 seed fuzz_profile tests/data/grading tests/data/profiles profiles docs/examples/profiles -- '*profile*.toml' 'webgl-guide.toml' 'icg.toml' 'learnopengl.toml'
+seed fuzz_page_capture tests/data/pages/capture-seeds -- '*.json'
 mkdir -p "$root/seeds/fuzz_reference_cache"  # no files: its inputs are edits of a payload it makes itself
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-for t in fuzz_case_file fuzz_obj fuzz_submission fuzz_assignment fuzz_profile fuzz_reference_cache; do
+for t in fuzz_case_file fuzz_obj fuzz_submission fuzz_assignment fuzz_profile fuzz_reference_cache fuzz_page_capture; do
   corpus="$root/corpus/$t"
   mkdir -p "$corpus"
   echo "== $t: $runs inputs (seeds: $(ls "$root/seeds/$t" | wc -l) files)"
