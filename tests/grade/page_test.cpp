@@ -85,6 +85,13 @@ TEST(Pages, CorrectPagesGetFullMarksAndEachJavaScriptMistakeLosesTheScenesPoints
     EXPECT_EQ(g["status"], "graded");
     EXPECT_EQ(findings(g), "") << ok;
   }
+  // The second GL: ANGLE on Mesa's EGL (llvmpipe), named in the notes
+  const auto egl = shadecheck("grade --assignment " + kCh08 + "/LightedCube.toml " + (batch / "cube_ok").string() + " --out " +
+                              (out / "egl").string() + " --no-images --browser-gl egl");
+  ASSERT_EQ(egl.rc, 0) << egl.out;
+  const nlohmann::json on_egl = grade_of(out / "egl", "cube_ok");
+  EXPECT_EQ(on_egl["score"], 10.0) << on_egl.dump(1);
+  EXPECT_NE(on_egl["notes"][0].get<std::string>().find("llvmpipe"), std::string::npos) << on_egl["notes"][0];
   // Each mistake: the scene's half lost, the quantity named; the shaders are right, so the drawing
   // of what the page asked for is correct
   const std::map<std::string, std::vector<std::string>> named = {

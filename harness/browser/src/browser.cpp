@@ -223,6 +223,7 @@ class Chromium {
     if (opt.gl == "egl") {
       args.emplace_back("--use-angle=gl-egl");
       args.emplace_back("--use-gl=angle");
+      args.emplace_back("--ignore-gpu-blocklist");  // llvmpipe is on the blocklist: without this, no WebGL at all
     } else {
       args.emplace_back("--use-angle=swiftshader");
       args.emplace_back("--enable-unsafe-swiftshader");
