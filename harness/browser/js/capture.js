@@ -69,6 +69,16 @@
     return [];
   };
 
+  // Animation frames: a callback the page asks for first ends the frame a draw left open
+  const frameEnders = [];
+  const origRaf = window.requestAnimationFrame;
+  window.requestAnimationFrame = function (cb) {
+    return apply(origRaf, window, [function (t) {
+      for (const end of frameEnders) end();
+      if (typeof cb === 'function') return cb(t);
+    }]);
+  };
+
   const origGetContext = HTMLCanvasElement.prototype.getContext;
   HTMLCanvasElement.prototype.getContext = function (type, attrs) {
     const t = String(type);
@@ -129,9 +139,11 @@
       return r;
     };
 
-    let frameOpen = false;
-    const endFrame = () => {
+    let frameOpen = false, generation = 0;
+    const endFrame = (gen) => {
+      if (!frameOpen || gen !== generation) return;  // that frame was ended already
       frameOpen = false;
+      generation++;
       state.frames++;
       if (state.frames === FRAME) finish();
       else state.draws = [];
@@ -196,7 +208,8 @@
       if (state.frames === FRAME - 1) state.draws.push(snapshot(draw));
       if (!frameOpen) {
         frameOpen = true;
-        later(endFrame, 0);  // the frame ends when the task that drew it does
+        const gen = generation;
+        later(() => endFrame(gen), 0);  // the frame ends when the task that drew it does...
       }
     };
     gl.drawArrays = function (mode, first, count) {
@@ -300,6 +313,9 @@
       for (let i = 0; i < w * h; i++) cov[i] = px[4 * i] > 127 ? 1 : 0;
       return cov;
     };
+    // ... or when the browser starts its next frame, whichever comes first
+    frameEnders.push(() => { if (frameOpen) endFrame(generation); });
+
     // Buffer objects by id, for the coverage pass
     const buffers = new Map();
     gl.bindBuffer = function (target, buf) {
