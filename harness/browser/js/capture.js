@@ -33,7 +33,7 @@
   }
   let reported = false;
   const state = {
-    asked: 0, created: 0, failed: 0, contextType: '', forced: [], frames: 0, drawsSeen: 0,
+    asked: 0, created: 0, failed: 0, contextType: '', renderer: '', forced: [], frames: 0, drawsSeen: 0,
     draws: [], unsupported: []
   };
   const report = (msg) => {
@@ -48,6 +48,7 @@
     msg.drawsSeen = state.drawsSeen;
     msg.unsupported = state.unsupported;
     msg.token = TOKEN;
+    if (!msg.renderer && state.renderer) msg.renderer = state.renderer;
     done(stringify(msg));
   };
 
@@ -96,6 +97,11 @@
     state.contextType = t === 'webgl2' ? 'webgl2' : 'webgl';
     this.__shadecheckGl = { type: t };
     instrument(gl, this, t === 'webgl2');
+    try {  // named in every report, also of a page that goes on to throw
+      const fns = saved.get(t === 'webgl2' ? window.WebGL2RenderingContext.prototype : window.WebGLRenderingContext.prototype);
+      const dbg = apply(fns.get('getExtension'), gl, ['WEBGL_debug_renderer_info']);
+      state.renderer = String(apply(fns.get('getParameter'), gl, [dbg ? dbg.UNMASKED_RENDERER_WEBGL : gl.RENDERER]));
+    } catch (e) { /* left unnamed */ }
     return gl;
   };
 

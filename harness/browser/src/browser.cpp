@@ -488,6 +488,7 @@ void parse_capture_report(const std::string& text, PageCapture& out) {
   if (r.contains("unsupported"))
     for (const json& f : r["unsupported"]) out.unsupported.push_back(f.is_string() ? f.get<std::string>() : f.dump());
   out.message = r.value("message", std::string());
+  out.renderer = r.value("renderer", std::string());
   if (status == "no-webgl") out.status = PageStatus::no_webgl;
   else if (status == "nothing-drawn") out.status = PageStatus::nothing_drawn;
   else if (status == "too-few-frames") out.status = PageStatus::too_few_frames;
@@ -497,7 +498,6 @@ void parse_capture_report(const std::string& text, PageCapture& out) {
     return;
   }
   if (status != "drawn") return;
-  out.renderer = r.value("renderer", std::string());
   out.version = r.value("version", std::string());
   const int w = r.value("width", 0), h = r.value("height", 0);
   if (w <= 0 || h <= 0 || w > 16384 || h > 16384) throw std::runtime_error("the canvas has no size");
