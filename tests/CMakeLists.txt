@@ -20,7 +20,7 @@ add_executable(harness_tests util/safety_test.cpp gl/renderer_test.cpp gl/gl_cov
                              check/compare_test.cpp check/sensitivity_test.cpp check/hard_cases_test.cpp check/hostile_input_test.cpp check/precision_test.cpp
                              grade/submission_test.cpp grade/hostile_submission_test.cpp track/history_test.cpp
                              track/baseline_test.cpp api/api_test.cpp profiles/profile_file_test.cpp check/band_lanes_test.cpp
-                             track/reports_in_browser_test.cpp)
+                             track/reports_in_browser_test.cpp grade/page_scene_test.cpp)
 target_link_libraries(harness_tests PRIVATE shadecheck::harness SQLite::SQLite3 GTest::gtest_main shadecheck_warnings)
 target_compile_definitions(harness_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 gtest_discover_tests(harness_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <optional>
@@ -212,7 +213,18 @@ PageScene page_scene(const PageCapture& cap, const Profile& profile, const CaseS
   std::optional<dmat4> mvp, model, view, proj, view_proj, normal4;
   std::optional<dvec3> light_dir, light_pos, light_color, ambient, eye;
   for (const CapturedUniform& u : d.uniforms) {
-    const ProfileEntry* e = profile.find(u.name);
+    // "u_Lights[2]" (an element of a plain array, as the capture names each) is element 2 of the
+    // per-light entry "u_Lights"; "lights[2].position" the profile finds itself
+    int element = -1;
+    const ProfileEntry* e = profile.find(u.name, &element);
+    if (!e && u.name.size() > 3 && u.name.back() == ']') {
+      const std::size_t open = u.name.rfind('[');
+      const ProfileEntry* base = open == std::string::npos ? nullptr : profile.find(u.name.substr(0, open));
+      if (base && base->per_light) {
+        e = base;
+        element = std::atoi(u.name.c_str() + open + 1);
+      }
+    }
     if (!e || e->attribute) continue;
     switch (e->quantity) {
       case Quantity::mvp_matrix: mvp = mat4_of(u.value); break;
@@ -233,7 +245,16 @@ PageScene page_scene(const PageCapture& cap, const Profile& profile, const CaseS
       ps.findings.push_back(fmt::format("{} is set, but the assignment's scene has no such quantity: {}", u.name, want.why_not));
       continue;
     }
-    const std::vector<double> w = doubles(want.data);
+    std::vector<double> w = doubles(want.data);
+    if (e->per_light && element >= 0 && !u.value.empty()) {
+      // one element of the case's array: past its lights, the dark light a shader's loop adds nothing for
+      const std::size_t n = u.value.size(), at = static_cast<std::size_t>(element) * n;
+      const Supplied more = at + n > w.size() ? supply_entry(*e, c.scene, static_cast<std::size_t>(element) + 1) : want;
+      const std::vector<double> all = doubles(more.data);
+      w = at + n <= all.size() ? std::vector<double>(all.begin() + static_cast<std::ptrdiff_t>(at),
+                                                      all.begin() + static_cast<std::ptrdiff_t>(at + n))
+                               : std::vector<double>{};
+    }
     if (close(u.value, w)) continue;
     // Said the way the lecture's mistakes are made
     std::string said;
