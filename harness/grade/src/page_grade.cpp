@@ -164,27 +164,21 @@ void grade_page(const Assignment& a, const std::vector<CaseSpec>& cases, const s
         // no drawing to judge
         cg.drawing = "not judged: the scene your page set up puts nothing on the canvas (every triangle is outside the view)";
         cg.reason = cg.drawing;
-        const bool scene_ok = ps.findings.empty();
-        cg.points = scene_ok ? cg.max_points / 2.0 : 0.0;
-        cg.verdict = "fail";
-        cg.summary = (scene_ok ? std::string("your program's scene is the assignment's") : "your program's scene differs from the assignment's: " + ps.findings.front()) +
-                     "; the drawing: " + cg.drawing;
-        g.cases.push_back(std::move(cg));
-        continue;
-      }
-      verdict = cmp.verdict;
-      drawing_ok = verdict == Verdict::pass || verdict == Verdict::warn || verdict == Verdict::undefined_only;
-      cg.reason = cmp.reason;
-      describe_drawing(pc.scene, ex, cmp, cap.canvas, Target::rgba8, false, drawing_ok, cg);
-      cg.drawing = drawing_ok ? student_pass(verdict) + " (the canvas against the reference of the scene your page set up)"
-                              : "wrong: " + (cg.summary.empty() ? cg.reason : cg.summary);
-      if (opt.images) {
-        const std::string rel = c0.name + "/rgba8";
-        try {
-          cg.images = write_case_images(confined_path(sub_dir, rel), ex, cap.canvas, cmp, Target::rgba8, tol);
-          for (std::string& f : cg.images) f = rel + "/" + f;
-        } catch (const std::exception& e) {
-          g.notes.push_back(std::string("the images could not be written: ") + e.what());
+      } else {
+        verdict = cmp.verdict;
+        drawing_ok = verdict == Verdict::pass || verdict == Verdict::warn || verdict == Verdict::undefined_only;
+        cg.reason = cmp.reason;
+        describe_drawing(pc.scene, ex, cmp, cap.canvas, Target::rgba8, false, drawing_ok, cg);
+        cg.drawing = drawing_ok ? student_pass(verdict) + " (the canvas against the reference of the scene your page set up)"
+                                : "wrong: " + (cg.summary.empty() ? cg.reason : cg.summary);
+        if (opt.images) {
+          const std::string rel = c0.name + "/rgba8";
+          try {
+            cg.images = write_case_images(confined_path(sub_dir, rel), ex, cap.canvas, cmp, Target::rgba8, tol);
+            for (std::string& f : cg.images) f = rel + "/" + f;
+          } catch (const std::exception& e) {
+            g.notes.push_back(std::string("the images could not be written: ") + e.what());
+          }
         }
       }
     }
