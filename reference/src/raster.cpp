@@ -421,6 +421,18 @@ class Rasterizer {
 
   void triangle(std::uint32_t prim, WinVertex a, WinVertex b, WinVertex c, RowBand& rb) {
     const std::uint32_t tri = rb.next_tri++;
+    // A GL that interpolates from vertices snapped to a coarse grid (vertex_snap_px): the same
+    // snap here, and whether binary32 window coordinates might have rounded the other way
+    bool snap_unsure = false;
+    if (opt_.vertex_snap_px > 0.0) {
+      const double grid = 0.5 / opt_.vertex_snap_px;
+      for (WinVertex* w : {&a, &b, &c})
+        for (double* x : {&w->x, &w->y}) {
+          const double t = *x * grid, f = t - std::floor(t);
+          if (std::abs(f - 0.5) < 1e-3) snap_unsure = true;
+          *x = std::round(t) / grid;
+        }
+    }
     std::int64_t area = (b.X - a.X) * (c.Y - a.Y) - (b.Y - a.Y) * (c.X - a.X);
     if (area == 0) return;  // zero area: no fragments
     // Counter-clockwise in window space (y up) is front facing (glFrontFace(GL_CCW))
@@ -480,7 +492,7 @@ class Rasterizer {
     const double perimeter = std::hypot(b.x - a.x, b.y - a.y) + std::hypot(c.x - b.x, c.y - b.y) +
                              std::hypot(a.x - c.x, a.y - c.y);
     const double w_lo = std::min({a.inv_w, b.inv_w, c.inv_w}), w_hi = std::max({a.inv_w, b.inv_w, c.inv_w});
-    const double db = win_err * 2.0 * perimeter / std::abs(area_f) * (w_hi / w_lo) + 16.0 * 0x1p-24;
+    double db = win_err * 2.0 * perimeter / std::abs(area_f) * (w_hi / w_lo) + 16.0 * 0x1p-24;
     // llvmpipe (as most rasterizers) evaluates each attribute's plane a0 + dadx x + dady y from
     // the window origin in binary32, so its rounding error is a few ULPs of the largest term,
     // not of the result: for 1/w that is kappa times the value; for an attribute, its spread
@@ -488,6 +500,15 @@ class Rasterizer {
     const double longest = std::max({std::hypot(b.x - a.x, b.y - a.y), std::hypot(c.x - b.x, c.y - b.y),
                                      std::hypot(a.x - c.x, a.y - c.y)});
     const double altitude = std::abs(area_f) / longest;
+    // A vertex whose snap is in doubt (above) may sit a whole snap, sqrt(2) of it in all, from
+    // where it was snapped here; a move delta_j of each vertex v_j moves barycentric i at a point inside by
+    // -sum_j lambda_j (grad lambda_i . delta_j), at most |delta| / h_i (the altitude from
+    // vertex i) to first order, then by the spread of 1/w. A quarter more covers the second
+    // order while the snap is small beside the altitude; past that, anything.
+    if (snap_unsure) {
+      const double moved = std::sqrt(2.0) * opt_.vertex_snap_px;
+      db += moved < 0.25 * altitude ? 1.25 * moved / altitude * (w_hi / w_lo) : 1.0;
+    }
     const double wx = ((b.inv_w - a.inv_w) * (c.y - a.y) - (c.inv_w - a.inv_w) * (b.y - a.y)) / area_f;
     const double wy = ((c.inv_w - a.inv_w) * (b.x - a.x) - (b.inv_w - a.inv_w) * (c.x - a.x)) / area_f;
     const double wo = a.inv_w - wx * a.x - wy * a.y;  // 1/w at the window origin

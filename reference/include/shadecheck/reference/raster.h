@@ -43,6 +43,13 @@ struct RasterOptions {
   // A pixel centre closer than this to an edge may fall either side in GL: 1/64 pixel, four
   // times llvmpipe's sub-pixel step of 1/256, to absorb single-precision vertex transforms.
   double edge_margin_px = 1.0 / 64.0;
+  // Half the sub-pixel step of a GL that snaps vertices to its grid (round to nearest) and then
+  // interpolates attributes from the snapped positions, as SwiftShader does with GL ES's 4
+  // sub-pixel bits (1/32). The reference then takes its barycentrics from positions snapped to
+  // that grid too; a coordinate within binary32's reach of a midpoint between two grid points may
+  // be rounded either way, and that triangle's barycentrics get the uncertainty of a move by the
+  // whole snap. 0: attributes from the binary32 positions, as llvmpipe interpolates them.
+  double vertex_snap_px = 0.0;
   // Two surfaces closer than this in window depth ([0, 1]) may be resolved either way.
   double depth_margin = 1e-5;
   // Candidate values of a pixel near a shared edge that differ by more than this (absolute,
