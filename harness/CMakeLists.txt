@@ -68,19 +68,23 @@ endforeach()
 
 # Whole WebGL pages in headless Chromium (DevTools protocol on a pipe); the capture script is
 # compiled into the binary like the profiles.
+# The WebGL backend's page script likewise.
 set(_capture_js ${CMAKE_CURRENT_SOURCE_DIR}/browser/js/capture.js)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_capture_js})
+set(_webgl_remote_js ${CMAKE_CURRENT_SOURCE_DIR}/browser/js/webgl_remote.js)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_capture_js} ${_webgl_remote_js})
 file(READ ${_capture_js} SHADECHECK_CAPTURE_JS)
+file(READ ${_webgl_remote_js} SHADECHECK_WEBGL_REMOTE_JS)
 configure_file(browser/src/capture_js.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/capture_js.cpp @ONLY)
 shadecheck_layer(browser
-  SOURCES browser/src/browser.cpp ${CMAKE_CURRENT_BINARY_DIR}/capture_js.cpp
+  SOURCES browser/src/browser.cpp browser/src/chromium.cpp browser/src/webgl_backend.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/capture_js.cpp
   PUBLIC shadecheck::gl
   PRIVATE nlohmann_json::nlohmann_json)
 
 shadecheck_layer(check
   SOURCES check/src/case_file.cpp check/src/case_reader.cpp check/src/compare.cpp check/src/precision.cpp check/src/runner.cpp
           check/src/worker.cpp check/src/sensitivity.cpp check/src/reference_cache.cpp
-  PUBLIC shadecheck::gl nlohmann_json::nlohmann_json
+  PUBLIC shadecheck::browser nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader shadecheck::fast)
 # The reference cache's entries are keyed by the reference's build: a hash of the sources of
 # reference/ (and of the profiles' and the runner's sources, which choose its options), taken

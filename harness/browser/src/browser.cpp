@@ -1,5 +1,7 @@
 #include "shadecheck/browser.h"
 
+#include "chromium.h"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -86,53 +88,10 @@ std::string find_chromium(const std::string& given) {
 
 namespace {
 
-// ---- base64 (the protocol carries bodies and the page's pixels so) ----
-const char* const kB64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-std::string base64_encode(const std::string& in) {
-  std::string out;
-  out.reserve((in.size() + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
-                       static_cast<unsigned char>(in[i + 2]);
-    out += kB64[(v >> 18) & 63];
-    out += kB64[(v >> 12) & 63];
-    out += kB64[(v >> 6) & 63];
-    out += kB64[v & 63];
-  }
-  if (i < in.size()) {
-    unsigned v = static_cast<unsigned char>(in[i]) << 16;
-    if (i + 1 < in.size()) v |= static_cast<unsigned char>(in[i + 1]) << 8;
-    out += kB64[(v >> 18) & 63];
-    out += kB64[(v >> 12) & 63];
-    out += i + 1 < in.size() ? kB64[(v >> 6) & 63] : '=';
-    out += '=';
-  }
-  return out;
-}
-std::vector<std::uint8_t> base64_decode(const std::string& in) {
-  std::vector<std::uint8_t> out;
-  out.reserve(in.size() / 4 * 3);
-  unsigned v = 0;
-  int bits = 0;
-  for (const char c : in) {
-    int d;
-    if (c >= 'A' && c <= 'Z') d = c - 'A';
-    else if (c >= 'a' && c <= 'z') d = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') d = c - '0' + 52;
-    else if (c == '+') d = 62;
-    else if (c == '/') d = 63;
-    else if (c == '=') break;
-    else throw std::runtime_error("not base64");
-    v = (v << 6) | static_cast<unsigned>(d);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out.push_back(static_cast<std::uint8_t>((v >> bits) & 0xff));
-    }
-  }
-  return out;
-}
+using detail::base64_decode;
+using detail::base64_encode;
+using detail::Chromium;
+using detail::read_all;
 
 const char* const kOrigin = "http://submission.shadecheck.invalid";
 
@@ -178,161 +137,6 @@ std::optional<fs::path> inside(const fs::path& dir, const std::string& rel) {
   if (b != base.end()) return std::nullopt;
   return p;
 }
-
-std::string read_all(const fs::path& p, std::uintmax_t limit) {
-  std::error_code ec;
-  const std::uintmax_t size = fs::file_size(p, ec);
-  if (ec || size > limit) return {};
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// The browser: its process and the two ends of the protocol's pipe
-class Chromium {
- public:
-  Chromium(const std::string& program, const BrowserOptions& opt) {
-    const char* tmp = std::getenv("TMPDIR");
-    std::string t = std::string(tmp && *tmp ? tmp : "/tmp") + "/shadecheck-browser-XXXXXX";
-    if (!mkdtemp(t.data())) throw EnvironmentError(fmt::format("cannot make a folder for the browser's profile in {}: {}",
-                                                               tmp && *tmp ? tmp : "/tmp", std::strerror(errno)));
-    dir_ = t;
-    int to_browser[2], from_browser[2];
-    if (pipe2(to_browser, O_CLOEXEC) != 0 || pipe2(from_browser, O_CLOEXEC) != 0)
-      throw EnvironmentError(std::string("cannot make the browser's pipes: ") + std::strerror(errno));
-    std::vector<std::string> args = {program,
-                                     "--headless",
-                                     "--remote-debugging-pipe",
-                                     "--user-data-dir=" + dir_ + "/profile",
-                                     "--no-first-run",
-                                     "--no-default-browser-check",
-                                     "--disable-background-networking",
-                                     "--disable-component-update",
-                                     "--disable-default-apps",
-                                     "--disable-extensions",
-                                     "--disable-sync",
-                                     "--disable-breakpad",
-                                     "--mute-audio",
-                                     "--hide-scrollbars",
-                                     // offline: nothing the page asks for leaves the machine (the harness
-                                     // answers every request itself, below)
-                                     "--host-resolver-rules=MAP * ~NOTFOUND",
-                                     "--proxy-server=127.0.0.1:9",
-                                     "--window-size=1024,1024"};
-    if (opt.gl == "egl") {
-      args.emplace_back("--use-angle=gl-egl");
-      args.emplace_back("--use-gl=angle");
-      args.emplace_back("--ignore-gpu-blocklist");  // llvmpipe is on the blocklist: without this, no WebGL at all
-    } else {
-      args.emplace_back("--use-angle=swiftshader");
-      args.emplace_back("--enable-unsafe-swiftshader");
-    }
-    if (geteuid() == 0) args.emplace_back("--no-sandbox");  // Chromium refuses root with its sandbox
-    args.emplace_back("about:blank");
-    const std::string log = dir_ + "/stderr.txt";
-    const pid_t parent = getpid();
-    pid_ = fork();
-    if (pid_ < 0) throw EnvironmentError(std::string("cannot start the browser: ") + std::strerror(errno));
-    if (pid_ == 0) {
-      setpgid(0, 0);
-      die_with_parent(parent);
-      // fd 3: what the browser reads (our commands); fd 4: what it writes
-      const int in = dup(to_browser[0]), out = dup(from_browser[1]);
-      dup2(in, 3);
-      dup2(out, 4);
-      const int devnull = open("/dev/null", O_RDONLY);
-      if (devnull >= 0) dup2(devnull, 0);
-      const int err = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-      if (err >= 0) {
-        dup2(err, 1);
-        dup2(err, 2);
-      }
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    setpgid(pid_, pid_);
-    close(to_browser[0]);
-    close(from_browser[1]);
-    write_fd_ = to_browser[1];
-    read_fd_ = from_browser[0];
-    signal(SIGPIPE, SIG_IGN);
-  }
-  Chromium(const Chromium&) = delete;
-  Chromium& operator=(const Chromium&) = delete;
-  ~Chromium() {
-    if (write_fd_ >= 0) close(write_fd_);
-    if (read_fd_ >= 0) close(read_fd_);
-    if (pid_ > 0) {
-      // closing the pipe ends a well browser; a stuck one (a page looping) is killed with its children
-      const auto until = Clock::now() + std::chrono::milliseconds(1500);
-      int status = 0;
-      while (waitpid(pid_, &status, WNOHANG) == 0) {
-        if (Clock::now() > until) {
-          kill(-pid_, SIGKILL);
-          kill(pid_, SIGKILL);
-          waitpid(pid_, &status, 0);
-          break;
-        }
-        usleep(20000);
-      }
-      kill(-pid_, SIGKILL);  // helpers left in the group
-    }
-    std::error_code ec;
-    if (!dir_.empty()) fs::remove_all(dir_, ec);
-  }
-
-  void send(const json& msg) {
-    std::string text = msg.dump(-1, ' ', false, json::error_handler_t::replace);
-    text.push_back('\0');
-    std::size_t done = 0;
-    while (done < text.size()) {
-      const ssize_t n = write(write_fd_, text.data() + done, text.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw std::runtime_error("the browser closed its pipe");
-      done += static_cast<std::size_t>(n);
-    }
-  }
-  // The next message, or nothing by the deadline; throws when the browser has gone
-  std::optional<json> receive(Clock::time_point deadline) {
-    for (;;) {
-      const std::size_t z = buffer_.find('\0');
-      if (z != std::string::npos) {
-        std::string one = buffer_.substr(0, z);
-        buffer_.erase(0, z + 1);
-        return json::parse(one, nullptr, false);
-      }
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-      if (left <= 0) return std::nullopt;
-      pollfd p{read_fd_, POLLIN, 0};
-      const int r = poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
-      if (r < 0 && errno == EINTR) continue;
-      if (r <= 0) continue;
-      char chunk[65536];
-      const ssize_t n = read(read_fd_, chunk, sizeof chunk);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw std::runtime_error("the browser ended" + stderr_tail());
-      buffer_.append(chunk, static_cast<std::size_t>(n));
-    }
-  }
-  [[nodiscard]] std::string stderr_tail() const {
-    std::string text = read_all(dir_ + "/stderr.txt", 1 << 20);
-    std::vector<std::string> lines;
-    std::istringstream in(text);
-    for (std::string l; std::getline(in, l);)
-      if (l.find("WARNING:") == std::string::npos && !l.empty()) lines.push_back(l);
-    if (lines.empty()) return {};
-    return ": " + lines.back();
-  }
-
- private:
-  pid_t pid_ = -1;
-  int write_fd_ = -1, read_fd_ = -1;
-  std::string dir_, buffer_;
-};
 
 // The protocol's calls and events, and the page's requests answered from the folders served
 class Session {

@@ -198,12 +198,13 @@ fs::path entry_path(const ReferenceCache& cache, const std::string& key) { retur
 
 }  // namespace
 
-std::string expected_image_key(const CaseSpec& c, bool mediump_shader) {
+std::string expected_image_key(const CaseSpec& c, bool mediump_shader, double vertex_snap_px) {
   const ref::Scene& s = c.scene;
   Bytes k;
   k.b = std::string("shadecheck reference ") + reference_build_hash() + '\0';
-  const ref::RasterOptions o = reference_options(c, mediump_shader);
+  const ref::RasterOptions o = reference_options(c, mediump_shader, false, vertex_snap_px);
   k.put(static_cast<std::uint8_t>(o.eye_space));
+  k.put(o.edge_margin_px), k.put(o.vertex_snap_px);
   k.put(static_cast<std::uint8_t>(o.precision == ref::Precision::mediump ? 1 : 0));
   const auto v3s = [&](const std::vector<ref::dvec3>& v) {
     k.put(static_cast<std::uint64_t>(v.size()));
@@ -312,17 +313,18 @@ std::string store_expected(const ReferenceCache& cache, const std::string& key, 
   return {};
 }
 
-ref::Expected cached_expected_image(const ReferenceCache& cache, const CaseSpec& c, bool& hit, std::string& note) {
+ref::Expected cached_expected_image(const ReferenceCache& cache, const CaseSpec& c, bool& hit, std::string& note,
+                                    double vertex_snap_px, bool mediump_shader) {
   hit = false;
   note.clear();
-  if (cache.dir.empty()) return expected_image(c);
-  const std::string key = expected_image_key(c);
+  if (cache.dir.empty()) return expected_image(c, mediump_shader, false, vertex_snap_px);
+  const std::string key = expected_image_key(c, mediump_shader, vertex_snap_px);
   ref::Expected ex;
   if (load_expected(cache, key, ex, note)) {
     hit = true;
     return ex;
   }
-  ex = expected_image(c);
+  ex = expected_image(c, mediump_shader, false, vertex_snap_px);
   const std::string why = store_expected(cache, key, ex, c.scene.clear_color);
   if (!why.empty()) note += (note.empty() ? "" : "; ") + why;
   return ex;

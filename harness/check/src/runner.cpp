@@ -19,12 +19,14 @@
 #include <nlohmann/json.hpp>
 
 #include "shadecheck/golden.h"
+#include "shadecheck/precision.h"
 #include "shadecheck/profile.h"
 #include "shadecheck/reference/band_lanes.h"
 #include "shadecheck/reference/raster.h"
 #include "shadecheck/process.h"
 #include "worker.h"
 #include "shadecheck/safety.h"
+#include "shadecheck/webgl_backend.h"
 
 namespace shadecheck {
 
@@ -395,33 +397,42 @@ void fill_from_case(CaseResult& r, const Suite& suite, const Job& job) {
 // Runs jobs [first, end) in this process (worker.h). `emit` gets each result as it is made.
 void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::size_t first, Renderer& renderer,
                       const RunOptions& opt, const std::function<bool(std::size_t, const CaseResult&)>& emit) {
-  std::size_t cached = SIZE_MAX;
-  ref::Expected ex;
+  // The case's expected image, and on a GL that computes mediump in mediump, the one with
+  // mediump's bands for the shaders that declare it: made once per case, kept while its runs last
+  struct Slot {
+    std::size_t c = SIZE_MAX;
+    ref::Expected ex;
+  };
+  Slot slots[2];
   double ref_seconds = 0.0;
   bool from_cache = false;
   for (std::size_t k = first; k < jobs.size(); ++k) {
     if (opt.stop && *opt.stop) return;
     const Job& job = jobs[k];
     const CaseSpec& c = suite.cases[job.c];
+    const MutantSpec* m = job.mutant < 0 ? nullptr : &suite.mutants[static_cast<std::size_t>(job.mutant)];
     CaseResult r;
     try {
-      if (cached != job.c) {
+      const bool mediump = renderer.reduces_mediump() && (declared_precision(m ? m->vertex : c.vertex, false).mediump ||
+                                                          declared_precision(m ? m->fragment : c.fragment, true).mediump);
+      Slot& slot = slots[mediump ? 1 : 0];
+      if (slot.c != job.c) {
         const auto tr = Clock::now();
         std::string note;
-        ex = cached_expected_image(opt.reference_cache, c, from_cache, note);
+        slot.ex = cached_expected_image(opt.reference_cache, c, from_cache, note, renderer.vertex_snap_px(), mediump);
         if (!note.empty()) std::cerr << "shadecheck: note: " + terminal_safe(note) + "\n";
         ref_seconds = since(tr);
-        cached = job.c;
+        slot.c = job.c;
       } else {
         ref_seconds = 0.0;  // one reference image serves every run of the case: its time goes to the first
         from_cache = false;
       }
-      r = run_case(renderer, c, ex, job.mutant < 0 ? nullptr : &suite.mutants[static_cast<std::size_t>(job.mutant)], job.t,
-                   opt.out_dir, opt.write_images, false, opt.images);
+      r = run_case(renderer, c, slot.ex, m, job.t, opt.out_dir, opt.write_images, false, opt.images);
       r.time.reference = ref_seconds;
       r.reference_cached = from_cache;
     } catch (const std::bad_alloc&) {
-      cached = SIZE_MAX;
+      slots[0] = Slot{};
+      slots[1] = Slot{};
       r = CaseResult{};
       r.verdict = Verdict::crash;
       r.reason = fmt::format("out of memory ({} x {} pixels: the reference holds about {} bytes a pixel)", c.scene.width,
@@ -435,8 +446,12 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
   }
 }
 
-ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader, bool scalar_bands) {
+ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader, bool scalar_bands, double vertex_snap_px) {
   ref::RasterOptions ropt;
+  if (vertex_snap_px > 0.0) {  // the GL's snap: coverage decided that much further either way, attributes moved
+    ropt.edge_margin_px += vertex_snap_px;
+    ropt.vertex_snap_px = vertex_snap_px;
+  }
   ropt.precision = mediump_shader ? ref::Precision::mediump : c.precision;
   // Built from what the case's profile uploads: eye-space inputs for an eye-space profile
   const Profile* p = builtin_profile(c.profile.empty() ? "native" : c.profile);
@@ -445,8 +460,8 @@ ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader, boo
   return ropt;
 }
 
-ref::Expected expected_image(const CaseSpec& c, bool mediump_shader, bool scalar_bands) {
-  return ref::render(c.scene, reference_options(c, mediump_shader, scalar_bands));
+ref::Expected expected_image(const CaseSpec& c, bool mediump_shader, bool scalar_bands, double vertex_snap_px) {
+  return ref::render(c.scene, reference_options(c, mediump_shader, scalar_bands, vertex_snap_px));
 }
 
 RunReport run_suite(const RunOptions& opt) {
@@ -509,7 +524,7 @@ RunReport run_suite(const RunOptions& opt) {
   if (!jobs.empty() && opt.case_timeout <= 0.0) {
     // In this process: no isolation, no time limit (the API's and the benchmarks' way)
     const auto tc = Clock::now();
-    std::unique_ptr<Backend> backend = open_backend(opt.backend, opt.backend_options);
+    std::unique_ptr<Backend> backend = open_any_backend(opt.backend, opt.backend_options);
     report.context_seconds = since(tc);
     driver_known(backend->info());
     Renderer renderer(*backend);
@@ -534,15 +549,20 @@ RunReport run_suite(const RunOptions& opt) {
       close(fds[0]);
       worker(suite, jobs, next, opt, fds[1], parent);
     }
+    setpgid(pid, pid);  // as the worker does itself: whichever runs first
     close(fds[1]);
     std::string buf;
     bool first = true, ended = false;
     auto started = Clock::now();
     const auto finish = [&](bool kill_it) {
-      if (kill_it) kill(pid, SIGKILL);
+      if (kill_it) {
+        kill(-pid, SIGKILL);  // the worker leads its group (worker.h): what it started goes too
+        kill(pid, SIGKILL);
+      }
       int status = 0;
       while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
       }
+      kill(-pid, SIGKILL);  // a worker that died by itself may leave a browser behind
       close(fds[0]);
       return status;
     };

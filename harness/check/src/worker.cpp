@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "shadecheck/process.h"
+#include "shadecheck/webgl_backend.h"
 
 namespace shadecheck::detail {
 
@@ -125,6 +126,9 @@ DriverInfo driver_of(const nlohmann::json& j) {
 // The worker: opens the backend, says which driver it has, runs jobs from `first`, one line each.
 [[noreturn]] void worker(const Suite& suite, const std::vector<Job>& jobs, std::size_t first, const RunOptions& opt, int fd,
                          pid_t parent) {
+  // A group of its own, which the runner kills whole: a browser it started (the browser backend)
+  // and that browser's helpers go with it, whatever they are stuck in
+  setpgid(0, 0);
   die_with_parent(parent);
   signal(SIGINT, SIG_IGN);  // the parent decides what an interruption means
   signal(SIGTERM, SIG_DFL);
@@ -132,7 +136,7 @@ DriverInfo driver_of(const nlohmann::json& j) {
   try {
     std::unique_ptr<Backend> backend;
     try {
-      backend = open_backend(opt.backend, opt.backend_options);
+      backend = open_any_backend(opt.backend, opt.backend_options);
     } catch (const std::exception& e) {
       write_line(fd, dump_line({{"error", e.what()}}));
       _exit(3);

@@ -96,6 +96,8 @@ int run_command(RunOptions opt, const std::string& target, const std::string& ap
   // missing library).
   const char* lib = std::getenv(opt.backend == "egl" ? "SHADECHECK_EGL_LIBRARY" : "SHADECHECK_OSMESA_LIBRARY");
   if (lib && *lib) opt.backend_options.library = lib;
+  if (opt.backend == "browser" && api != "gl")
+    throw InputError("--api", 0, "--backend browser always draws through WebGL 2 (GLSL ES 1.00 and 3.00): --api does not apply");
   opt.backend_options.api = api == "gles2"     ? ContextApi::gles2
                            : api == "gles3"   ? ContextApi::gles3
                            : api == "gl-core" ? ContextApi::gl_core
@@ -238,8 +240,15 @@ struct RunCommand {
     run->add_option("--target", target, "framebuffer: rgba8, rgba32f or all")
         ->check(CLI::IsMember({"rgba8", "rgba32f", "all"}))
         ->capture_default_str();
-    run->add_option("--backend", opt.backend, "GL backend: osmesa or egl")
-        ->check(CLI::IsMember({"osmesa", "egl"}))
+    run->add_option("--backend", opt.backend,
+                    "GL backend: osmesa, egl, or browser (WebGL 2 in headless Chromium: chromium-headless-shell)")
+        ->check(CLI::IsMember({"osmesa", "egl", "browser"}))
+        ->capture_default_str();
+    run->add_option("--chromium", opt.backend_options.chromium,
+                    "the browser for --backend browser (default: chromium-headless-shell on PATH)");
+    run->add_option("--browser-gl", opt.backend_options.browser_gl,
+                    "what --backend browser's WebGL draws with: swiftshader or egl (Mesa, through ANGLE)")
+        ->check(CLI::IsMember({"swiftshader", "egl"}))
         ->capture_default_str();
     run->add_option("--api", api, "context: gl (desktop compatibility), gl-core (desktop 3.3+ core), gles2, gles3 (all but gl: EGL only)")
         ->check(CLI::IsMember({"gl", "gl-core", "gles2", "gles3"}))

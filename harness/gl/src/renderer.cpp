@@ -163,7 +163,8 @@ unsigned Renderer::compile(unsigned stage, const ShaderFile& given) {
     std::smatch m;
     int line = 0;
     std::string first = rewritten.substr(0, rewritten.find('\n'));
-    if (std::regex_search(rewritten, m, std::regex(":(\\d+):(\\d+): (error: [^\n]*)"))) {
+    // Mesa's "file:12:5: error: ...", ANGLE's (WebGL's) "file:12: error: ..."
+    if (std::regex_search(rewritten, m, std::regex(":(\\d+)(:\\d+)?: (error: ?[^\n]*)"))) {
       line = std::stoi(m[1]);
       first = m[3];
     }

@@ -15,14 +15,13 @@
 #include "shadecheck/report.h"
 #include "shadecheck/runner.h"
 #include "shadecheck/safety.h"
+#include "shadecheck/webgl_backend.h"
 
 namespace shadecheck {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr double kPageEdgeMarginPx = 1.0 / 32.0 + 1.0 / 64.0;
 
 bool is_page(const fs::path& p) {
   std::string ext = p.extension().string();
@@ -152,10 +151,11 @@ void grade_page(const Assignment& a, const std::vector<CaseSpec>& cases, const s
       pc.fragment.text = ps.fragment_source;
       const bool mediump = declared_precision(pc.fragment, true).mediump || declared_precision(pc.vertex, false).mediump;
       // GL ES asks for 4 sub-pixel bits at least (SUBPIXEL_BITS), SwiftShader has those: a vertex
-      // may be snapped 1/32 pixel from where llvmpipe's 8 bits put it, so an edge may pass a
-      // pixel centre that much further either way
-      ref::RasterOptions ro = reference_options(pc, mediump);
-      ro.edge_margin_px = kPageEdgeMarginPx;
+      // may be snapped 1/32 pixel from where GL's arithmetic puts it, so an edge may pass a pixel
+      // centre that much further either way, and attributes are interpolated from there. Through
+      // ANGLE on Mesa's EGL, llvmpipe draws, as the reference assumes by itself
+      const ref::RasterOptions ro =
+          reference_options(pc, mediump, false, opt.browser_gl == "egl" ? 0.0 : kWebGlVertexSnapPx);
       const ref::Expected ex = ref::render(pc.scene, ro);
       const Tolerance& tol = pc.tolerance(Target::rgba8);
       const CompareResult cmp = compare(ex, cap.canvas, cap.covered, Target::rgba8, tol);

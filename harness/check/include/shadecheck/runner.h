@@ -122,11 +122,14 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
 // against. Mediump bands where the case asks for them ([shader] precision = "mediump") or where
 // the shader computes in mediump in an ES context (precision.h). The per-fragment bands are
 // computed on SIMD lanes (band_lanes.h); `scalar_bands` takes the scalar path they are checked
-// against, which gives the same image bit for bit.
-ref::Expected expected_image(const CaseSpec& c, bool mediump_shader = false, bool scalar_bands = false);
-// The reference's options for that image (precision, frame, lanes): what the reference cache's
-// key reads too.
-ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader = false, bool scalar_bands = false);
+// against, which gives the same image bit for bit. `vertex_snap_px`: the drawing GL's
+// (Backend::vertex_snap_px; 0: the reference's own assumptions).
+ref::Expected expected_image(const CaseSpec& c, bool mediump_shader = false, bool scalar_bands = false,
+                             double vertex_snap_px = 0.0);
+// The reference's options for that image (precision, frame, lanes, edge margin): what the
+// reference cache's key reads too.
+ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader = false, bool scalar_bands = false,
+                                     double vertex_snap_px = 0.0);
 
 // Loads the suite and runs it. Throws EnvironmentError when no context can be made; input errors
 // of single files are collected in the report and the rest goes on.

@@ -23,6 +23,12 @@ struct BackendOptions {
   ContextApi api = ContextApi::gl_compat;
   // Library path override (tests point it at a file that is not there).
   std::string library;
+  // The browser backend (WebGL 2 in headless Chromium, harness/browser): the browser's program
+  // (empty: chromium-headless-shell on PATH), what its WebGL draws with (swiftshader | egl), and
+  // how long one exchange with it may take
+  std::string chromium;
+  std::string browser_gl = "swiftshader";
+  double browser_timeout_seconds = 60.0;
 };
 
 struct DriverInfo {
@@ -43,6 +49,15 @@ class Backend {
   [[nodiscard]] virtual bool is_es() const = 0;
   // A desktop core-profile context: legacy GLSL (no #version) is not accepted as it is.
   [[nodiscard]] virtual bool is_core() const { return false; }
+  // How far (pixels, per window coordinate) this GL may move a vertex when it snaps it to its
+  // sub-pixel grid, where it then rasterizes and interpolates from the snapped position: the
+  // reference widens its edge margin and its interpolation bands by it. 0: the reference's own
+  // assumptions (8 sub-pixel bits for coverage, binary32 positions for attributes: llvmpipe's).
+  [[nodiscard]] virtual double vertex_snap_px() const { return 0.0; }
+  // Computes what a shader declares mediump at mediump's precision (GLSL ES allows it; llvmpipe
+  // computes everything in binary32, SwiftShader under ANGLE does not): such a shader is judged
+  // within mediump's bands.
+  [[nodiscard]] virtual bool reduces_mediump() const { return false; }
 };
 
 std::unique_ptr<Backend> open_osmesa(const BackendOptions& options);

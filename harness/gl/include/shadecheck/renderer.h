@@ -129,6 +129,8 @@ class Renderer {
   Frame draw(const Program& prog, const Profile& profile, const ref::Scene& scene, Target target, bool coverage = true);
 
   [[nodiscard]] const DriverInfo& info() const { return backend_.info(); }
+  [[nodiscard]] double vertex_snap_px() const { return backend_.vertex_snap_px(); }
+  [[nodiscard]] bool reduces_mediump() const { return backend_.reduces_mediump(); }
 
  private:
   struct Target_ {
