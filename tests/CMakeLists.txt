@@ -27,7 +27,7 @@ gtest_discover_tests(harness_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
 
 # End to end: the shadecheck binary in a child process, as a user runs it.
 add_executable(cli_tests cli/cli_test.cpp cli/hostile_cli_test.cpp cli/eye_space_test.cpp cli/profiles_test.cpp grade/grade_test.cpp grade/intake_test.cpp grade/corpus_test.cpp
-                         grade/page_test.cpp)
+                         grade/page_test.cpp cli/browser_backend_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json pugixml::pugixml shadecheck_warnings)
 target_compile_definitions(cli_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 add_dependencies(cli_tests shadecheck)

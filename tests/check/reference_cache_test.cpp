@@ -66,6 +66,25 @@ TEST(ReferenceCache, EveryLibraryCaseReadsBackExactlyAsComputed) {
   EXPECT_EQ(note, "");
 }
 
+// A GL that snaps vertices to 4 sub-pixel bits (the browser backend) is judged against an image
+// of its own: the snap changes the value, the bands and the coverage classes, and so the key
+TEST(ReferenceCache, TheVertexSnapOfTheDrawingGlIsPartOfTheKeyAndOfTheImage) {
+  const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases/seed"});
+  const CaseSpec& c = suite.cases.front();
+  EXPECT_EQ(expected_image_key(c), expected_image_key(c, false, 0.0));
+  EXPECT_NE(expected_image_key(c), expected_image_key(c, false, 1.0 / 32.0));
+  EXPECT_NE(expected_image_key(c, false, 1.0 / 32.0), expected_image_key(c, true, 1.0 / 32.0));
+  const ref::Expected fine = expected_image(c), snapped = expected_image(c, false, false, 1.0 / 32.0);
+  ASSERT_EQ(fine.value.size(), snapped.value.size());
+  EXPECT_LT(snapped.count(ref::Coverage::full), fine.count(ref::Coverage::full));  // the wider edge margin
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < fine.coverage.size(); ++i)
+    if (fine.coverage[i] == ref::Coverage::full && snapped.coverage[i] == ref::Coverage::full &&
+        fine.value[4 * i] != snapped.value[4 * i])
+      ++moved;
+  EXPECT_GT(moved, 0u);  // attributes interpolated from the snapped vertices
+}
+
 // Past its cap the folder loses its oldest entries
 TEST(ReferenceCache, TheFolderKeepsToItsCap) {
   const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases/seed"});

@@ -138,22 +138,6 @@ TEST(Faults, SigintKeepsWhatFinishedInResultsAndTheHistory) {
   EXPECT_TRUE(children_of(pid).empty());
 }
 
-// A case whose fragment shader spins until far past any timeout (the result is used, so the
-// compiler cannot drop the loop)
-const char* kLoopingFrag = R"(#ifdef GL_ES
-precision highp float;
-#endif
-varying vec4 v_Color;
-#define STEP spin = fract(spin * 1.61803 + 0.31831) + sin(spin) * cos(spin * 1.7) + pow(abs(spin) + 1.0, 0.37);
-void main() {
-  float spin = v_Color.r + 0.5;
-  for (int i = 0; i < 100000000; i++) {
-    if (spin < -1.0) break;
-    STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP
-  }
-  gl_FragColor = v_Color * step(-2.0, spin);
-}
-)";
 
 void write_cube_case(const TempDir& dir, const std::string& name, const std::string& frag = "cube.frag") {
   std::string t = shadecheck::testing::case_text("cube.vert");
@@ -167,7 +151,7 @@ TEST(Faults, ALoopingCaseTimesOutAndTheOthersGetTheirVerdicts) {
   TempDir dir;
   dir.write("cases/cube.vert", shadecheck::testing::kCubeVert);
   dir.write("cases/cube.frag", shadecheck::testing::kCubeFrag);
-  dir.write("cases/loop.frag", kLoopingFrag);
+  dir.write("cases/loop.frag", shadecheck::testing::kLoopingFrag);
   write_cube_case(dir, "t.a_before");
   write_cube_case(dir, "t.b_loops", "loop.frag");
   write_cube_case(dir, "t.c_after");

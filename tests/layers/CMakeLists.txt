@@ -18,7 +18,9 @@ set(_probes
   "track     grade.h                 no"
   "api       grade.h                 no"
   "browser   case_file.h             no"   # the browser captures; reading a capture as a case is grade's
-  "grade     browser.h               yes")
+  "grade     browser.h               yes"
+  "check     webgl_backend.h         yes"   # the runner opens the browser backend
+  "gl        webgl_backend.h         no")   # the GL layer's Backend is implemented above it, not seen
 foreach(_p IN LISTS _probes)
   string(REGEX REPLACE " +" ";" _f "${_p}")
   list(GET _f 0 _layer)

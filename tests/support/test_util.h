@@ -53,6 +53,23 @@ inline std::string case_text(const std::string& vertex = "cube.vert", const std:
          extra;
 }
 
+// A case whose fragment shader spins until far past any timeout (the result is used, so the
+// compiler cannot drop the loop)
+inline const char* kLoopingFrag = R"(#ifdef GL_ES
+precision highp float;
+#endif
+varying vec4 v_Color;
+#define STEP spin = fract(spin * 1.61803 + 0.31831) + sin(spin) * cos(spin * 1.7) + pow(abs(spin) + 1.0, 0.37);
+void main() {
+  float spin = v_Color.r + 0.5;
+  for (int i = 0; i < 100000000; i++) {
+    if (spin < -1.0) break;
+    STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP STEP
+  }
+  gl_FragColor = v_Color * step(-2.0, spin);
+}
+)";
+
 inline const char* kCubeVert = R"(attribute vec4 a_Position;
 attribute vec4 a_Color;
 attribute vec4 a_Normal;
