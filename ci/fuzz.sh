@@ -30,7 +30,8 @@ seed fuzz_page_capture tests/data/pages/capture-seeds -- '*.json'
 mkdir -p "$root/seeds/fuzz_reference_cache"  # no files: its inputs are edits of a payload it makes itself
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-for t in fuzz_case_file fuzz_obj fuzz_submission fuzz_assignment fuzz_profile fuzz_reference_cache fuzz_page_capture; do
+targets=(fuzz_case_file fuzz_obj fuzz_submission fuzz_assignment fuzz_profile fuzz_reference_cache fuzz_page_capture)
+for t in "${targets[@]}"; do
   corpus="$root/corpus/$t"
   mkdir -p "$corpus"
   echo "== $t: $runs inputs (seeds: $(ls "$root/seeds/$t" | wc -l) files)"
@@ -44,4 +45,4 @@ for t in fuzz_case_file fuzz_obj fuzz_submission fuzz_assignment fuzz_profile fu
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$root/$t.log" | tr '\n' ' '
   echo "($(($(date +%s) - start)) s, 0 crashes)"
 done
-echo "fuzz: 6 targets, $runs inputs each, 0 crashes"
+echo "fuzz: ${#targets[@]} targets, $runs inputs each, 0 crashes"
