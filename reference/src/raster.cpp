@@ -426,10 +426,13 @@ class Rasterizer {
     bool snap_unsure = false;
     if (opt_.vertex_snap_px > 0.0) {
       const double grid = 0.5 / opt_.vertex_snap_px;
+      // How far a binary32 window coordinate may be from this one, in grid steps: the 2 ULPs of
+      // the viewport's extent of the barycentrics' own bound (below), doubled; 10^-3 at least
+      const double reach = std::max(1e-3, 4.0 * 0x1p-24 * std::max(s_.width, s_.height) * grid);
       for (WinVertex* w : {&a, &b, &c})
         for (double* x : {&w->x, &w->y}) {
           const double t = *x * grid, f = t - std::floor(t);
-          if (std::abs(f - 0.5) < 1e-3) snap_unsure = true;
+          if (std::abs(f - 0.5) < reach) snap_unsure = true;
           *x = std::round(t) / grid;
         }
     }
