@@ -25,12 +25,15 @@ template <typename F> double median_time(int reps, F&& f) {
 struct Args {
   std::vector<std::string> paths;
   int reps = 0;
+  std::string parts;  // --parts 1,3: the parts of the benchmark to run (default: all)
+  [[nodiscard]] bool part(int k) const { return parts.empty() || parts.find(std::to_string(k)) != std::string::npos; }
 };
 inline Args parse_args(int argc, char** argv, int default_reps) {
-  Args a{{}, default_reps};
+  Args a{{}, default_reps, {}};
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
     if (s == "--reps" && i + 1 < argc) a.reps = std::max(1, std::atoi(argv[++i]));
+    else if (s == "--parts" && i + 1 < argc) a.parts = argv[++i];
     else a.paths.push_back(s);
   }
   if (a.paths.empty()) a.paths.push_back("cases");

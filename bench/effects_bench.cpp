@@ -67,7 +67,7 @@ double megapixel(ref::KernelFn<double> k, const ref::LightingT<double>& L, const
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto [paths, reps] = shadecheck::bench::parse_args(argc, argv, 5);
+  const auto [paths, reps, parts] = shadecheck::bench::parse_args(argc, argv, 5);
   shadecheck::keep_freed_memory();  // as the shadecheck program does
   Suite suite;
   try {

@@ -11,7 +11,7 @@
 //      pass) and with images for every run, and the ratios to images off.
 //   5. The suite on OSMesa twice with an empty reference cache: the reference's time in the second
 //      run against the first's.
-// Usage: speed_bench [CASES...] [--reps N]. Needs idiff (openimageio-tools) for part 2.
+// Usage: speed_bench [CASES...] [--reps N] [--parts 1,2,...]. Needs idiff (openimageio-tools) for part 2.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -76,7 +76,8 @@ Image read_exr(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto [paths, reps] = shadecheck::bench::parse_args(argc, argv, 9);
+  const shadecheck::bench::Args args = shadecheck::bench::parse_args(argc, argv, 9);
+  const auto& [paths, reps, parts] = args;
   shadecheck::keep_freed_memory();  // as the shadecheck program does
   if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
   try {
@@ -88,13 +89,15 @@ int main(int argc, char** argv) {
     const Profile& native = *builtin_profile("native");
 
     // 1. Reference in float mode vs llvmpipe
+    if (args.part(1)) {
     std::printf("1. Reference in float mode (Highway %s, %d lanes, 2 threads) vs llvmpipe (LP_NUM_THREADS=%s), ms per image\n",
                 ref::fast_simd_target(), ref::fast_simd_lanes(), std::getenv("LP_NUM_THREADS"));
-    std::printf("   the expected image with its bands: scalar, and on SIMD lanes (Highway %s, %d doubles), against llvmpipe\n",
+    std::printf("   the expected image with both bands: scalar, and on SIMD lanes (Highway %s, %d doubles); the runner's:\n"
+                "   the loose band only where llvmpipe's image lies outside the tight one; against llvmpipe\n",
                 ref::simd_band_lanes().target, ref::simd_band_lanes().lanes);
-    std::printf("%-40s %10s %10s %8s | %10s %10s %10s %8s\n", "case (golden shaders)", "ref float", "llvmpipe", "ratio",
-                "ref double", "bands scal", "bands simd", "ratio");
-    double log_sum = 0.0, log_bands = 0.0, width_sum = 0.0, width_max = 0.0;
+    std::printf("%-40s %9s %9s %7s | %10s %10s %10s %10s %7s\n", "case (golden shaders)", "ref float", "llvmpipe", "ratio",
+                "ref double", "bands scal", "bands simd", "runner's", "ratio");
+    double log_sum = 0.0, log_bands = 0.0, log_full = 0.0, width_sum = 0.0, width_max = 0.0;
     int n = 0;
     double worst = 1e300, worst_bands = 1e300;
     for (const CaseSpec& c : suite.cases) {
@@ -110,23 +113,30 @@ int main(int argc, char** argv) {
       const double td = median_time(std::max(1, reps / 3), [&] { (void)ref::render(c.scene, value_only); });
       // The expected image the verdict is judged against (value, tight and loose bands, coverage,
       // undefined flags), as the runner computes it: scalar bands, and on the SIMD lanes
-      ref::Expected scalar, simd;
+      ref::Expected scalar, simd, lazy;
       const double tb = median_time(std::max(1, reps / 3), [&] { scalar = expected_image(c, false, true); });
       const double ts = median_time(std::max(1, reps / 3), [&] { simd = expected_image(c); });
-      std::printf("%-40s %10.2f %10.2f %7.2fx | %10.2f %10.2f %10.2f %7.2fx\n", c.name.c_str(), 1e3 * tf, 1e3 * tg, tg / tf,
-                  1e3 * td, 1e3 * tb, 1e3 * ts, tg / ts);
+      // The runner's: the loose band on demand, where llvmpipe's image lies outside the tight band
+      const Frame golden = renderer.draw(prog, native, c.scene, Target::rgba32f);
+      const double tl = median_time(std::max(1, reps / 3), [&] {
+        lazy = expected_image(c, false, false, 0.0, true);
+        ref::complete_loose(c.scene, lazy, outside_tight_band(lazy, golden.color, Target::rgba32f));
+      });
+      std::printf("%-40s %9.2f %9.2f %6.2fx | %10.2f %10.2f %10.2f %10.2f %6.2fx\n", c.name.c_str(), 1e3 * tf, 1e3 * tg,
+                  tg / tf, 1e3 * td, 1e3 * tb, 1e3 * ts, 1e3 * tl, tg / tl);
       log_sum += std::log(tg / tf);
       worst = std::min(worst, tg / tf);
-      log_bands += std::log(tg / ts);
-      worst_bands = std::min(worst_bands, tg / ts);
+      log_bands += std::log(tg / tl);
+      worst_bands = std::min(worst_bands, tg / tl);
+      log_full += std::log(tg / ts);
       // The fast band's width against the scalar band's, over the full pixels
       double ratio_sum = 0.0;
       std::size_t px = 0;
-      for (std::size_t i = 0; i < simd.coverage.size(); ++i) {
-        if (simd.coverage[i] != ref::Coverage::full) continue;
+      for (std::size_t i = 0; i < lazy.coverage.size(); ++i) {
+        if (lazy.coverage[i] != ref::Coverage::full) continue;
         for (std::size_t k = 4 * i; k < 4 * i + 3; ++k) {
           const double w = scalar.hi[k] - scalar.lo[k];
-          const double q = w > 0.0 ? (simd.hi[k] - simd.lo[k]) / w : 1.0;
+          const double q = w > 0.0 ? (lazy.hi[k] - lazy.lo[k]) / w : 1.0;
           ratio_sum += q, width_max = std::max(width_max, q), ++px;
         }
       }
@@ -136,12 +146,15 @@ int main(int argc, char** argv) {
     if (n == 0) throw InputError("", 0, "no golden cases under the given paths");
     std::printf("llvmpipe / reference float: geometric mean %.2fx, lowest %.2fx over %d cases (goal: >= 1)\n",
                 std::exp(log_sum / n), worst, n);
-    std::printf("bands vs llvmpipe: geometric mean %.2f, lowest %.2f over %d cases (goal: >= 1.0, >= 0.5)\n",
+    std::printf("both bands everywhere (bands simd) vs llvmpipe: geometric mean %.3f\n", std::exp(log_full / n));
+    std::printf("bands vs llvmpipe: geometric mean %.3f, lowest %.3f over %d cases (goal: >= 1.0, >= 0.5)\n",
                 std::exp(log_bands / n), worst_bands, n);
-    std::printf("fast band width / scalar band width: mean %.4f, largest %.4f (goal: <= 1.5 on every case)\n\n",
+    std::printf("runner's tight band width / scalar band width: mean %.4f, largest %.4f (goal: <= 1.5 on every case)\n\n",
                 width_sum / n, width_max);
+    }
 
     // 2. Comparator vs idiff on one RGBA32F pair
+    if (args.part(2)) {
     const CaseSpec* pick = nullptr;
     for (const CaseSpec& c : suite.cases)
       if (c.profile == "native" && (!pick || c.name == "sphere.phong_directional")) pick = &c;
@@ -175,8 +188,10 @@ int main(int argc, char** argv) {
     }
     std::filesystem::remove_all(dir);
     }
+    }
 
     // 3. The suite on both backends
+    if (args.part(3)) {
     std::printf("3. The whole suite (%zu cases, %zu mutants), images off, s\n", suite.cases.size(), suite.mutants.size());
     std::printf("%-22s %7s %8s %7s %9s %8s %7s %8s %7s\n", "backend", "wall", "context", "load", "reference", "compile",
                 "draw", "compare", "write");
@@ -205,7 +220,10 @@ int main(int argc, char** argv) {
                   rep.exit_code());
     }
 
+    }
+
     // 4. What images cost: none, the default (failures), all
+    if (args.part(4)) {
     std::printf("\n4. The suite on OSMesa by --images, s (written to a temporary folder)\n");
     double none_wall = 0.0;
     for (const ImagePolicy policy : {ImagePolicy::none, ImagePolicy::failures, ImagePolicy::all}) {
@@ -228,7 +246,10 @@ int main(int argc, char** argv) {
       std::filesystem::remove_all(out);
     }
 
+    }
+
     // 5. The reference cache: a cold run, then a warm one
+    if (args.part(5)) {
     std::printf("\n5. The suite on OSMesa twice with a fresh reference cache, s (images off)\n");
     {
       const std::filesystem::path cache = std::filesystem::temp_directory_path() / ("speed_bench_cache_" + std::to_string(getpid()));
@@ -252,6 +273,7 @@ int main(int argc, char** argv) {
                     hits ? " (goal: < 5%)" : "");
       }
       std::filesystem::remove_all(cache);
+    }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "speed_bench: %s\n", e.what());

@@ -257,13 +257,25 @@ class Rasterizer {
     // every triangle in draw order over its own rows, into its own entries, so a pixel's list
     // is what one thread in draw order gives (the triangles' numbers too: every thread counts
     // them all)
+    // Only some pixels wanted (complete_loose): only their rows (window rows: y up)
+    int row_lo = 0, row_hi = s_.height;
+    if (opt_.only) {
+      row_lo = s_.height, row_hi = 0;
+      for (std::size_t i = 0; i < opt_.only->size(); ++i)
+        if ((*opt_.only)[i]) {
+          const int py = s_.height - 1 - static_cast<int>(i / static_cast<std::size_t>(s_.width));
+          row_lo = std::min(row_lo, py), row_hi = std::max(row_hi, py + 1);
+        }
+      row_hi = std::max(row_hi, row_lo);
+    }
+    const int span = row_hi - row_lo;
     int threads = opt_.threads > 0 ? opt_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::clamp(threads, 1, std::max(1, s_.height / 8));
+    threads = std::clamp(threads, 1, std::max(1, span / 8));
     rows_.resize(static_cast<std::size_t>(threads));
     for (int k = 0; k < threads; ++k) {
       RowBand& rb = rows_[static_cast<std::size_t>(k)];
-      rb.y0 = s_.height * k / threads;
-      rb.y1 = s_.height * (k + 1) / threads;
+      rb.y0 = row_lo + span * k / threads;
+      rb.y1 = row_lo + span * (k + 1) / threads;
       rb.entries.reserve(static_cast<std::size_t>(rb.y1 - rb.y0) * static_cast<std::size_t>(s_.width));  // about one a pixel
     }
     const auto walk = [this](RowBand& rb) {
@@ -773,6 +785,7 @@ class Rasterizer {
     q->batch.base_from_vertex = s_.material.base_from_vertex;
     return q;
   }
+  // `undef`: per pixel, 1 where the band's arithmetic may reach an operation GLSL leaves undefined
   template <typename R>
   void flush(LaneQueue<R>& q, std::vector<double>& lo, std::vector<double>& hi, std::vector<std::uint8_t>& undef) const {
     BandLaneBatch<R>& b = q.batch;
@@ -830,7 +843,13 @@ class Rasterizer {
     ex.width = s_.width;
     ex.height = s_.height;
     ex.effects = fx_;
+    ex.options = opt_;
+    ex.options.only = nullptr;
     const std::size_t n = heads_.size();
+    // Where the loose band's own arithmetic may reach an undefined operation (the tight band's
+    // does not: the pixel is defined), it bounds nothing, and it falls back to the tight band
+    std::vector<std::uint8_t> loose_undef(bands_ && opt_.loose ? n : 0, 0);
+    if (bands_ && !opt_.loose) ex.loose_known.assign(n, 1);
     ex.coverage.assign(n, Coverage::none);
     if (shade_) {
       ex.value.assign(4 * n, 0.0);
@@ -866,6 +885,9 @@ class Rasterizer {
         const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
                                 static_cast<std::size_t>(px);
         if (heads_[pix] < 0) continue;
+        if (opt_.only && !(*opt_.only)[static_cast<std::size_t>(s_.height - 1 - py) * static_cast<std::size_t>(s_.width) +
+                                       static_cast<std::size_t>(px)])
+          continue;
         // The nearest surface sure to cover the centre hides whatever lies behind it.
         double z_sure = std::numeric_limits<double>::infinity();
         for (std::int32_t k = heads_[pix]; k >= 0; k = entries[static_cast<std::size_t>(k)].next) {
@@ -925,13 +947,15 @@ class Rasterizer {
         if (bands_ && ex.coverage[out_pix] == Coverage::full) {
           if (lanes_t) {
             pixel_band_lanes(cand, vt_, *lanes_t, out_pix, ex.lo, ex.hi, ex.undefined);
-            pixel_band_lanes(cand, vl_, *lanes_l, out_pix, ex.loose_lo, ex.loose_hi, ex.undefined);
+            if (opt_.loose) pixel_band_lanes(cand, vl_, *lanes_l, out_pix, ex.loose_lo, ex.loose_hi, loose_undef);
           } else {
-            bool band_undefined = false;
+            bool band_undefined = false, loose_undefined = false;
             pixel_band(cand, vt_, Lt_, kernel_t_, out_pix, ex.lo, ex.hi, band_undefined);
-            pixel_band(cand, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, band_undefined);
+            if (opt_.loose) pixel_band(cand, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, loose_undefined);
             if (band_undefined) ex.undefined[out_pix] = 1;
+            if (loose_undefined) loose_undef[out_pix] = 1;
           }
+          if (!opt_.loose) ex.loose_known[out_pix] = 0;
           if (opt_.first_order) {
             dvec3 flo(HUGE_VAL), fhi(-HUGE_VAL);
             bool kink = false;
@@ -955,7 +979,24 @@ class Rasterizer {
     }
     if (lanes_t) {
       flush(*lanes_t, ex.lo, ex.hi, ex.undefined);
-      flush(*lanes_l, ex.loose_lo, ex.loose_hi, ex.undefined);
+      flush(*lanes_l, ex.loose_lo, ex.loose_hi, loose_undef);
+    }
+    // The loose band contains the tight one: where it is still to be computed it holds the tight
+    // band, where its arithmetic may reach an undefined operation it is the tight band, and
+    // elsewhere it takes in the tight band (the two are computed apart; the hull keeps a value
+    // inside the tight band from ever lying outside the loose one)
+    if (bands_) {
+      for (int py = row0; py < row1; ++py) {
+        const std::size_t first = static_cast<std::size_t>(s_.height - 1 - py) * static_cast<std::size_t>(s_.width);
+        for (std::size_t i = first; i < first + static_cast<std::size_t>(s_.width); ++i) {
+          if (ex.coverage[i] != Coverage::full) continue;
+          const bool fallback = !opt_.loose || loose_undef[i];
+          for (std::size_t k = 4 * i; k < 4 * i + 4; ++k) {
+            ex.loose_lo[k] = fallback ? ex.lo[k] : std::min(ex.loose_lo[k], ex.lo[k]);
+            ex.loose_hi[k] = fallback ? ex.hi[k] : std::max(ex.loose_hi[k], ex.hi[k]);
+          }
+        }
+      }
     }
     };
     std::vector<std::thread> pool;
@@ -996,6 +1037,27 @@ Expected render(const Scene& scene, const RasterOptions& options) {
   if (options.precision == Precision::mediump)
     return Rasterizer<MediumpRules, MediumpLooseRules>(scene, options, true).run();
   return Rasterizer<HighpRules, LooseRules>(scene, options, true).run();
+}
+
+std::size_t complete_loose(const Scene& scene, Expected& ex, const std::vector<std::uint8_t>& want) {
+  if (ex.loose_known.empty()) return 0;
+  const std::size_t n = ex.coverage.size();
+  std::vector<std::uint8_t> only(n, 0);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n && i < want.size(); ++i)
+    if (want[i] && !ex.loose_known[i]) only[i] = 1, ++count;
+  if (count == 0) return 0;
+  RasterOptions o = ex.options;
+  o.loose = true;
+  o.only = &only;
+  const Expected part = render(scene, o);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!only[i]) continue;
+    for (std::size_t k = 4 * i; k < 4 * i + 4; ++k) ex.loose_lo[k] = part.loose_lo[k], ex.loose_hi[k] = part.loose_hi[k];
+    ex.loose_known[i] = 1;
+  }
+  ex.loose_made += count;
+  return count;
 }
 
 std::vector<Coverage> coverage_only(const Scene& scene, const RasterOptions& options) {

@@ -3,7 +3,9 @@
 // mediump rules too, is the same bit for bit (value, both bands, coverage, undefined flags), and
 // every run of the library (each case's own shaders and its mutants, on each target, drawn by
 // OSMesa) gets the same verdict, worst pixel, band use and counts of pixels outside the bands
-// against either image.
+// against either image, and against the image the runner judges with: the loose band left to be
+// computed where a run's image falls outside the tight one (RasterOptions::loose off), which,
+// completed everywhere, is the full image bit for bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -56,15 +58,21 @@ TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
   std::unique_ptr<Backend> gl = open_backend("osmesa", {});
   Renderer renderer(*gl);
   int per_fragment = 0, undefined_cases = 0, runs = 0, mutant_runs = 0;
+  std::size_t left_out = 0, completed = 0, banded = 0;
   for (const CaseSpec& c : suite.cases) {
     const bool pf = ref::derive_effects(c.scene).has(ref::kPerFragment);
     per_fragment += pf;
     for (const bool mediump : {false, true}) {
       if (mediump && !pf) continue;  // per-vertex bands never reach the lanes
-      const ref::Expected lanes = expected_image(c, mediump), scalar = expected_image(c, mediump, true);
+      ref::Expected lanes = expected_image(c, mediump), scalar = expected_image(c, mediump, true);
       EXPECT_EQ(first_difference(lanes, scalar), "") << c.name << (mediump ? " (mediump)" : "");
       if (mediump) continue;
       undefined_cases += std::count(lanes.undefined.begin(), lanes.undefined.end(), 1) > 0;
+      ref::Expected lazy = expected_image(c, false, false, 0.0, true);
+      ASSERT_EQ(lazy.loose_known.size(), lazy.coverage.size()) << c.name;
+      const std::size_t unknown = static_cast<std::size_t>(std::count(lazy.loose_known.begin(), lazy.loose_known.end(), 0));
+      left_out += unknown;
+      banded += lanes.count(ref::Coverage::full);
       // Every run of the case, its own shaders' and its mutants', judged against either image
       for (const Target t : c.targets) {
         std::vector<const MutantSpec*> shaders = {nullptr};
@@ -75,11 +83,17 @@ TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
         for (const MutantSpec* m : shaders) {
           const CaseResult a = run_case(renderer, c, lanes, m, t, {}, nullptr);
           const CaseResult b = run_case(renderer, c, scalar, m, t, {}, nullptr);
+          const CaseResult d = run_case(renderer, c, lazy, m, t, {}, nullptr);
           EXPECT_EQ(outcome(a), outcome(b)) << a.id;
+          EXPECT_EQ(outcome(a), outcome(d)) << a.id << " (loose band on demand)";
           ++runs;
           mutant_runs += m != nullptr;
         }
       }
+      // What the runs computed of the loose band, and the rest of it: the full image's bits
+      completed += unknown - static_cast<std::size_t>(std::count(lazy.loose_known.begin(), lazy.loose_known.end(), 0));
+      ref::complete_loose(c.scene, lazy, std::vector<std::uint8_t>(lazy.coverage.size(), 1));
+      EXPECT_EQ(first_difference(lanes, lazy), "") << c.name << " (loose band completed)";
     }
   }
   // The library exercises the lanes: per-fragment cases, cases with undefined pixels, mutants
@@ -87,6 +101,13 @@ TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
   EXPECT_GE(undefined_cases, 5);
   EXPECT_GE(mutant_runs, 100);
   EXPECT_GE(runs, 300);
+  // The loose band is left out of most banded pixels (those of the passing runs), and computed
+  // on demand at some (where the mutants' images fall outside the tight band)
+  EXPECT_GE(left_out, banded * 9 / 10);
+  EXPECT_GT(completed, 10000u);
+  EXPECT_LT(completed, left_out / 2);
+  std::printf("loose band: %zu of %zu banded pixels left out, %zu computed on demand by the runs\n", left_out, banded,
+              completed);
 }
 
 TEST(BandLanes, TheComparisonSeesASingleBitOfDifference) {

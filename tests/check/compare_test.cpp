@@ -1,7 +1,9 @@
 // The comparator on synthetic pairs with known faults: a comparator is tested with bad images.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <limits>
 
 #include "shadecheck/compare.h"
@@ -52,6 +54,67 @@ Pair square(int w = 32, int h = 32, int x0 = 8, int x1 = 24) {
       p.covered[i] = 1;
     }
   return p;
+}
+
+// A square with tight band +-1e-4 and loose band +-1e-3 around the value
+Pair banded() {
+  Pair p = square();
+  p.ex.lo = p.ex.hi = p.ex.loose_lo = p.ex.loose_hi = p.ex.value;
+  for (std::size_t i = 0; i < p.ex.coverage.size(); ++i) {
+    if (p.ex.coverage[i] != Coverage::full) continue;
+    for (std::size_t k = 4 * i; k < 4 * i + 4; ++k) {
+      p.ex.lo[k] -= 1e-4, p.ex.hi[k] += 1e-4;
+      p.ex.loose_lo[k] -= 1e-3, p.ex.loose_hi[k] += 1e-3;
+    }
+  }
+  return p;
+}
+
+// The loose band left to be computed on demand: the comparator finds where it is needed (only
+// outside the tight band), and refuses to judge a pixel whose loose band it needs and lacks,
+// rather than judge it against the tight band it holds meanwhile
+TEST(Compare, TheLooseBandIsReadOnlyOutsideTheTightBandAndNeverGuessed) {
+  Pair p = banded();
+  Tolerance band;
+  const std::size_t inside = p.ex.index(10, 10), warn = p.ex.index(12, 11), out = p.ex.index(14, 12);
+  p.act.rgba[4 * inside] += 5e-5f;  // inside the tight band
+  p.act.rgba[4 * warn + 1] += 5e-4f;  // outside the tight, inside the loose band
+  p.act.rgba[4 * out + 2] -= 5e-3f;  // outside both
+  const CompareResult full = compare(p.ex, p.act, p.covered, Target::rgba32f, band);
+  EXPECT_EQ(full.verdict, Verdict::fail);
+  EXPECT_EQ(full.over_fail, 1u);
+  EXPECT_EQ(full.over_warn, 2u);
+  const std::vector<std::uint8_t> need = outside_tight_band(p.ex, p.act, Target::rgba32f);
+  EXPECT_EQ(std::count(need.begin(), need.end(), 1), 2);
+  EXPECT_TRUE(need[warn] && need[out] && !need[inside]);
+  // Unknown where the run needs it: refused, naming the pixel
+  ref::Expected lazy = p.ex;
+  lazy.loose_known.assign(lazy.coverage.size(), 1);
+  lazy.loose_known[warn] = 0;
+  try {
+    (void)compare(lazy, p.act, p.covered, Target::rgba32f, band);
+    ADD_FAILURE() << "a needed loose band that is not known was read";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("(12, 11)"), std::string::npos) << e.what();
+  }
+  // Unknown only where the run stays inside the tight band: the same result as the full image
+  lazy.loose_known[warn] = 1;
+  for (std::size_t i = 0; i < lazy.coverage.size(); ++i)
+    if (!need[i] && lazy.coverage[i] == Coverage::full) {
+      lazy.loose_known[i] = 0;
+      for (std::size_t k = 4 * i; k < 4 * i + 4; ++k) lazy.loose_lo[k] = lazy.lo[k], lazy.loose_hi[k] = lazy.hi[k];
+    }
+  const CompareResult r = compare(lazy, p.act, p.covered, Target::rgba32f, band);
+  EXPECT_EQ(r.verdict, full.verdict);
+  EXPECT_EQ(r.over_fail, full.over_fail);
+  EXPECT_EQ(r.over_warn, full.over_warn);
+  EXPECT_EQ(r.max_band_use, full.max_band_use);
+  EXPECT_EQ(r.reason, full.reason);
+  // RGBA8: the same pixels, by the stored codes
+  EXPECT_EQ(outside_tight_band(p.ex, p.act, Target::rgba8)[inside], 0);
+  // A threshold tolerance reads no band: nothing refused
+  lazy.loose_known.assign(lazy.coverage.size(), 0);
+  EXPECT_EQ(compare(lazy, p.act, p.covered, Target::rgba32f, threshold(1e-2)).verdict, Verdict::pass);
 }
 
 TEST(Compare, IdenticalImagesPass) {

@@ -85,6 +85,47 @@ TEST(ReferenceCache, TheVertexSnapOfTheDrawingGlIsPartOfTheKeyAndOfTheImage) {
   EXPECT_GT(moved, 0u);  // attributes interpolated from the snapped vertices
 }
 
+// The runner's image (the loose band on demand) has a key of its own, keeps which pixels of the
+// loose band are known through the cache, and is completed from it with the options it was made
+// with: the full image, bit for bit. A payload whose record of known pixels has the wrong size is
+// refused.
+TEST(ReferenceCache, AnImageWhoseLooseBandIsMadeOnDemandReadsBackAndCompletes) {
+  const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases/sphere/phong_directional.toml"});
+  ASSERT_EQ(suite.cases.size(), 1u);
+  const CaseSpec& c = suite.cases.front();
+  EXPECT_NE(expected_image_key(c), expected_image_key(c, false, 0.0, true));
+  testing::TempDir dir;
+  const ReferenceCache cache{dir.str() + "/cache"};
+  bool hit = false;
+  std::string note;
+  ref::Expected first = cached_expected_image(cache, c, hit, note, 0.0, false, true);
+  EXPECT_FALSE(hit);
+  const std::size_t n = first.coverage.size();
+  ASSERT_EQ(first.loose_known.size(), n);
+  // Half the image's loose band, before it goes in the cache
+  std::vector<std::uint8_t> top(n, 0);
+  std::fill(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(n / 2), 1);
+  const std::size_t made = ref::complete_loose(c.scene, first, top);
+  EXPECT_GT(made, 100u);
+  ASSERT_EQ(store_expected(cache, expected_image_key(c, false, 0.0, true), first, c.scene.clear_color), "");
+  ref::Expected back = cached_expected_image(cache, c, hit, note, 0.0, false, true);
+  ASSERT_TRUE(hit) << note;
+  EXPECT_TRUE(back.loose_known == first.loose_known);
+  EXPECT_TRUE(back.loose_lo == first.loose_lo && back.loose_hi == first.loose_hi);
+  EXPECT_EQ(ref::complete_loose(c.scene, back, top), 0u);  // known already
+  const std::size_t rest = ref::complete_loose(c.scene, back, std::vector<std::uint8_t>(n, 1));
+  EXPECT_GT(rest, 100u);
+  const ref::Expected full = expected_image(c);
+  EXPECT_TRUE(back.loose_lo == full.loose_lo && back.loose_hi == full.loose_hi && back.lo == full.lo &&
+              back.hi == full.hi && back.value == full.value && back.undefined == full.undefined);
+  // A record of known pixels one short: refused
+  ref::Expected bad = first;
+  bad.loose_known.pop_back();
+  ref::Expected out;
+  EXPECT_FALSE(expected_from_payload(expected_payload(bad, c.scene.clear_color), out));
+  EXPECT_TRUE(expected_from_payload(expected_payload(first, c.scene.clear_color), out));
+}
+
 // Past its cap the folder loses its oldest entries
 TEST(ReferenceCache, TheFolderKeepsToItsCap) {
   const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases/seed"});

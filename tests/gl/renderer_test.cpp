@@ -140,7 +140,7 @@ TEST_F(RendererTest, GoldenCubeMatchesTheReference) {
   TempDir dir;
   const Suite s = load_cube(dir, testing::kCubeVert);
   Renderer r(*backend_);
-  const ref::Expected ex = ref::render(s.cases[0].scene);
+  ref::Expected ex = ref::render(s.cases[0].scene);
   for (Target t : {Target::rgba32f, Target::rgba8}) {
     const CaseResult res = run_case(r, s.cases[0], ex, nullptr, t, "", nullptr);
     EXPECT_EQ(res.verdict, Verdict::pass) << res.reason;

@@ -27,7 +27,7 @@ CheckResult check_shader(const std::string& case_file, const std::string& vertex
     std::unique_ptr<Backend> backend = open_backend(options.backend, {});
     Renderer renderer(*backend);
     // The expected image run and grade judge against (the profile's frame, the case's precision)
-    const ref::Expected ex = expected_image(c);
+    ref::Expected ex = expected_image(c, false, false, renderer.vertex_snap_px(), true);
     const CaseResult r = run_case(renderer, c, ex, nullptr, options.target, {}, nullptr);
     out.verdict = r.verdict;
     out.ok = r.verdict == Verdict::pass || r.verdict == Verdict::warn || r.verdict == Verdict::undefined_only;

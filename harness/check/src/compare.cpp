@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -30,6 +31,35 @@ CodeBand quantise_band(double lo, double hi, bool loose) {
   if (loose) return {std::floor(l) / 255.0, std::ceil(h) / 255.0};
   // Ties may round either way
   return {std::ceil(l - 0.5) / 255.0, std::floor(h + 0.5) / 255.0};
+}
+
+namespace {
+
+// The tight band of channel k, as the target stores it, and the stored value of `a`
+CodeBand tight_band(const ref::Expected& ex, std::size_t k, double e, bool unorm, bool have_band) {
+  if (!have_band) return {e, e};
+  return unorm ? quantise_band(ex.lo[k], ex.hi[k], false) : CodeBand{ex.lo[k], ex.hi[k]};
+}
+double stored(double a, bool unorm) { return unorm ? std::round(a * 255.0) / 255.0 : a; }
+
+}  // namespace
+
+std::vector<std::uint8_t> outside_tight_band(const ref::Expected& ex, const Image& act, Target target) {
+  const std::size_t n = ex.coverage.size();
+  std::vector<std::uint8_t> out(n, 0);
+  if (act.width != ex.width || act.height != ex.height || ex.lo.size() != ex.value.size()) return out;
+  const bool unorm = target == Target::rgba8;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ex.coverage[i] != ref::Coverage::full || (!ex.undefined.empty() && ex.undefined[i])) continue;
+    for (std::size_t k = 4 * i; k < 4 * i + 4 && !out[i]; ++k) {
+      const double e = unorm ? std::clamp(ex.value[k], 0.0, 1.0) : ex.value[k];
+      const double a = static_cast<double>(act.rgba[k]);
+      const CodeBand tb = tight_band(ex, k, e, unorm, true);
+      const double q = stored(a, unorm);
+      out[i] = !std::isfinite(a) || q < tb.lo || q > tb.hi;
+    }
+  }
+  return out;
 }
 
 CompareResult compare(const ref::Expected& ex, const Image& act, const std::vector<std::uint8_t>& covered,
@@ -83,19 +113,26 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
         sum_sq01 += (a - e) * (a - e);
         ++samples;
       }
-      CodeBand tb{e, e}, lb{e, e};
-      if (have_band) {
-        const std::size_t k = 4 * i + static_cast<std::size_t>(c);
-        tb = unorm ? quantise_band(ex.lo[k], ex.hi[k], false) : CodeBand{ex.lo[k], ex.hi[k]};
-        lb = unorm ? quantise_band(ex.loose_lo[k], ex.loose_hi[k], true) : CodeBand{ex.loose_lo[k], ex.loose_hi[k]};
-      }
+      const std::size_t k = 4 * i + static_cast<std::size_t>(c);
+      const CodeBand tb = tight_band(ex, k, e, unorm, have_band);
       const double w = (tb.hi - tb.lo) * scale;
       r.max_band_width = std::max(r.max_band_width, w);
       band_sum += w;
       // RGBA8: the stored code, exactly (the image holds code / 255 in binary32)
-      const double q = unorm ? std::round(a * 255.0) / 255.0 : a;
+      const double q = stored(a, unorm);
       const double te = std::isfinite(a) ? std::max({tb.lo - q, q - tb.hi, 0.0}) * scale : HUGE_VAL;
-      const double le = std::isfinite(a) ? std::max({lb.lo - q, q - lb.hi, 0.0}) * scale : HUGE_VAL;
+      // The loose band, read only outside the tight one (which it contains): where it was left
+      // to be computed on demand, complete_loose must have made it (outside_tight_band)
+      double le = 0.0;
+      if (te > 0.0 && have_band && band_mode) {
+        if (!ref::loose_known(ex, i))
+          throw std::logic_error(fmt::format("compare: the loose band at ({}, {}) was not computed", x, y));
+        const CodeBand lb = unorm ? quantise_band(ex.loose_lo[k], ex.loose_hi[k], true)
+                                  : CodeBand{ex.loose_lo[k], ex.loose_hi[k]};
+        le = std::isfinite(a) ? std::max({lb.lo - q, q - lb.hi, 0.0}) * scale : HUGE_VAL;
+      } else if (te > 0.0) {
+        le = te;
+      }
       if (band_mode && std::isfinite(a)) {
         // A band of one value counts as half a code (RGBA8) or half a binary32 ULP wide
         const double mid = 0.5 * (tb.lo + tb.hi);

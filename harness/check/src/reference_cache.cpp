@@ -24,7 +24,7 @@ const char* reference_build_hash() { return SHADECHECK_REFERENCE_HASH; }
 
 namespace {
 
-constexpr char kMagic[8] = {'S', 'C', 'R', 'E', 'F', '0', '0', '3'};
+constexpr char kMagic[8] = {'S', 'C', 'R', 'E', 'F', '0', '0', '4'};
 
 // Bytes appended field by field (never a struct's padding)
 struct Bytes {
@@ -95,11 +95,16 @@ std::uint64_t checksum(const char* p, std::size_t n, std::uint64_t seed = 0) {
 constexpr std::size_t kPerPixel = 20;
 std::vector<double> ref::Expected::*const kPlanes[5] = {&ref::Expected::value, &ref::Expected::lo, &ref::Expected::hi,
                                                         &ref::Expected::loose_lo, &ref::Expected::loose_hi};
+// The planes stored for a pixel: all five, or where its loose band is still to be computed (it
+// holds the tight band: the image's loose_known), the first three
+std::size_t planes_at(const std::vector<std::uint8_t>& loose_known, std::size_t i) {
+  return loose_known.empty() || loose_known[i] ? 5 : 3;
+}
 
-// The payload keeps what the verdict needs (value, both bands, coverage, undefined flags, the
-// effects; not the per-term images, which grading computes for itself, nor the first-order
-// bounds of the benchmark): every pixel that differs from the background (the clear colour,
-// bands collapsed onto it) explicitly, the others by a bit.
+// The payload keeps what the verdict needs (value, both bands, coverage, undefined flags, which
+// pixels' loose band is known, the effects; not the per-term images, which grading computes for
+// itself, nor the first-order bounds of the benchmark): every pixel that differs from the
+// background (the clear colour, bands collapsed onto it) explicitly, the others by a bit.
 std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear) {
   Bytes o;
   const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
@@ -117,18 +122,22 @@ std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear) {
   o.vec(cov);
   o.vec(ex.undefined);
   o.vec(explicit_px);
+  o.vec(ex.loose_known);
   o.put(static_cast<std::uint64_t>(n_explicit));
+  std::size_t doubles = 0;
+  for (std::size_t i = 0; i < px; ++i)
+    if (explicit_px[i]) doubles += 4 * planes_at(ex.loose_known, i);
   const std::size_t at = o.b.size();
-  o.b.resize(at + n_explicit * kPerPixel * sizeof(double));
+  o.b.resize(at + doubles * sizeof(double));
   char* d = o.b.data() + at;
-  std::size_t k = 0;
   for (std::size_t i = 0; i < px; ++i) {
     if (!explicit_px[i]) continue;
+    const std::size_t planes = planes_at(ex.loose_known, i);
     double tmp[kPerPixel];
-    for (std::size_t p = 0; p < 5; ++p)
+    for (std::size_t p = 0; p < planes; ++p)
       for (std::size_t c = 0; c < 4; ++c) tmp[4 * p + c] = (ex.*kPlanes[p])[4 * i + c];
-    std::memcpy(d + k * sizeof tmp, tmp, sizeof tmp);
-    ++k;
+    std::memcpy(d, tmp, 4 * planes * sizeof(double));
+    d += 4 * planes * sizeof(double);
   }
   o.put(ex.effects.mask), o.put(static_cast<std::int32_t>(ex.effects.light_count));
   o.put(static_cast<std::uint8_t>(ex.effects.infinite_viewer)), o.put(static_cast<std::uint8_t>(ex.effects.specular_ungated));
@@ -147,10 +156,17 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
   r.vec(cov, px);
   r.vec(ex.undefined, px);
   r.vec(explicit_px, px);
+  r.vec(ex.loose_known, px);
   const auto n_explicit = r.get<std::uint64_t>();
   if (!r.ok || cov.size() != px || explicit_px.size() != px || n_explicit > px ||
-      r.at + n_explicit * kPerPixel * sizeof(double) > payload.size())
+      (!ex.loose_known.empty() && ex.loose_known.size() != px))
     return false;
+  std::size_t doubles = 0, counted = 0;
+  for (std::size_t i = 0; i < px; ++i) {
+    if (explicit_px[i] > 1 || (!ex.loose_known.empty() && ex.loose_known[i] > 1)) return false;
+    if (explicit_px[i]) doubles += 4 * planes_at(ex.loose_known, i), ++counted;
+  }
+  if (counted != n_explicit || r.at + doubles * sizeof(double) > payload.size()) return false;
   // One pass over the pixels: each written from its stored values or the clear colour
   double* planes[5];
   for (std::size_t p = 0; p < 5; ++p) {
@@ -159,21 +175,21 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
   }
   const double background[4] = {clear.x, clear.y, clear.z, clear.w};
   const char* d = payload.data() + r.at;
-  std::size_t k = 0;
   ex.coverage.resize(px);
   for (std::size_t i = 0; i < px; ++i) {
-    if (cov[i] > 2 || explicit_px[i] > 1) return false;
+    if (cov[i] > 2) return false;
     ex.coverage[i] = static_cast<ref::Coverage>(cov[i]);
     if (explicit_px[i]) {
-      if (k == n_explicit) return false;
-      const char* at = d + kPerPixel * sizeof(double) * k++;  // 20 doubles, not aligned: by memcpy
-      for (std::size_t p = 0; p < 5; ++p) std::memcpy(planes[p] + 4 * i, at + 4 * p * sizeof(double), 4 * sizeof(double));
+      // 20 or 12 doubles, not aligned: by memcpy; a loose band still to be computed is the tight
+      const std::size_t stored = planes_at(ex.loose_known, i);
+      for (std::size_t p = 0; p < 5; ++p)
+        std::memcpy(planes[p] + 4 * i, d + 4 * (p < stored ? p : p - 2) * sizeof(double), 4 * sizeof(double));
+      d += 4 * stored * sizeof(double);
     } else {
       for (std::size_t p = 0; p < 5; ++p) std::memcpy(planes[p] + 4 * i, background, sizeof background);
     }
   }
-  if (k != n_explicit) return false;
-  r.at += static_cast<std::size_t>(n_explicit) * kPerPixel * sizeof(double);
+  r.at += doubles * sizeof(double);
   ex.effects.mask = r.get<std::uint32_t>();
   ex.effects.light_count = r.get<std::int32_t>();
   ex.effects.infinite_viewer = r.get<std::uint8_t>() != 0;
@@ -198,7 +214,7 @@ fs::path entry_path(const ReferenceCache& cache, const std::string& key) { retur
 
 }  // namespace
 
-std::string expected_image_key(const CaseSpec& c, bool mediump_shader, double vertex_snap_px) {
+std::string expected_image_key(const CaseSpec& c, bool mediump_shader, double vertex_snap_px, bool loose_on_demand) {
   const ref::Scene& s = c.scene;
   Bytes k;
   k.b = std::string("shadecheck reference ") + reference_build_hash() + '\0';
@@ -206,6 +222,7 @@ std::string expected_image_key(const CaseSpec& c, bool mediump_shader, double ve
   k.put(static_cast<std::uint8_t>(o.eye_space));
   k.put(o.edge_margin_px), k.put(o.vertex_snap_px);
   k.put(static_cast<std::uint8_t>(o.precision == ref::Precision::mediump ? 1 : 0));
+  k.put(static_cast<std::uint8_t>(loose_on_demand));
   const auto v3s = [&](const std::vector<ref::dvec3>& v) {
     k.put(static_cast<std::uint64_t>(v.size()));
     for (const ref::dvec3& x : v) k.put3(x);
@@ -314,17 +331,19 @@ std::string store_expected(const ReferenceCache& cache, const std::string& key, 
 }
 
 ref::Expected cached_expected_image(const ReferenceCache& cache, const CaseSpec& c, bool& hit, std::string& note,
-                                    double vertex_snap_px, bool mediump_shader) {
+                                    double vertex_snap_px, bool mediump_shader, bool loose_on_demand) {
   hit = false;
   note.clear();
-  if (cache.dir.empty()) return expected_image(c, mediump_shader, false, vertex_snap_px);
-  const std::string key = expected_image_key(c, mediump_shader, vertex_snap_px);
+  if (cache.dir.empty()) return expected_image(c, mediump_shader, false, vertex_snap_px, loose_on_demand);
+  const std::string key = expected_image_key(c, mediump_shader, vertex_snap_px, loose_on_demand);
   ref::Expected ex;
   if (load_expected(cache, key, ex, note)) {
     hit = true;
+    // What complete_loose renders the rest with (the payload holds pixels, not options)
+    ex.options = reference_options(c, mediump_shader, false, vertex_snap_px, loose_on_demand);
     return ex;
   }
-  ex = expected_image(c, mediump_shader, false, vertex_snap_px);
+  ex = expected_image(c, mediump_shader, false, vertex_snap_px, loose_on_demand);
   const std::string why = store_expected(cache, key, ex, c.scene.clear_color);
   if (!why.empty()) note += (note.empty() ? "" : "; ") + why;
   return ex;

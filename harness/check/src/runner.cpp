@@ -291,7 +291,7 @@ bool wants_images(ImagePolicy policy, const CaseResult& r) {
   return r.mutant.empty() ? !passed : passed;  // a mutant that passes escaped: that is the one to look at
 }
 
-CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& ex, const MutantSpec* mutant,
+CaseResult run_case(Renderer& renderer, const CaseSpec& c, ref::Expected& ex, const MutantSpec* mutant,
                     Target t, const std::string& out_dir, const ImageWriter& write_images, bool keep_actual,
                     ImagePolicy images) {
   ShaderFile vs = mutant ? mutant->vertex : c.vertex;
@@ -339,6 +339,12 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
     const auto t1 = Clock::now();
     const Frame frame = renderer.draw(prog, profile, c.scene, t);
     r.time.draw = since(t1);
+    // The loose band where the comparator will read it, if it was left to be computed on demand
+    if (!ex.loose_known.empty() && r.tolerance.mode == ToleranceMode::band) {
+      const auto tl = Clock::now();
+      ref::complete_loose(c.scene, ex, outside_tight_band(ex, frame.color, t));
+      r.time.reference += since(tl);
+    }
     const auto t2 = Clock::now();
     r.cmp = compare(ex, frame.color, frame.covered, t, r.tolerance);
     r.has_compare = true;
@@ -401,9 +407,22 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
   // mediump's bands for the shaders that declare it: made once per case, kept while its runs last
   struct Slot {
     std::size_t c = SIZE_MAX;
+    bool mediump = false;
     ref::Expected ex;
+    std::size_t stored_made = 0;  // ex.loose_made when it was loaded or stored
   };
   Slot slots[2];
+  // The loose band the case's runs computed on demand goes back into the cache with the image,
+  // so that a second run of the suite computes none of it again
+  const auto keep = [&](Slot& slot) {
+    if (opt.reference_cache.dir.empty() || slot.c == SIZE_MAX || slot.ex.loose_made == slot.stored_made) return;
+    const CaseSpec& sc = suite.cases[slot.c];
+    const std::string why = store_expected(opt.reference_cache,
+                                           expected_image_key(sc, slot.mediump, renderer.vertex_snap_px(), true), slot.ex,
+                                           sc.scene.clear_color);
+    if (!why.empty()) std::cerr << "shadecheck: note: " + terminal_safe(why) + "\n";
+    slot.stored_made = slot.ex.loose_made;
+  };
   double ref_seconds = 0.0;
   bool from_cache = false;
   for (std::size_t k = first; k < jobs.size(); ++k) {
@@ -417,18 +436,21 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
                                                           declared_precision(m ? m->fragment : c.fragment, true).mediump);
       Slot& slot = slots[mediump ? 1 : 0];
       if (slot.c != job.c) {
+        keep(slot);
         const auto tr = Clock::now();
         std::string note;
-        slot.ex = cached_expected_image(opt.reference_cache, c, from_cache, note, renderer.vertex_snap_px(), mediump);
+        slot.ex = cached_expected_image(opt.reference_cache, c, from_cache, note, renderer.vertex_snap_px(), mediump, true);
         if (!note.empty()) std::cerr << "shadecheck: note: " + terminal_safe(note) + "\n";
         ref_seconds = since(tr);
         slot.c = job.c;
+        slot.mediump = mediump;
+        slot.stored_made = slot.ex.loose_made;
       } else {
         ref_seconds = 0.0;  // one reference image serves every run of the case: its time goes to the first
         from_cache = false;
       }
       r = run_case(renderer, c, slot.ex, m, job.t, opt.out_dir, opt.write_images, false, opt.images);
-      r.time.reference = ref_seconds;
+      r.time.reference += ref_seconds;
       r.reference_cached = from_cache;
     } catch (const std::bad_alloc&) {
       slots[0] = Slot{};
@@ -444,10 +466,13 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
     }
     if (!emit(k, r)) return;
   }
+  for (Slot& slot : slots) keep(slot);
 }
 
-ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader, bool scalar_bands, double vertex_snap_px) {
+ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader, bool scalar_bands, double vertex_snap_px,
+                                     bool loose_on_demand) {
   ref::RasterOptions ropt;
+  ropt.loose = !loose_on_demand;
   if (vertex_snap_px > 0.0) {  // the GL's snap: coverage decided that much further either way, attributes moved
     ropt.edge_margin_px += vertex_snap_px;
     ropt.vertex_snap_px = vertex_snap_px;
@@ -460,8 +485,9 @@ ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader, boo
   return ropt;
 }
 
-ref::Expected expected_image(const CaseSpec& c, bool mediump_shader, bool scalar_bands, double vertex_snap_px) {
-  return ref::render(c.scene, reference_options(c, mediump_shader, scalar_bands, vertex_snap_px));
+ref::Expected expected_image(const CaseSpec& c, bool mediump_shader, bool scalar_bands, double vertex_snap_px,
+                             bool loose_on_demand) {
+  return ref::render(c.scene, reference_options(c, mediump_shader, scalar_bands, vertex_snap_px, loose_on_demand));
 }
 
 RunReport run_suite(const RunOptions& opt) {

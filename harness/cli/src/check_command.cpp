@@ -66,7 +66,7 @@ struct CheckCommand {
         if (!frequency.empty())
           c.scene.frequency = frequency == "per-vertex" ? ref::Frequency::per_vertex : ref::Frequency::per_fragment;
         if (!gate.empty()) c.scene.specular_gated = gate == "n.l";
-        const ref::Expected ex = expected_image(c, mediump);
+        ref::Expected ex = expected_image(c, mediump, false, renderer.vertex_snap_px(), true);
         const CaseResult r = run_case(renderer, c, ex, nullptr, t, {}, nullptr);
         // A shader that does not compile or does not fit the profile does so on every case: once
         if (r.verdict == Verdict::compile_error || r.verdict == Verdict::interface_error) {

@@ -179,7 +179,7 @@ std::string mediump_stage(const Assignment& a, const GradeOptions& opt, const Su
         if (write(fd, line.data(), line.size()) < 0) break;
         continue;
       }
-      const ref::Expected ex = expected_image(c, !mediump.empty());
+      ref::Expected ex = expected_image(c, !mediump.empty());
       const std::string img_dir = opt.images ? sub_dir : std::string();
       CaseResult r = run_case(renderer, c, ex, nullptr, a.target, img_dir, opt.images ? ImageWriter(write_case_images) : ImageWriter(), true);
       CaseGrade g;

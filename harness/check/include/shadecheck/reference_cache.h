@@ -25,7 +25,8 @@ struct ReferenceCache {
 
 // The key of a case's expected image: hex of a 128-bit hash over its inputs and the reference's
 // build.
-std::string expected_image_key(const CaseSpec& c, bool mediump_shader = false, double vertex_snap_px = 0.0);
+std::string expected_image_key(const CaseSpec& c, bool mediump_shader = false, double vertex_snap_px = 0.0,
+                               bool loose_on_demand = false);
 // The reference build's hash, as compiled in.
 const char* reference_build_hash();
 
@@ -45,8 +46,9 @@ bool expected_from_payload(std::string_view payload, ref::Expected& out);
 
 // The expected image through the cache: loaded where a sound entry exists, else computed and
 // stored. `hit` says which; `note` carries what a user should hear (an entry ignored).
-// `vertex_snap_px`, `mediump_shader`: as for expected_image.
+// `vertex_snap_px`, `mediump_shader`, `loose_on_demand`: as for expected_image.
 ref::Expected cached_expected_image(const ReferenceCache& cache, const CaseSpec& c, bool& hit, std::string& note,
-                                    double vertex_snap_px = 0.0, bool mediump_shader = false);
+                                    double vertex_snap_px = 0.0, bool mediump_shader = false,
+                                    bool loose_on_demand = false);
 
 }  // namespace shadecheck

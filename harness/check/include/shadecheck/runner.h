@@ -113,8 +113,9 @@ struct RunReport {
 };
 
 // Runs one case on one target with the given shaders: the case's own (mutant == nullptr) or a
-// mutant's. `expected` is the reference's image of the case, shared by every run of it.
-CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& expected, const MutantSpec* mutant,
+// mutant's. `expected` is the reference's image of the case, shared by every run of it; where its
+// loose band was left to be computed on demand, the run computes it where its image needs it.
+CaseResult run_case(Renderer& renderer, const CaseSpec& c, ref::Expected& expected, const MutantSpec* mutant,
                     Target t, const std::string& out_dir, const ImageWriter& write_images, bool keep_actual = false,
                     ImagePolicy images = ImagePolicy::all);
 
@@ -123,13 +124,15 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, const ref::Expected& 
 // the shader computes in mediump in an ES context (precision.h). The per-fragment bands are
 // computed on SIMD lanes (band_lanes.h); `scalar_bands` takes the scalar path they are checked
 // against, which gives the same image bit for bit. `vertex_snap_px`: the drawing GL's
-// (Backend::vertex_snap_px; 0: the reference's own assumptions).
+// (Backend::vertex_snap_px; 0: the reference's own assumptions). `loose_on_demand`: the loose
+// band left to be computed where a run's image needs it (RasterOptions::loose; run_case does it),
+// as the runner judges; off, everywhere, for whoever reads the whole image.
 ref::Expected expected_image(const CaseSpec& c, bool mediump_shader = false, bool scalar_bands = false,
-                             double vertex_snap_px = 0.0);
+                             double vertex_snap_px = 0.0, bool loose_on_demand = false);
 // The reference's options for that image (precision, frame, lanes, edge margin): what the
 // reference cache's key reads too.
 ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader = false, bool scalar_bands = false,
-                                     double vertex_snap_px = 0.0);
+                                     double vertex_snap_px = 0.0, bool loose_on_demand = false);
 
 // Loads the suite and runs it. Throws EnvironmentError when no context can be made; input errors
 // of single files are collected in the report and the rest goes on.

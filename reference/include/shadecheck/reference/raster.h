@@ -86,6 +86,14 @@ struct RasterOptions {
   // The per-fragment bands on SIMD lanes (band_lanes.h: simd_band_lanes() of shadecheck::fast),
   // bit for bit the scalar path's; null: the scalar path.
   const struct BandLanes* band_lanes = nullptr;
+  // Compute the loose (quality-warning) band as well as the tight one. Off: only where it is
+  // asked for later (complete_loose): the comparator reads the loose band only at a pixel whose
+  // value lies outside the tight band, and a run that passes has none, so the loose band's
+  // kernel (about as costly as the tight band's) is left out of every image that passes.
+  bool loose = true;
+  // Resolve only the pixels marked 1 here (image order, top row first; complete_loose); others
+  // keep the background. Null: every pixel.
+  const std::vector<std::uint8_t>* only = nullptr;
 };
 
 // The expected image. Images are stored top row first (as written to files); x right, y down.
@@ -99,6 +107,12 @@ struct Expected {
   // `value` where no band was computed (background, partial pixels, bands off).
   std::vector<double> lo, hi;
   std::vector<double> loose_lo, loose_hi;
+  // RasterOptions::loose off: per pixel, 0 where the loose band is still to be computed (it holds
+  // the tight band meanwhile, which it contains); empty: known everywhere. complete_loose fills it.
+  std::vector<std::uint8_t> loose_known;
+  std::size_t loose_made = 0;  // pixels complete_loose has computed into it (what a cache re-stores)
+  // The options it was made with (complete_loose makes the rest of it with them)
+  RasterOptions options;
   std::vector<Coverage> coverage;
   std::vector<std::uint8_t> undefined;  // 1 where GLSL leaves the result open
   // RasterOptions::first_order: per full pixel, RGBA (alpha: the value), value +- the
@@ -122,6 +136,14 @@ MaterialT<double> scene_material(const Scene& scene, const dvec4& color);
 
 // Renders the scene with the model evaluated in double precision.
 Expected render(const Scene& scene, const RasterOptions& options = {});
+
+// Whether the loose band is known at pixel i (image order).
+inline bool loose_known(const Expected& ex, std::size_t i) { return ex.loose_known.empty() || ex.loose_known[i] != 0; }
+
+// Computes the loose band of `ex` (rendered from `scene` with RasterOptions::loose off) at the
+// pixels marked 1 in `want` (image order) where it is not known yet, with the options `ex` was
+// made with: the same bits the full render gives there. Returns how many pixels it computed.
+std::size_t complete_loose(const Scene& scene, Expected& ex, const std::vector<std::uint8_t>& want);
 
 // How much wider the tight band is than the first-order bound of its arithmetic
 // (RasterOptions::first_order), over the full, defined pixels where no kink of the model lies
