@@ -849,7 +849,9 @@ class Rasterizer {
     // Where the loose band's own arithmetic may reach an undefined operation (the tight band's
     // does not: the pixel is defined), it bounds nothing, and it falls back to the tight band
     std::vector<std::uint8_t> loose_undef(bands_ && opt_.loose ? n : 0, 0);
-    if (bands_ && !opt_.loose) ex.loose_known.assign(n, 1);
+    // Left to demand, the loose band has no arrays until complete_loose makes them
+    const bool loose_arrays = !bands_ || opt_.loose;
+    if (!loose_arrays) ex.loose_known.assign(n, 1);
     ex.coverage.assign(n, Coverage::none);
     if (shade_) {
       ex.value.assign(4 * n, 0.0);
@@ -857,12 +859,16 @@ class Rasterizer {
         for (int c = 0; c < 4; ++c) ex.value[4 * i + static_cast<std::size_t>(c)] = s_.clear_color[c];
       ex.lo = ex.value;
       ex.hi = ex.value;
-      ex.loose_lo = ex.value;
-      ex.loose_hi = ex.value;
+      if (loose_arrays) {
+        ex.loose_lo = ex.value;
+        ex.loose_hi = ex.value;
+      }
       ex.undefined.assign(n, 0);
-      ex.ambient.assign(3 * n, 0.0);
-      ex.diffuse.assign(3 * n, 0.0);
-      ex.specular.assign(3 * n, 0.0);
+      if (opt_.terms) {
+        ex.ambient.assign(3 * n, 0.0);
+        ex.diffuse.assign(3 * n, 0.0);
+        ex.specular.assign(3 * n, 0.0);
+      }
     }
     // Rows in bands over threads: each pixel is resolved from read-only entry lists and
     // written once, so the bands need no locking.
@@ -940,8 +946,9 @@ class Rasterizer {
         for (int c = 0; c < 4; ++c) {
           const auto k = 4 * out_pix + static_cast<std::size_t>(c);
           ex.value[k] = wv.rgba[c];
-          ex.lo[k] = ex.loose_lo[k] = lo[c];
-          ex.hi[k] = ex.loose_hi[k] = hi[c];
+          ex.lo[k] = lo[c];
+          ex.hi[k] = hi[c];
+          if (loose_arrays) ex.loose_lo[k] = lo[c], ex.loose_hi[k] = hi[c];
         }
         ex.undefined[out_pix] = undefined ? 1 : 0;
         if (bands_ && ex.coverage[out_pix] == Coverage::full) {
@@ -970,7 +977,7 @@ class Rasterizer {
             ex.fo_kink[out_pix] = kink ? 1 : 0;
           }
         }
-        for (int c = 0; c < 3; ++c) {
+        for (int c = 0; c < 3 && opt_.terms; ++c) {
           ex.ambient[3 * out_pix + static_cast<std::size_t>(c)] = wv.ambient[c];
           ex.diffuse[3 * out_pix + static_cast<std::size_t>(c)] = wv.diffuse[c];
           ex.specular[3 * out_pix + static_cast<std::size_t>(c)] = wv.specular[c];
@@ -985,12 +992,12 @@ class Rasterizer {
     // band, where its arithmetic may reach an undefined operation it is the tight band, and
     // elsewhere it takes in the tight band (the two are computed apart; the hull keeps a value
     // inside the tight band from ever lying outside the loose one)
-    if (bands_) {
+    if (bands_ && loose_arrays) {
       for (int py = row0; py < row1; ++py) {
         const std::size_t first = static_cast<std::size_t>(s_.height - 1 - py) * static_cast<std::size_t>(s_.width);
         for (std::size_t i = first; i < first + static_cast<std::size_t>(s_.width); ++i) {
           if (ex.coverage[i] != Coverage::full) continue;
-          const bool fallback = !opt_.loose || loose_undef[i];
+          const bool fallback = loose_undef[i] != 0;
           for (std::size_t k = 4 * i; k < 4 * i + 4; ++k) {
             ex.loose_lo[k] = fallback ? ex.lo[k] : std::min(ex.loose_lo[k], ex.lo[k]);
             ex.loose_hi[k] = fallback ? ex.hi[k] : std::max(ex.loose_hi[k], ex.hi[k]);
@@ -1050,7 +1057,12 @@ std::size_t complete_loose(const Scene& scene, Expected& ex, const std::vector<s
   RasterOptions o = ex.options;
   o.loose = true;
   o.only = &only;
+  o.terms = false;
   const Expected part = render(scene, o);
+  if (ex.loose_lo.size() != ex.lo.size()) {  // the first: the arrays, holding the tight band
+    ex.loose_lo = ex.lo;
+    ex.loose_hi = ex.hi;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     if (!only[i]) continue;
     for (std::size_t k = 4 * i; k < 4 * i + 4; ++k) ex.loose_lo[k] = part.loose_lo[k], ex.loose_hi[k] = part.loose_hi[k];

@@ -22,8 +22,8 @@
 namespace shadecheck {
 namespace {
 
-// The first array and element where two images differ, or empty
-std::string first_difference(const ref::Expected& a, const ref::Expected& b) {
+// The first array and element where two images differ, or empty; `terms`: the per-term images too
+std::string first_difference(const ref::Expected& a, const ref::Expected& b, bool terms = true) {
   const auto doubles = [](const char* name, const std::vector<double>& x, const std::vector<double>& y) -> std::string {
     if (x.size() != y.size()) return std::string(name) + ": sizes differ";
     for (std::size_t i = 0; i < x.size(); ++i)
@@ -35,6 +35,8 @@ std::string first_difference(const ref::Expected& a, const ref::Expected& b) {
                                    {"lo", a.lo, b.lo}, {"hi", a.hi, b.hi}, {"loose_lo", a.loose_lo, b.loose_lo},
                                    {"loose_hi", a.loose_hi, b.loose_hi}, {"ambient", a.ambient, b.ambient},
                                    {"diffuse", a.diffuse, b.diffuse}, {"specular", a.specular, b.specular}}) {
+    if (!terms && (name == std::string("ambient") || name == std::string("diffuse") || name == std::string("specular")))
+      continue;
     const std::string d = doubles(name, x, y);
     if (!d.empty()) return d;
   }
@@ -93,7 +95,8 @@ TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
       // What the runs computed of the loose band, and the rest of it: the full image's bits
       completed += unknown - static_cast<std::size_t>(std::count(lazy.loose_known.begin(), lazy.loose_known.end(), 0));
       ref::complete_loose(c.scene, lazy, std::vector<std::uint8_t>(lazy.coverage.size(), 1));
-      EXPECT_EQ(first_difference(lanes, lazy), "") << c.name << " (loose band completed)";
+      EXPECT_EQ(first_difference(lanes, lazy, false), "") << c.name << " (loose band completed)";
+      EXPECT_TRUE(lazy.ambient.empty() && lazy.diffuse.empty() && lazy.specular.empty()) << c.name;
     }
   }
   // The library exercises the lanes: per-fragment cases, cases with undefined pixels, mutants

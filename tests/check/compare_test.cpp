@@ -97,14 +97,23 @@ TEST(Compare, TheLooseBandIsReadOnlyOutsideTheTightBandAndNeverGuessed) {
   } catch (const std::logic_error& e) {
     EXPECT_NE(std::string(e.what()).find("(12, 11)"), std::string::npos) << e.what();
   }
-  // Unknown only where the run stays inside the tight band: the same result as the full image
+  // Or, asked to, marked for the caller to compute: that pixel alone
+  std::vector<std::uint8_t> marked;
+  (void)compare(lazy, p.act, p.covered, Target::rgba32f, band, &marked);
+  ASSERT_EQ(marked.size(), lazy.coverage.size());
+  EXPECT_EQ(std::count(marked.begin(), marked.end(), 1), 1);
+  EXPECT_EQ(marked[warn], 1);
+  // Unknown only where the run stays inside the tight band: the same result as the full image,
+  // and nothing marked
   lazy.loose_known[warn] = 1;
   for (std::size_t i = 0; i < lazy.coverage.size(); ++i)
     if (!need[i] && lazy.coverage[i] == Coverage::full) {
       lazy.loose_known[i] = 0;
       for (std::size_t k = 4 * i; k < 4 * i + 4; ++k) lazy.loose_lo[k] = lazy.lo[k], lazy.loose_hi[k] = lazy.hi[k];
     }
-  const CompareResult r = compare(lazy, p.act, p.covered, Target::rgba32f, band);
+  marked.clear();
+  const CompareResult r = compare(lazy, p.act, p.covered, Target::rgba32f, band, &marked);
+  EXPECT_TRUE(marked.empty());
   EXPECT_EQ(r.verdict, full.verdict);
   EXPECT_EQ(r.over_fail, full.over_fail);
   EXPECT_EQ(r.over_warn, full.over_warn);

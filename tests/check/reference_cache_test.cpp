@@ -102,6 +102,15 @@ TEST(ReferenceCache, AnImageWhoseLooseBandIsMadeOnDemandReadsBackAndCompletes) {
   EXPECT_FALSE(hit);
   const std::size_t n = first.coverage.size();
   ASSERT_EQ(first.loose_known.size(), n);
+  // Stored before any of its loose band is computed: no loose arrays, and none read back
+  EXPECT_TRUE(first.loose_lo.empty() && first.loose_hi.empty());
+  {
+    ref::Expected fresh = cached_expected_image(cache, c, hit, note, 0.0, false, true);
+    ASSERT_TRUE(hit) << note;
+    EXPECT_TRUE(fresh.loose_lo.empty() && fresh.value == first.value && fresh.lo == first.lo && fresh.hi == first.hi);
+    EXPECT_TRUE(fresh.loose_known == first.loose_known);
+    EXPECT_TRUE(fresh.ambient.empty());  // a verdict reads no per-term image
+  }
   // Half the image's loose band, before it goes in the cache
   std::vector<std::uint8_t> top(n, 0);
   std::fill(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(n / 2), 1);

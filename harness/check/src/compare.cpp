@@ -63,7 +63,7 @@ std::vector<std::uint8_t> outside_tight_band(const ref::Expected& ex, const Imag
 }
 
 CompareResult compare(const ref::Expected& ex, const Image& act, const std::vector<std::uint8_t>& covered,
-                      Target target, const Tolerance& tol) {
+                      Target target, const Tolerance& tol, std::vector<std::uint8_t>* need_loose) {
   CompareResult r;
   const bool unorm = target == Target::rgba8;
   const double scale = unorm ? 255.0 : 1.0;
@@ -78,7 +78,9 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
   double sum = 0.0, sum_sq = 0.0, sum_sq01 = 0.0, band_sum = 0.0;
   std::size_t samples = 0;
   const bool band_mode = tol.mode == ToleranceMode::band;
-  const bool have_band = ex.lo.size() == ex.value.size() && ex.loose_lo.size() == ex.value.size();
+  // (the loose band may be left to demand: Expected::loose_known)
+  const bool have_band =
+      ex.lo.size() == ex.value.size() && (ex.loose_lo.size() == ex.value.size() || !ex.loose_known.empty());
   PixelError worst_fail, worst_warn;  // band mode: farthest outside the loose, the tight band
   std::vector<PixelError> per_pixel_worst;
   for (std::size_t i = 0; i < n; ++i) {
@@ -122,11 +124,15 @@ CompareResult compare(const ref::Expected& ex, const Image& act, const std::vect
       const double q = stored(a, unorm);
       const double te = std::isfinite(a) ? std::max({tb.lo - q, q - tb.hi, 0.0}) * scale : HUGE_VAL;
       // The loose band, read only outside the tight one (which it contains): where it was left
-      // to be computed on demand, complete_loose must have made it (outside_tight_band)
+      // to be computed on demand, it must have been made (ref::complete_loose), or is asked for
       double le = 0.0;
-      if (te > 0.0 && have_band && band_mode) {
-        if (!ref::loose_known(ex, i))
+      if (te > 0.0 && have_band && band_mode && !ref::loose_known(ex, i)) {
+        if (!need_loose)
           throw std::logic_error(fmt::format("compare: the loose band at ({}, {}) was not computed", x, y));
+        if (need_loose->empty()) need_loose->assign(n, 0);
+        (*need_loose)[i] = 1;
+        le = te;  // a placeholder: this result is made again
+      } else if (te > 0.0 && have_band && band_mode) {
         const CodeBand lb = unorm ? quantise_band(ex.loose_lo[k], ex.loose_hi[k], true)
                                   : CodeBand{ex.loose_lo[k], ex.loose_hi[k]};
         le = std::isfinite(a) ? std::max({lb.lo - q, q - lb.hi, 0.0}) * scale : HUGE_VAL;

@@ -95,10 +95,10 @@ std::uint64_t checksum(const char* p, std::size_t n, std::uint64_t seed = 0) {
 constexpr std::size_t kPerPixel = 20;
 std::vector<double> ref::Expected::*const kPlanes[5] = {&ref::Expected::value, &ref::Expected::lo, &ref::Expected::hi,
                                                         &ref::Expected::loose_lo, &ref::Expected::loose_hi};
-// The planes stored for a pixel: all five, or where its loose band is still to be computed (it
-// holds the tight band: the image's loose_known), the first three
-std::size_t planes_at(const std::vector<std::uint8_t>& loose_known, std::size_t i) {
-  return loose_known.empty() || loose_known[i] ? 5 : 3;
+// The planes stored for a pixel: all five, or where the image has no loose arrays yet or its
+// loose band is still to be computed there (the image's loose_known), the first three
+std::size_t planes_at(bool loose_arrays, const std::vector<std::uint8_t>& loose_known, std::size_t i) {
+  return loose_arrays && (loose_known.empty() || loose_known[i]) ? 5 : 3;
 }
 
 // The payload keeps what the verdict needs (value, both bands, coverage, undefined flags, which
@@ -111,11 +111,13 @@ std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear) {
   o.put(static_cast<std::int32_t>(ex.width)), o.put(static_cast<std::int32_t>(ex.height)), o.put4(clear);
   std::vector<std::uint8_t> explicit_px(px, 0), cov(px);
   std::size_t n_explicit = 0;
+  const bool loose_arrays = ex.loose_lo.size() == ex.value.size();
   for (std::size_t i = 0; i < px; ++i) {
     cov[i] = static_cast<std::uint8_t>(ex.coverage[i]);
     bool background = ex.coverage[i] == ref::Coverage::none;
     for (std::size_t c = 0; c < 4 && background; ++c)
-      for (const auto plane : kPlanes) background = background && (ex.*plane)[4 * i + c] == clear[static_cast<int>(c)];
+      for (std::size_t p = 0; p < (loose_arrays ? 5u : 3u); ++p)
+        background = background && (ex.*kPlanes[p])[4 * i + c] == clear[static_cast<int>(c)];
     explicit_px[i] = background ? 0 : 1;
     n_explicit += explicit_px[i];
   }
@@ -123,16 +125,17 @@ std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear) {
   o.vec(ex.undefined);
   o.vec(explicit_px);
   o.vec(ex.loose_known);
+  o.put(static_cast<std::uint8_t>(loose_arrays));
   o.put(static_cast<std::uint64_t>(n_explicit));
   std::size_t doubles = 0;
   for (std::size_t i = 0; i < px; ++i)
-    if (explicit_px[i]) doubles += 4 * planes_at(ex.loose_known, i);
+    if (explicit_px[i]) doubles += 4 * planes_at(loose_arrays, ex.loose_known, i);
   const std::size_t at = o.b.size();
   o.b.resize(at + doubles * sizeof(double));
   char* d = o.b.data() + at;
   for (std::size_t i = 0; i < px; ++i) {
     if (!explicit_px[i]) continue;
-    const std::size_t planes = planes_at(ex.loose_known, i);
+    const std::size_t planes = planes_at(loose_arrays, ex.loose_known, i);
     double tmp[kPerPixel];
     for (std::size_t p = 0; p < planes; ++p)
       for (std::size_t c = 0; c < 4; ++c) tmp[4 * p + c] = (ex.*kPlanes[p])[4 * i + c];
@@ -157,19 +160,23 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
   r.vec(ex.undefined, px);
   r.vec(explicit_px, px);
   r.vec(ex.loose_known, px);
+  const auto arrays_flag = r.get<std::uint8_t>();
+  const bool loose_arrays = arrays_flag == 1;
   const auto n_explicit = r.get<std::uint64_t>();
-  if (!r.ok || cov.size() != px || explicit_px.size() != px || n_explicit > px ||
-      (!ex.loose_known.empty() && ex.loose_known.size() != px))
+  if (!r.ok || cov.size() != px || explicit_px.size() != px || n_explicit > px || arrays_flag > 1 ||
+      (!ex.loose_known.empty() && ex.loose_known.size() != px) || (!loose_arrays && ex.loose_known.empty()))
     return false;
   std::size_t doubles = 0, counted = 0;
   for (std::size_t i = 0; i < px; ++i) {
     if (explicit_px[i] > 1 || (!ex.loose_known.empty() && ex.loose_known[i] > 1)) return false;
-    if (explicit_px[i]) doubles += 4 * planes_at(ex.loose_known, i), ++counted;
+    if (explicit_px[i]) doubles += 4 * planes_at(loose_arrays, ex.loose_known, i), ++counted;
   }
   if (counted != n_explicit || r.at + doubles * sizeof(double) > payload.size()) return false;
   // One pass over the pixels: each written from its stored values or the clear colour
-  double* planes[5];
-  for (std::size_t p = 0; p < 5; ++p) {
+  // Without loose arrays (every loose band still to be computed), three planes
+  const std::size_t n_planes = loose_arrays ? 5 : 3;
+  double* planes[5] = {};
+  for (std::size_t p = 0; p < n_planes; ++p) {
     (ex.*kPlanes[p]).resize(4 * px);
     planes[p] = (ex.*kPlanes[p]).data();
   }
@@ -181,12 +188,12 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
     ex.coverage[i] = static_cast<ref::Coverage>(cov[i]);
     if (explicit_px[i]) {
       // 20 or 12 doubles, not aligned: by memcpy; a loose band still to be computed is the tight
-      const std::size_t stored = planes_at(ex.loose_known, i);
-      for (std::size_t p = 0; p < 5; ++p)
+      const std::size_t stored = planes_at(loose_arrays, ex.loose_known, i);
+      for (std::size_t p = 0; p < n_planes; ++p)
         std::memcpy(planes[p] + 4 * i, d + 4 * (p < stored ? p : p - 2) * sizeof(double), 4 * sizeof(double));
       d += 4 * stored * sizeof(double);
     } else {
-      for (std::size_t p = 0; p < 5; ++p) std::memcpy(planes[p] + 4 * i, background, sizeof background);
+      for (std::size_t p = 0; p < n_planes; ++p) std::memcpy(planes[p] + 4 * i, background, sizeof background);
     }
   }
   r.at += doubles * sizeof(double);

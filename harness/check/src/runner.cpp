@@ -339,18 +339,21 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, ref::Expected& ex, co
     const auto t1 = Clock::now();
     const Frame frame = renderer.draw(prog, profile, c.scene, t);
     r.time.draw = since(t1);
-    // The loose band where the comparator will read it, if it was left to be computed on demand
-    if (!ex.loose_known.empty() && r.tolerance.mode == ToleranceMode::band) {
-      const auto tl = Clock::now();
-      ref::complete_loose(c.scene, ex, outside_tight_band(ex, frame.color, t));
-      r.time.reference += since(tl);
-    }
     const auto t2 = Clock::now();
-    r.cmp = compare(ex, frame.color, frame.covered, t, r.tolerance);
+    // Where the image lies outside the tight band and the loose band was left to be computed on
+    // demand, it is computed there, and the comparison made again
+    std::vector<std::uint8_t> need_loose;
+    r.cmp = compare(ex, frame.color, frame.covered, t, r.tolerance, &need_loose);
+    if (!need_loose.empty()) {
+      const auto tl = Clock::now();
+      ref::complete_loose(c.scene, ex, need_loose);
+      r.time.reference += since(tl);
+      r.cmp = compare(ex, frame.color, frame.covered, t, r.tolerance);
+    }
     r.has_compare = true;
     r.verdict = r.cmp.verdict;
     r.reason = r.cmp.reason;
-    r.time.compare = since(t2);
+    r.time.compare = since(t2) - r.time.reference;
     if (write_images && !out_dir.empty() && wants_images(images, r)) {
       const auto t3 = Clock::now();
       const std::string rel = run_name + "/" + target_name(t);
@@ -473,6 +476,7 @@ ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader, boo
                                      bool loose_on_demand) {
   ref::RasterOptions ropt;
   ropt.loose = !loose_on_demand;
+  ropt.terms = !loose_on_demand;  // the runner's image: what a verdict reads
   if (vertex_snap_px > 0.0) {  // the GL's snap: coverage decided that much further either way, attributes moved
     ropt.edge_margin_px += vertex_snap_px;
     ropt.vertex_snap_px = vertex_snap_px;

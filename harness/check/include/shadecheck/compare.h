@@ -86,8 +86,11 @@ CodeBand quantise_band(double lo, double hi, bool loose);
 std::vector<std::uint8_t> outside_tight_band(const ref::Expected& expected, const Image& actual, Target target);
 
 // `covered`: 1 where GL produced a fragment. For RGBA8 the expected value is clamped to [0, 1]
-// before comparison, as a UNORM framebuffer stores it.
+// before comparison, as a UNORM framebuffer stores it. A loose band the comparison needs and
+// `expected` lacks (Expected::loose_known) is an error (std::logic_error), or, given
+// `need_loose`, marked there (per pixel; left empty where none is needed): the result is then
+// not to be used until the comparison is made again with those pixels' loose band computed.
 CompareResult compare(const ref::Expected& expected, const Image& actual, const std::vector<std::uint8_t>& covered,
-                      Target target, const Tolerance& tol);
+                      Target target, const Tolerance& tol, std::vector<std::uint8_t>* need_loose = nullptr);
 
 }  // namespace shadecheck

@@ -91,6 +91,9 @@ struct RasterOptions {
   // value lies outside the tight band, and a run that passes has none, so the loose band's
   // kernel (about as costly as the tight band's) is left out of every image that passes.
   bool loose = true;
+  // The per-term images (Expected::ambient, diffuse, specular), which grading reads; a verdict
+  // does not
+  bool terms = true;
   // Resolve only the pixels marked 1 here (image order, top row first; complete_loose); others
   // keep the background. Null: every pixel.
   const std::vector<std::uint8_t>* only = nullptr;
@@ -107,8 +110,9 @@ struct Expected {
   // `value` where no band was computed (background, partial pixels, bands off).
   std::vector<double> lo, hi;
   std::vector<double> loose_lo, loose_hi;
-  // RasterOptions::loose off: per pixel, 0 where the loose band is still to be computed (it holds
-  // the tight band meanwhile, which it contains); empty: known everywhere. complete_loose fills it.
+  // RasterOptions::loose off: per pixel, 0 where the loose band is still to be computed (the
+  // loose arrays are empty until complete_loose first makes them; then they hold the tight band
+  // there, which the loose band contains); empty: known everywhere.
   std::vector<std::uint8_t> loose_known;
   std::size_t loose_made = 0;  // pixels complete_loose has computed into it (what a cache re-stores)
   // The options it was made with (complete_loose makes the rest of it with them)
@@ -120,7 +124,7 @@ struct Expected {
   // of the model lies within that bound (the linearisation does not hold there). Empty otherwise.
   std::vector<double> fo_lo, fo_hi;
   std::vector<std::uint8_t> fo_kink;
-  // Per-term images (RGB), for attribution of a student's image to terms.
+  // Per-term images (RGB), for attribution of a student's image to terms (RasterOptions::terms).
   std::vector<double> ambient, diffuse, specular;
   Effects effects;
 
@@ -138,7 +142,9 @@ MaterialT<double> scene_material(const Scene& scene, const dvec4& color);
 Expected render(const Scene& scene, const RasterOptions& options = {});
 
 // Whether the loose band is known at pixel i (image order).
-inline bool loose_known(const Expected& ex, std::size_t i) { return ex.loose_known.empty() || ex.loose_known[i] != 0; }
+inline bool loose_known(const Expected& ex, std::size_t i) {
+  return ex.loose_known.empty() || (ex.loose_known[i] != 0 && ex.loose_lo.size() == ex.lo.size());
+}
 
 // Computes the loose band of `ex` (rendered from `scene` with RasterOptions::loose off) at the
 // pixels marked 1 in `want` (image order) where it is not known yet, with the options `ex` was
