@@ -1,8 +1,11 @@
 // libFuzzer target: the reference cache's entry parser (reference_cache.h), on damaged payloads.
 // Random bytes would never pass an entry's checksum, so the input is read as edits of a sound
-// payload (a small library case's expected image): a length to cut it to, then (offset, byte)
-// pairs written over it. A payload the parser accepts must be a usable image: every plane and
-// flag array the size of the image.
+// payload (a small library case's expected image: the full one, or the runner's with its loose
+// band computed at half the pixels, by the first byte's parity): a length to cut it to, then
+// (offset, byte) pairs written over it. A payload the parser accepts must be a usable image:
+// every plane and flag array the size of the image, the loose arrays absent only where the
+// record of known pixels says some are still to be computed.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -12,19 +15,24 @@
 #include "shadecheck/runner.h"
 
 namespace {
-const std::string& sound_payload() {
-  static const std::string p = [] {
+const std::string& sound_payload(bool lazy) {
+  static const std::array<std::string, 2> p = [] {
     shadecheck::Suite suite = shadecheck::load_suite({SHADECHECK_SOURCE_DIR "/cases/sphere/coarse_per_vertex.toml"});
     shadecheck::CaseSpec& c = suite.cases.at(0);
     c.scene.width = c.scene.height = 24;  // small: the parser, not the reference, is under test
-    return shadecheck::expected_payload(shadecheck::expected_image(c), c.scene.clear_color);
+    shadecheck::ref::Expected half = shadecheck::expected_image(c, false, false, 0.0, true);
+    std::vector<std::uint8_t> want(half.coverage.size(), 0);
+    for (std::size_t i = 0; i < want.size(); i += 2) want[i] = 1;
+    shadecheck::ref::complete_loose(c.scene, half, want);
+    return std::array<std::string, 2>{shadecheck::expected_payload(shadecheck::expected_image(c), c.scene.clear_color),
+                                      shadecheck::expected_payload(half, c.scene.clear_color)};
   }();
-  return p;
+  return p[lazy ? 1 : 0];
 }
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::string payload = sound_payload();
+  std::string payload = sound_payload(size > 0 && (data[0] & 1) != 0);
   std::size_t at = 0;
   if (size >= 4) {  // the length to keep, as a fraction of the payload's
     const std::uint32_t cut = static_cast<std::uint32_t>(data[0]) | static_cast<std::uint32_t>(data[1]) << 8 |
@@ -39,8 +47,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   shadecheck::ref::Expected ex;
   if (shadecheck::expected_from_payload(payload, ex)) {
     const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
-    if (ex.value.size() != 4 * px || ex.lo.size() != 4 * px || ex.hi.size() != 4 * px || ex.loose_lo.size() != 4 * px ||
-        ex.loose_hi.size() != 4 * px || ex.coverage.size() != px || (!ex.undefined.empty() && ex.undefined.size() != px))
+    const bool loose_arrays = ex.loose_lo.size() == 4 * px && ex.loose_hi.size() == 4 * px;
+    const bool loose_left = ex.loose_lo.empty() && ex.loose_hi.empty() && ex.loose_known.size() == px;
+    if (ex.value.size() != 4 * px || ex.lo.size() != 4 * px || ex.hi.size() != 4 * px || !(loose_arrays || loose_left) ||
+        (!ex.loose_known.empty() && ex.loose_known.size() != px) || ex.coverage.size() != px ||
+        (!ex.undefined.empty() && ex.undefined.size() != px))
       __builtin_trap();
     for (const shadecheck::ref::Coverage c : ex.coverage)
       if (static_cast<int>(c) > 2) __builtin_trap();
