@@ -988,10 +988,10 @@ class Rasterizer {
       flush(*lanes_t, ex.lo, ex.hi, ex.undefined);
       flush(*lanes_l, ex.loose_lo, ex.loose_hi, loose_undef);
     }
-    // The loose band contains the tight one: where it is still to be computed it holds the tight
-    // band, where its arithmetic may reach an undefined operation it is the tight band, and
-    // elsewhere it takes in the tight band (the two are computed apart; the hull keeps a value
-    // inside the tight band from ever lying outside the loose one)
+    // The loose band contains the tight one: where its arithmetic may reach an undefined
+    // operation it is the tight band, and elsewhere it takes in the tight band (the two are
+    // computed apart; the hull keeps a value inside the tight band from ever lying outside the
+    // loose one)
     if (bands_ && loose_arrays) {
       for (int py = row0; py < row1; ++py) {
         const std::size_t first = static_cast<std::size_t>(s_.height - 1 - py) * static_cast<std::size_t>(s_.width);

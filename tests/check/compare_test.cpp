@@ -84,7 +84,16 @@ TEST(Compare, TheLooseBandIsReadOnlyOutsideTheTightBandAndNeverGuessed) {
   EXPECT_EQ(full.verdict, Verdict::fail);
   EXPECT_EQ(full.over_fail, 1u);
   EXPECT_EQ(full.over_warn, 2u);
-  const std::vector<std::uint8_t> need = outside_tight_band(p.ex, p.act, Target::rgba32f);
+  // The pixels whose loose band compare asks for when none is known: those outside the tight band
+  const auto asked_for = [&](Target t) {
+    ref::Expected none = p.ex;
+    none.loose_known.assign(none.coverage.size(), 0);
+    std::vector<std::uint8_t> need;
+    (void)compare(none, p.act, p.covered, t, band, &need);
+    need.resize(none.coverage.size(), 0);
+    return need;
+  };
+  const std::vector<std::uint8_t> need = asked_for(Target::rgba32f);
   EXPECT_EQ(std::count(need.begin(), need.end(), 1), 2);
   EXPECT_TRUE(need[warn] && need[out] && !need[inside]);
   // Unknown where the run needs it: refused, naming the pixel
@@ -120,7 +129,7 @@ TEST(Compare, TheLooseBandIsReadOnlyOutsideTheTightBandAndNeverGuessed) {
   EXPECT_EQ(r.max_band_use, full.max_band_use);
   EXPECT_EQ(r.reason, full.reason);
   // RGBA8: the same pixels, by the stored codes
-  EXPECT_EQ(outside_tight_band(p.ex, p.act, Target::rgba8)[inside], 0);
+  EXPECT_EQ(asked_for(Target::rgba8)[inside], 0);
   // A threshold tolerance reads no band: nothing refused
   lazy.loose_known.assign(lazy.coverage.size(), 0);
   EXPECT_EQ(compare(lazy, p.act, p.covered, Target::rgba32f, threshold(1e-2)).verdict, Verdict::pass);

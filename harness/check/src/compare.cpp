@@ -44,24 +44,6 @@ double stored(double a, bool unorm) { return unorm ? std::round(a * 255.0) / 255
 
 }  // namespace
 
-std::vector<std::uint8_t> outside_tight_band(const ref::Expected& ex, const Image& act, Target target) {
-  const std::size_t n = ex.coverage.size();
-  std::vector<std::uint8_t> out(n, 0);
-  if (act.width != ex.width || act.height != ex.height || ex.lo.size() != ex.value.size()) return out;
-  const bool unorm = target == Target::rgba8;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (ex.coverage[i] != ref::Coverage::full || (!ex.undefined.empty() && ex.undefined[i])) continue;
-    for (std::size_t k = 4 * i; k < 4 * i + 4 && !out[i]; ++k) {
-      const double e = unorm ? std::clamp(ex.value[k], 0.0, 1.0) : ex.value[k];
-      const double a = static_cast<double>(act.rgba[k]);
-      const CodeBand tb = tight_band(ex, k, e, unorm, true);
-      const double q = stored(a, unorm);
-      out[i] = !std::isfinite(a) || q < tb.lo || q > tb.hi;
-    }
-  }
-  return out;
-}
-
 CompareResult compare(const ref::Expected& ex, const Image& act, const std::vector<std::uint8_t>& covered,
                       Target target, const Tolerance& tol, std::vector<std::uint8_t>* need_loose) {
   CompareResult r;

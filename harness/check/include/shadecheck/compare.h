@@ -80,11 +80,6 @@ struct CodeBand {
 };
 CodeBand quantise_band(double lo, double hi, bool loose);
 
-// Per pixel (image order), 1 where a compared pixel of `actual` lies outside its tight band on
-// some channel: the pixels where compare reads the loose band (which an expected image made with
-// RasterOptions::loose off must have there first: ref::complete_loose).
-std::vector<std::uint8_t> outside_tight_band(const ref::Expected& expected, const Image& actual, Target target);
-
 // `covered`: 1 where GL produced a fragment. For RGBA8 the expected value is clamped to [0, 1]
 // before comparison, as a UNORM framebuffer stores it. A loose band the comparison needs and
 // `expected` lacks (Expected::loose_known) is an error (std::logic_error), or, given
