@@ -246,11 +246,15 @@ TEST(IntakeFaults, KillNineOfTheGraderMidBatchLeavesTheFinishedSubmissionsOnDisk
     execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
     _exit(127);
   }
+  // Kill once the gradebook lists the fourth submission: its row is written after its results.json,
+  // so waiting for the results alone races the row
+  const auto listed = [&] { return fs::exists(out + "/gradebook.csv") && read(out + "/gradebook.csv").find("\ns13,") != std::string::npos; };
   const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(out + "/s13/results.json") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  while (!listed() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   kill(pid, SIGKILL);
   waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(listed()) << "the grader never listed s13";
   // Every finished submission has its results and the gradebook lists it; none is half-written
   const std::map<std::string, double> s = scores(out + "/gradebook.csv");
   EXPECT_GE(s.size(), 4u);
