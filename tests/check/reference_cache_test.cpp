@@ -23,6 +23,7 @@ TEST(ReferenceCache, EveryLibraryCaseReadsBackExactlyAsComputed) {
   testing::TempDir dir;
   const ReferenceCache cache{dir.str() + "/cache"};
   std::set<std::string> keys;
+  ref::Expected previous;  // the case before's image, with its per-term images: lent to the next read
   for (const CaseSpec& c : suite.cases) {
     const ref::Expected ex = expected_image(c);
     const std::string key = expected_image_key(c);
@@ -39,6 +40,17 @@ TEST(ReferenceCache, EveryLibraryCaseReadsBackExactlyAsComputed) {
     EXPECT_TRUE(back.coverage == ex.coverage) << c.name;
     EXPECT_TRUE(back.undefined == ex.undefined) << c.name;
     EXPECT_EQ(back.effects.describe(), ex.effects.describe()) << c.name;
+    // Read into the arrays of another image (another size, stale values, arrays the entry does
+    // not have): the same image, nothing of the other left
+    ref::Expected lent;
+    ASSERT_TRUE(load_expected(cache, key, lent, note, &previous)) << c.name << ": " << note;
+    EXPECT_TRUE(lent.value == ex.value && lent.lo == ex.lo && lent.hi == ex.hi && lent.loose_lo == ex.loose_lo &&
+                lent.loose_hi == ex.loose_hi && lent.coverage == ex.coverage && lent.undefined == ex.undefined &&
+                lent.loose_known == ex.loose_known && lent.width == ex.width && lent.height == ex.height)
+        << c.name;
+    EXPECT_TRUE(lent.ambient.empty() && lent.diffuse.empty() && lent.specular.empty() && lent.fo_lo.empty()) << c.name;
+    EXPECT_TRUE(previous.value.empty() && previous.ambient.empty()) << c.name;  // given up, whatever it held
+    previous = ex;
   }
   // Cases whose scenes are the same share a key; the library has far more scenes than that
   EXPECT_GE(keys.size(), suite.cases.size() - 10);
@@ -57,8 +69,11 @@ TEST(ReferenceCache, EveryLibraryCaseReadsBackExactlyAsComputed) {
   fs::resize_file(path, fs::file_size(path) / 2);
   ref::Expected back;
   std::string note;
-  EXPECT_FALSE(load_expected(cache, k0, back, note));
+  const ref::Expected before = back;
+  ref::Expected spare = expected_image(suite.cases.back());
+  EXPECT_FALSE(load_expected(cache, k0, back, note, &spare));
   EXPECT_NE(note.find("ignored (truncated)"), std::string::npos) << note;
+  EXPECT_TRUE(back.value == before.value && back.lo == before.lo && back.coverage == before.coverage);  // untouched
   std::ofstream(path, std::ios::binary) << "not an entry";
   EXPECT_FALSE(load_expected(cache, k0, back, note));
   EXPECT_NE(note.find("not a shadecheck reference cache entry"), std::string::npos) << note;
@@ -105,7 +120,8 @@ TEST(ReferenceCache, AnImageWhoseLooseBandIsMadeOnDemandReadsBackAndCompletes) {
   // Stored before any of its loose band is computed: no loose arrays, and none read back
   EXPECT_TRUE(first.loose_lo.empty() && first.loose_hi.empty());
   {
-    ref::Expected fresh = cached_expected_image(cache, c, hit, note, 0.0, false, true);
+    ref::Expected full_image = expected_image(c);  // loose arrays, per-term images: none of them survives
+    ref::Expected fresh = cached_expected_image(cache, c, hit, note, 0.0, false, true, &full_image);
     ASSERT_TRUE(hit) << note;
     EXPECT_TRUE(fresh.loose_lo.empty() && fresh.value == first.value && fresh.lo == first.lo && fresh.hi == first.hi);
     EXPECT_TRUE(fresh.loose_known == first.loose_known);

@@ -4,11 +4,13 @@
 // band computed at half the pixels, by the first byte's parity): a length to cut it to, then
 // (offset, byte) pairs written over it. A payload the parser accepts must be a usable image:
 // every plane and flag array the size of the image, the loose arrays absent only where the
-// record of known pixels says some are still to be computed.
+// record of known pixels says some are still to be computed. Each is read into the arrays of the
+// image accepted before it, as the runner reads one case's image into the previous one's.
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 
 #include "shadecheck/case_file.h"
 #include "shadecheck/reference_cache.h"
@@ -44,8 +46,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::size_t off = (static_cast<std::size_t>(data[at]) | static_cast<std::size_t>(data[at + 1]) << 8) * 7 % payload.size();
     payload[off] = static_cast<char>(data[at + 2]);
   }
+  // Read, as the runner does, into the arrays of the image read before (another size, stale values)
+  static shadecheck::ref::Expected recycled;
   shadecheck::ref::Expected ex;
-  if (shadecheck::expected_from_payload(payload, ex)) {
+  if (shadecheck::expected_from_payload(payload, ex, &recycled)) {
     const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
     const bool loose_arrays = ex.loose_lo.size() == 4 * px && ex.loose_hi.size() == 4 * px;
     const bool loose_left = ex.loose_lo.empty() && ex.loose_hi.empty() && ex.loose_known.size() == px;
@@ -55,6 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       __builtin_trap();
     for (const shadecheck::ref::Coverage c : ex.coverage)
       if (static_cast<int>(c) > 2) __builtin_trap();
+    recycled = std::move(ex);
   }
   return 0;
 }

@@ -148,6 +148,8 @@ std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear) {
   return o.b;
 }
 
+// Into `ex`, a fresh image, or one whose arrays came from a recycled one: every element of every
+// array kept is written below, and the arrays the payload does not hold are emptied
 bool expected_of(std::string_view payload, ref::Expected& ex) {
   Reader r{payload};
   ex.width = r.get<std::int32_t>(), ex.height = r.get<std::int32_t>();
@@ -180,6 +182,7 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
     (ex.*kPlanes[p]).resize(4 * px);
     planes[p] = (ex.*kPlanes[p]).data();
   }
+  for (std::size_t p = n_planes; p < 5; ++p) (ex.*kPlanes[p]).clear();
   const double background[4] = {clear.x, clear.y, clear.z, clear.w};
   const char* d = payload.data() + r.at;
   ex.coverage.resize(px);
@@ -208,8 +211,16 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
 }  // namespace
 
 std::string expected_payload(const ref::Expected& ex, const ref::dvec4& clear) { return payload_of(ex, clear); }
-bool expected_from_payload(std::string_view payload, ref::Expected& out) {
+bool expected_from_payload(std::string_view payload, ref::Expected& out, ref::Expected* recycle) {
   ref::Expected ex;
+  if (recycle) {
+    // The arrays the payload fills, with their memory; the rest of the image stays fresh
+    for (std::vector<double> ref::Expected::*plane : kPlanes) (ex.*plane).swap((*recycle).*plane);
+    ex.coverage.swap(recycle->coverage);
+    ex.undefined.swap(recycle->undefined);
+    ex.loose_known.swap(recycle->loose_known);
+    *recycle = ref::Expected{};
+  }
   if (!expected_of(payload, ex)) return false;
   out = std::move(ex);
   return true;
@@ -260,7 +271,8 @@ std::string expected_image_key(const CaseSpec& c, bool mediump_shader, double ve
                      checksum(k.b.data(), k.b.size(), 0x9e3779b97f4a7c15ull));
 }
 
-bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Expected& out, std::string& note) {
+bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Expected& out, std::string& note,
+                   ref::Expected* recycle) {
   note.clear();
   if (cache.dir.empty()) return false;
   const fs::path path = entry_path(cache, key);
@@ -273,8 +285,18 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   const std::streamoff length = in.tellg();
   if (!in || length < 0 || length > (std::streamoff{1} << 34)) return ignored("it cannot be read");
-  // Read once, into memory nothing initialises first, and parsed in place
-  const std::unique_ptr<char[]> buffer(new char[static_cast<std::size_t>(length)]);
+  // Read once, into memory nothing initialises first, kept for the next entry this thread reads
+  // (a warm run reads one after another: the same pages, no faults) unless it is large, and
+  // parsed in place
+  thread_local std::unique_ptr<char[]> buffer;
+  thread_local std::size_t capacity = 0;
+  constexpr std::size_t kKept = std::size_t{64} << 20;
+  if (static_cast<std::size_t>(length) > capacity || capacity > kKept) {
+    buffer.reset();
+    capacity = 0;
+    buffer.reset(new char[static_cast<std::size_t>(length)]);
+    capacity = static_cast<std::size_t>(length);
+  }
   in.seekg(0);
   in.read(buffer.get(), length);
   if (!in) return ignored("it cannot be read");
@@ -290,7 +312,7 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
   const auto size = r.get<std::uint64_t>(), sum = r.get<std::uint64_t>();
   if (!r.ok || size != file.size() - r.at) return ignored("truncated");
   if (checksum(file.data() + r.at, static_cast<std::size_t>(size)) != sum) return ignored("its checksum does not match");
-  if (!expected_from_payload(file.substr(r.at), out)) return ignored("its contents are malformed");
+  if (!expected_from_payload(file.substr(r.at), out, recycle)) return ignored("its contents are malformed");
   return true;
 }
 
@@ -338,13 +360,14 @@ std::string store_expected(const ReferenceCache& cache, const std::string& key, 
 }
 
 ref::Expected cached_expected_image(const ReferenceCache& cache, const CaseSpec& c, bool& hit, std::string& note,
-                                    double vertex_snap_px, bool mediump_shader, bool loose_on_demand) {
+                                    double vertex_snap_px, bool mediump_shader, bool loose_on_demand,
+                                    ref::Expected* recycle) {
   hit = false;
   note.clear();
   if (cache.dir.empty()) return expected_image(c, mediump_shader, false, vertex_snap_px, loose_on_demand);
   const std::string key = expected_image_key(c, mediump_shader, vertex_snap_px, loose_on_demand);
   ref::Expected ex;
-  if (load_expected(cache, key, ex, note)) {
+  if (load_expected(cache, key, ex, note, recycle)) {
     hit = true;
     // What complete_loose renders the rest with (the payload holds pixels, not options)
     ex.options = reference_options(c, mediump_shader, false, vertex_snap_px, loose_on_demand);

@@ -442,7 +442,10 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
         keep(slot);
         const auto tr = Clock::now();
         std::string note;
-        slot.ex = cached_expected_image(opt.reference_cache, c, from_cache, note, renderer.vertex_snap_px(), mediump, true);
+        // The previous case's image lends its arrays to this one's read from the cache
+        ref::Expected previous = std::move(slot.ex);
+        slot.ex = cached_expected_image(opt.reference_cache, c, from_cache, note, renderer.vertex_snap_px(), mediump, true,
+                                        &previous);
         if (!note.empty()) std::cerr << "shadecheck: note: " + terminal_safe(note) + "\n";
         ref_seconds = since(tr);
         slot.c = job.c;

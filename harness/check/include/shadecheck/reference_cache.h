@@ -31,8 +31,12 @@ std::string expected_image_key(const CaseSpec& c, bool mediump_shader = false, d
 const char* reference_build_hash();
 
 // Reads the entry of `key` into `out`: true where it is there and sound; false where there is
-// none, or (with `note` set) where it was corrupt or foreign.
-bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Expected& out, std::string& note);
+// none, or (with `note` set) where it was corrupt or foreign; `out` is untouched then.
+// `recycle`: an image no longer wanted whose arrays the entry is read into (their memory already
+// in use: a warm run's reads cost no zero-filling and, in a worker process, no page faults);
+// its contents are gone afterwards, whatever the outcome.
+bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Expected& out, std::string& note,
+                   ref::Expected* recycle = nullptr);
 // Writes the entry (a temporary file renamed into place), then trims the folder to its cap.
 // Failures to write cost the cache its entry, never the run: they are returned as a note.
 // `clear`: the scene's clear colour, which background pixels hold (they are stored by a bit).
@@ -42,13 +46,14 @@ std::string store_expected(const ReferenceCache& cache, const std::string& key, 
 // load_expected runs on an entry whose checksum holds; the parser checks every size and index
 // itself (the fuzz target drives it with damaged payloads). `clear`: as for store_expected.
 std::string expected_payload(const ref::Expected& ex, const ref::dvec4& clear);
-bool expected_from_payload(std::string_view payload, ref::Expected& out);
+bool expected_from_payload(std::string_view payload, ref::Expected& out, ref::Expected* recycle = nullptr);
 
 // The expected image through the cache: loaded where a sound entry exists, else computed and
 // stored. `hit` says which; `note` carries what a user should hear (an entry ignored).
-// `vertex_snap_px`, `mediump_shader`, `loose_on_demand`: as for expected_image.
+// `vertex_snap_px`, `mediump_shader`, `loose_on_demand`: as for expected_image; `recycle`: as
+// for load_expected.
 ref::Expected cached_expected_image(const ReferenceCache& cache, const CaseSpec& c, bool& hit, std::string& note,
                                     double vertex_snap_px = 0.0, bool mediump_shader = false,
-                                    bool loose_on_demand = false);
+                                    bool loose_on_demand = false, ref::Expected* recycle = nullptr);
 
 }  // namespace shadecheck
