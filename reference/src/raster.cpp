@@ -462,6 +462,7 @@ class Rasterizer {
     struct Edge {
       std::int64_t x0, y0, dx, dy;
       double len;
+      double far;  // |E| beyond this: the centre is farther than the margin from the edge (no division)
       bool top_left;
       std::array<std::int64_t, 4> key;
       int side;
@@ -484,6 +485,8 @@ class Rasterizer {
       E.side = fwd ? 1 : -1;
     }
     const double margin = opt_.edge_margin_px * static_cast<double>(kSubpixel);
+    // E / len (rounded) compares with the margin as E with margin len, once E is a few ULPs past it
+    for (Edge& E : e) E.far = margin * E.len * (1.0 + 0x1p-50);
     std::int64_t minX = std::min({a.X, b.X, c.X}), maxX = std::max({a.X, b.X, c.X});
     std::int64_t minY = std::min({a.Y, b.Y, c.Y}), maxY = std::max({a.Y, b.Y, c.Y});
     const auto px_lo = [&](std::int64_t lo) {
@@ -536,7 +539,10 @@ class Rasterizer {
         int near_count = 0, near_i = -1;
         for (int i = 0; i < 3; ++i) {
           E[i] = e[i].dx * (Py - e[i].y0) - e[i].dy * (Px - e[i].x0);
-          const double dist = static_cast<double>(E[i]) / e[i].len;  // fixed-point units
+          const double Ed = static_cast<double>(E[i]);
+          if (Ed > e[i].far) continue;  // inside, beyond the margin (E > 0: inside by the exact rule too)
+          if (Ed < -e[i].far) { out = true; break; }  // outside, beyond it
+          const double dist = Ed / e[i].len;  // fixed-point units
           if (dist < -margin) { out = true; break; }
           if (dist <= margin) { sure = false; ++near_count; near_i = i; }
           if (E[i] < 0 || (E[i] == 0 && !e[i].top_left)) exact = false;
@@ -752,8 +758,8 @@ class Rasterizer {
   // The band over every candidate surface of a pixel, written into `lo` and `hi`.
   template <typename R>
   void pixel_band(const std::vector<const Entry*>& cand, const std::vector<VertexBand<R>>& vb,
-                  const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, std::size_t pix, std::vector<double>& lo,
-                  std::vector<double>& hi, bool& undefined) const {
+                  const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, std::size_t pix, Plane& lo,
+                  Plane& hi, bool& undefined) const {
     for (std::size_t k = 0; k < cand.size(); ++k) {
       const std::array<Band<R>, 4> b = evaluate_band(*cand[k], vb, L, kernel, undefined);
       for (std::size_t c = 0; c < 4; ++c) {
@@ -787,7 +793,7 @@ class Rasterizer {
   }
   // `undef`: per pixel, 1 where the band's arithmetic may reach an operation GLSL leaves undefined
   template <typename R>
-  void flush(LaneQueue<R>& q, std::vector<double>& lo, std::vector<double>& hi, std::vector<std::uint8_t>& undef) const {
+  void flush(LaneQueue<R>& q, Plane& lo, Plane& hi, std::vector<std::uint8_t>& undef) const {
     BandLaneBatch<R>& b = q.batch;
     if (b.n == 0) return;
     q.fn(b);
@@ -808,7 +814,7 @@ class Rasterizer {
   }
   template <typename R>
   void push(LaneQueue<R>& q, std::size_t pix, bool first, bool alt, const Vec3<Band<R>>& p, const Vec3<Band<R>>& n,
-            const Vec3<Band<R>>& color, std::vector<double>& lo, std::vector<double>& hi,
+            const Vec3<Band<R>>& color, Plane& lo, Plane& hi,
             std::vector<std::uint8_t>& undef) const {
     if (q.batch.n == kBandLanesMax) flush(q, lo, hi, undef);
     const int j = q.batch.n++;
@@ -823,7 +829,7 @@ class Rasterizer {
   // pixel_band for per-fragment scenes, on the lanes: the interpolation here, the kernel there
   template <typename R>
   void pixel_band_lanes(const std::vector<const Entry*>& cand, const std::vector<VertexBand<R>>& vb, LaneQueue<R>& q,
-                        std::size_t pix, std::vector<double>& lo, std::vector<double>& hi,
+                        std::size_t pix, Plane& lo, Plane& hi,
                         std::vector<std::uint8_t>& undef) const {
     for (std::size_t k = 0; k < cand.size(); ++k) {
       const FragmentBands<R> f = fragment_bands(*cand[k], vb);
@@ -853,16 +859,13 @@ class Rasterizer {
     const bool loose_arrays = !bands_ || opt_.loose;
     if (!loose_arrays) ex.loose_known.assign(n, 1);
     ex.coverage.assign(n, Coverage::none);
+    // The planes hold the clear colour where nothing covers a pixel: written by each thread over
+    // its own rows, below (with `only`, rows no thread resolves are left at zero: nobody reads them)
+    std::vector<Plane*> planes;
     if (shade_) {
-      ex.value.assign(4 * n, 0.0);
-      for (std::size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 4; ++c) ex.value[4 * i + static_cast<std::size_t>(c)] = s_.clear_color[c];
-      ex.lo = ex.value;
-      ex.hi = ex.value;
-      if (loose_arrays) {
-        ex.loose_lo = ex.value;
-        ex.loose_hi = ex.value;
-      }
+      planes = {&ex.value, &ex.lo, &ex.hi};
+      if (loose_arrays) planes.insert(planes.end(), {&ex.loose_lo, &ex.loose_hi});
+      for (Plane* p : planes) p->resize(4 * n);
       ex.undefined.assign(n, 0);
       if (opt_.terms) {
         ex.ambient.assign(3 * n, 0.0);
@@ -873,13 +876,21 @@ class Rasterizer {
     // Rows in bands over threads: each pixel is resolved from read-only entry lists and
     // written once, so the bands need no locking.
     if (opt_.first_order && shade_) {
-      ex.fo_lo = ex.value;
-      ex.fo_hi = ex.value;
+      planes.insert(planes.end(), {&ex.fo_lo, &ex.fo_hi});
+      ex.fo_lo.resize(4 * n);
+      ex.fo_hi.resize(4 * n);
       ex.fo_kink.assign(n, 0);
     }
     const auto rows = [&](const RowBand& rb) {
     const int row0 = rb.y0, row1 = rb.y1;
     const std::vector<Entry>& entries = rb.entries;
+    if (row1 > row0) {  // output rows: y down
+      const std::size_t first = static_cast<std::size_t>(s_.height - row1) * static_cast<std::size_t>(s_.width),
+                        last = static_cast<std::size_t>(s_.height - row0) * static_cast<std::size_t>(s_.width);
+      for (Plane* p : planes)
+        for (std::size_t i = first; i < last; ++i)
+          for (std::size_t c = 0; c < 4; ++c) (*p)[4 * i + c] = s_.clear_color[static_cast<int>(c)];
+    }
     std::vector<const Entry*> cand;
     Tape tape;
     // The per-fragment bands go to the SIMD lanes in batches (band_lanes.h), where given

@@ -24,19 +24,23 @@ namespace {
 
 // The first array and element where two images differ, or empty; `terms`: the per-term images too
 std::string first_difference(const ref::Expected& a, const ref::Expected& b, bool terms = true) {
-  const auto doubles = [](const char* name, const std::vector<double>& x, const std::vector<double>& y) -> std::string {
+  const auto doubles = [](const char* name, const auto& x, const auto& y) -> std::string {
     if (x.size() != y.size()) return std::string(name) + ": sizes differ";
     for (std::size_t i = 0; i < x.size(); ++i)
       if (std::memcmp(&x[i], &y[i], sizeof(double)) != 0)  // bit for bit: -0 and 0 differ too
         return std::string(name) + "[" + std::to_string(i) + "]: " + std::to_string(x[i]) + " vs " + std::to_string(y[i]);
     return "";
   };
-  for (const auto& [name, x, y] : {std::tuple<const char*, const std::vector<double>&, const std::vector<double>&>{"value", a.value, b.value},
+  for (const auto& [name, x, y] : {std::tuple<const char*, const ref::Plane&, const ref::Plane&>{"value", a.value, b.value},
                                    {"lo", a.lo, b.lo}, {"hi", a.hi, b.hi}, {"loose_lo", a.loose_lo, b.loose_lo},
-                                   {"loose_hi", a.loose_hi, b.loose_hi}, {"ambient", a.ambient, b.ambient},
-                                   {"diffuse", a.diffuse, b.diffuse}, {"specular", a.specular, b.specular}}) {
-    if (!terms && (name == std::string("ambient") || name == std::string("diffuse") || name == std::string("specular")))
-      continue;
+                                   {"loose_hi", a.loose_hi, b.loose_hi}}) {
+    const std::string d = doubles(name, x, y);
+    if (!d.empty()) return d;
+  }
+  for (const auto& [name, x, y] :
+       {std::tuple<const char*, const std::vector<double>&, const std::vector<double>&>{"ambient", a.ambient, b.ambient},
+        {"diffuse", a.diffuse, b.diffuse}, {"specular", a.specular, b.specular}}) {
+    if (!terms) break;
     const std::string d = doubles(name, x, y);
     if (!d.empty()) return d;
   }

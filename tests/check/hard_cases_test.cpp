@@ -39,7 +39,7 @@ const std::map<std::string, Rendered>& hard() {
   return all;
 }
 
-double max_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+template <typename V> double max_of(const V& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
 
 const Rendered& get(const std::string& name) {
   const auto it = hard().find(name);

@@ -15,6 +15,8 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "shadecheck/reference/effects.h"
@@ -99,17 +101,30 @@ struct RasterOptions {
   const std::vector<std::uint8_t>* only = nullptr;
 };
 
+// An allocator whose resize leaves new doubles unwritten (default-initialised): an image's
+// planes are written whole by whoever makes them (the rasterizer over its threads' rows, the
+// cache's reader), and zero-filling megabytes first cost a tenth of a small scene's image.
+template <typename T> struct UninitializedAllocator : std::allocator<T> {
+  template <typename U> struct rebind { using other = UninitializedAllocator<U>; };
+  UninitializedAllocator() = default;
+  template <typename U> UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}  // NOLINT: as std::allocator's
+  template <typename U> void construct(U* p) noexcept { ::new (static_cast<void*>(p)) U; }
+  template <typename U, typename... A> void construct(U* p, A&&... a) { ::new (static_cast<void*>(p)) U(std::forward<A>(a)...); }
+};
+// RGBA per pixel, 4 doubles each; `resize` leaves new elements unwritten (`assign` to fill)
+using Plane = std::vector<double, UninitializedAllocator<double>>;
+
 // The expected image. Images are stored top row first (as written to files); x right, y down.
 struct Expected {
   int width = 0;
   int height = 0;
-  std::vector<double> value;   // RGBA per pixel, unclamped I (what an RGBA32F target holds)
+  Plane value;   // RGBA per pixel, unclamped I (what an RGBA32F target holds)
   // RGBA per pixel: the band a conforming binary32 implementation may produce (GLSL's highp
   // rules, band.h), over every surface that may cover the pixel, and the looser
   // quality-warning band around it. Unclamped; the comparator quantises for RGBA8. Equal to
   // `value` where no band was computed (background, partial pixels, bands off).
-  std::vector<double> lo, hi;
-  std::vector<double> loose_lo, loose_hi;
+  Plane lo, hi;
+  Plane loose_lo, loose_hi;
   // RasterOptions::loose off: per pixel, 0 where the loose band is still to be computed (the
   // loose arrays are empty until complete_loose first makes them; then they hold the tight band
   // there, which the loose band contains); empty: known everywhere.
@@ -122,7 +137,7 @@ struct Expected {
   // RasterOptions::first_order: per full pixel, RGBA (alpha: the value), value +- the
   // first-order bound over every surface and reading the tight band allows, and 1 where a kink
   // of the model lies within that bound (the linearisation does not hold there). Empty otherwise.
-  std::vector<double> fo_lo, fo_hi;
+  Plane fo_lo, fo_hi;
   std::vector<std::uint8_t> fo_kink;
   // Per-term images (RGB), for attribution of a student's image to terms (RasterOptions::terms).
   std::vector<double> ambient, diffuse, specular;
