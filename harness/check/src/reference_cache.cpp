@@ -93,7 +93,7 @@ std::uint64_t checksum(const char* p, std::size_t n, std::uint64_t seed = 0) {
 
 // What a pixel holds: value, tight band, loose band (RGBA each)
 constexpr std::size_t kPerPixel = 20;
-std::vector<double> ref::Expected::*const kPlanes[5] = {&ref::Expected::value, &ref::Expected::lo, &ref::Expected::hi,
+ref::Plane ref::Expected::*const kPlanes[5] = {&ref::Expected::value, &ref::Expected::lo, &ref::Expected::hi,
                                                         &ref::Expected::loose_lo, &ref::Expected::loose_hi};
 // The planes stored for a pixel: all five, or where the image has no loose arrays yet or its
 // loose band is still to be computed there (the image's loose_known), the first three
@@ -215,7 +215,7 @@ bool expected_from_payload(std::string_view payload, ref::Expected& out, ref::Ex
   ref::Expected ex;
   if (recycle) {
     // The arrays the payload fills, with their memory; the rest of the image stays fresh
-    for (std::vector<double> ref::Expected::*plane : kPlanes) (ex.*plane).swap((*recycle).*plane);
+    for (ref::Plane ref::Expected::*plane : kPlanes) (ex.*plane).swap((*recycle).*plane);
     ex.coverage.swap(recycle->coverage);
     ex.undefined.swap(recycle->undefined);
     ex.loose_known.swap(recycle->loose_known);
