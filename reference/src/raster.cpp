@@ -102,23 +102,38 @@ struct VertexBand {
   Vec3<B> front, back;  // lit colour, total of the terms (per-vertex frequency only)
 };
 
-// One triangle that may cover one pixel.
+// What a rasterized triangle shares among its pixels (one per triangle per thread's rows)
+struct TriangleInfo {
+  double db = 0.0;          // uncertainty of each barycentric coordinate in a binary32 pipeline
+  double altitude = 0.0;    // the triangle's least altitude, pixels
+  double wo = 0.0, wx = 0.0, wy = 0.0;  // 1/w's plane: wo + wx x + wy y
+  std::array<std::array<std::int64_t, 4>, 3> key{};  // each edge's canonical endpoints
+  std::array<int, 3> side{};  // which side of each edge the triangle lies on
+};
+
+// Where a surface's band is evaluated at a pixel: its triangle's db, and the pixel's kappa and reach
+struct Where {
+  double db = 0.0;
+  double kappa = 1.0;  // conditioning of 1/w's plane equation evaluated from the window origin
+  double reach = 0.0;  // distance of the pixel from the window origin, in triangle altitudes
+};
+
+// One triangle that may cover one pixel: 56 bytes, written once per covered pixel and read back
+// (what the triangle shares is in its TriangleInfo; the band's Where is made where a band is)
 struct Entry {
   std::uint32_t tri = 0;    // draw order (ties in depth go to the earlier one: LESS)
   std::uint32_t prim = 0;   // the original triangle
+  std::uint32_t info = 0;   // its TriangleInfo in the thread's rows
+  std::int32_t next = -1;
   double z = 0.0;
   dvec3 bary{0.0};          // perspective-correct, with respect to the original triangle
   bool sure = false;        // centre inside by more than the margin on every edge
   bool exact = false;       // centre inside under the exact (top-left) rule
   bool front = true;
-  int near_count = 0;       // edges within the margin
-  std::array<std::int64_t, 4> near_edge{};  // the canonical endpoints of the one near edge
-  int near_side = 0;        // which side of that edge the triangle lies on
-  double db = 0.0;          // uncertainty of each barycentric coordinate in a binary32 pipeline
-  double kappa = 1.0;       // conditioning of 1/w's plane equation evaluated from the window origin
-  double reach = 0.0;       // distance of the pixel from the window origin, in triangle altitudes
-  std::int32_t next = -1;
+  std::uint8_t near_count = 0;  // edges within the margin
+  std::uint8_t near_i = 0;      // the one near edge, where near_count is 1
 };
+static_assert(sizeof(Entry) <= 56, "an entry per covered pixel: keep it small");
 
 double exact(double v) { return v; }
 
@@ -391,6 +406,7 @@ class Rasterizer {
   struct RowBand {
     int y0 = 0, y1 = 0;
     std::vector<Entry> entries;
+    std::vector<TriangleInfo> tris;
     std::uint32_t next_tri = 0;
   };
 
@@ -530,6 +546,8 @@ class Rasterizer {
     const double wx = ((b.inv_w - a.inv_w) * (c.y - a.y) - (c.inv_w - a.inv_w) * (b.y - a.y)) / area_f;
     const double wy = ((c.inv_w - a.inv_w) * (b.x - a.x) - (b.inv_w - a.inv_w) * (c.x - a.x)) / area_f;
     const double wo = a.inv_w - wx * a.x - wy * a.y;  // 1/w at the window origin
+    const auto info = static_cast<std::uint32_t>(rb.tris.size());
+    rb.tris.push_back({db, altitude, wo, wx, wy, {e[0].key, e[1].key, e[2].key}, {e[0].side, e[1].side, e[2].side}});
     for (int py = y0; py <= y1; ++py) {
       const std::int64_t Py = py * kSubpixel + kSubpixel / 2;
       for (int px = x0; px <= x1; ++px) {
@@ -563,16 +581,9 @@ class Rasterizer {
         en.sure = sure;
         en.exact = exact;
         en.front = front;
-        en.near_count = near_count;
-        en.db = db;
-        const double wc = wo + wx * cx + wy * cy;
-        en.kappa = std::max(1.0, (std::abs(wo) + std::abs(wx * cx) + std::abs(wy * cy)) / std::abs(wc));
-        // (from whichever corner the rasterizer counts)
-        en.reach = (std::max(cx, s_.width - cx) + std::max(cy, s_.height - cy)) / altitude;
-        if (near_count == 1) {
-          en.near_edge = e[near_i].key;
-          en.near_side = e[near_i].side;
-        }
+        en.near_count = static_cast<std::uint8_t>(near_count);
+        en.near_i = static_cast<std::uint8_t>(near_count == 1 ? near_i : 0);
+        en.info = info;
         const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
                                 static_cast<std::size_t>(px);
         en.next = heads_[pix];
@@ -580,6 +591,19 @@ class Rasterizer {
         rb.entries.push_back(en);
       }
     }
+  }
+
+  // The band's Where of a surface at window pixel (px, py)
+  Where where_of(const Entry& en, const RowBand& rb, int px, int py) const {
+    const TriangleInfo& t = rb.tris[en.info];
+    const double cx = px + 0.5, cy = py + 0.5;
+    const double wc = t.wo + t.wx * cx + t.wy * cy;
+    Where w;
+    w.db = t.db;
+    w.kappa = std::max(1.0, (std::abs(t.wo) + std::abs(t.wx * cx) + std::abs(t.wy * cy)) / std::abs(wc));
+    // (from whichever corner the rasterizer counts)
+    w.reach = (std::max(cx, s_.width - cx) + std::max(cy, s_.height - cy)) / t.altitude;
+    return w;
   }
 
   struct Value {
@@ -628,11 +652,11 @@ class Rasterizer {
     Band<R> alpha;
   };
   template <typename R>
-  FragmentBands<R> fragment_bands(const Entry& en, const std::vector<VertexBand<R>>& vb) const {
+  FragmentBands<R> fragment_bands(const Entry& en, const Where& w, const std::vector<VertexBand<R>>& vb) const {
     const auto& idx = s_.mesh.indices;
     const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
     const bool back = fx_.has(kTwoSided) && !en.front;
-    const Interp ip{en.bary, en.db, en.kappa, en.reach};
+    const Interp ip{en.bary, w.db, w.kappa, w.reach};
     FragmentBands<R> f;
     f.p = interpolate(v[0]->world_pos, v[1]->world_pos, v[2]->world_pos, ip);
     f.n = interpolate(v[0]->world_normal, v[1]->world_normal, v[2]->world_normal, ip);
@@ -648,20 +672,20 @@ class Rasterizer {
 
   // The band of one surface at one pixel, in rules R: RGBA.
   template <typename R>
-  std::array<Band<R>, 4> evaluate_band(const Entry& en, const std::vector<VertexBand<R>>& vb,
+  std::array<Band<R>, 4> evaluate_band(const Entry& en, const Where& w, const std::vector<VertexBand<R>>& vb,
                                        const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, bool& undefined) const {
     using B = Band<R>;
     if (!fx_.has(kPerFragment)) {
       const auto& idx = s_.mesh.indices;
       const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
       const bool back = fx_.has(kTwoSided) && !en.front;
-      const Interp ip{en.bary, en.db, en.kappa, en.reach};
+      const Interp ip{en.bary, w.db, w.kappa, w.reach};
       const Vec3<B> rgb = back ? interpolate(v[0]->back, v[1]->back, v[2]->back, ip)
                                : interpolate(v[0]->front, v[1]->front, v[2]->front, ip);
       if (rgb.x.undef || rgb.y.undef || rgb.z.undef) undefined = true;
       return {rgb.x, rgb.y, rgb.z, interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, ip)};
     }
-    const FragmentBands<R> f = fragment_bands(en, vb);
+    const FragmentBands<R> f = fragment_bands(en, w, vb);
     const Shade<B> sh = kernel(L, material_for(s_, f.color, B::input), f.p, f.n);
     undefined = undefined || sh.undefined;
     Vec3<B> rgb = sh.total();
@@ -681,7 +705,7 @@ class Rasterizer {
   // The first-order bound (first_order.h) of one surface at one pixel, per RGB channel: the
   // same computation as evaluate_band's, from the same inputs and error allowances, linearised;
   // [value - bound, value + bound] of every reading is hulled into lo, hi.
-  void evaluate_lin(const Entry& en, Tape& tape, dvec3& lo, dvec3& hi) const {
+  void evaluate_lin(const Entry& en, const Where& w, Tape& tape, dvec3& lo, dvec3& hi) const {
     using L = Lin;
     tape.clear();
     const Tape::Scope scope(tape);
@@ -719,14 +743,14 @@ class Rasterizer {
         v[k].lit = kernel(Lk, material_for(s_, v[k].color, in), v[k].pos, back ? -v[k].n : v[k].n).total();
     }
     // Where the pixel lies: two barycentric shifts of size db, shared by every attribute
-    const L s1 = L::source(0.0, en.db), s2 = L::source(0.0, en.db);
+    const L s1 = L::source(0.0, w.db), s2 = L::source(0.0, w.db);
     const auto interp1 = [&](const L& a, const L& b, const L& c) {
       const double vmin = std::min({a.v, b.v, c.v}), vmax = std::max({a.v, b.v, c.v});
       const double mag = std::max(std::abs(vmin), std::abs(vmax)), spread = vmax - vmin;
       L x(en.bary[0] * a.v + en.bary[1] * b.v + en.bary[2] * c.v,
           tape.add(tape.add(a.id, en.bary[0], b.id, en.bary[1], 0.0), 1.0, c.id, en.bary[2], 0.0));
       x = L::moved(L::moved(x, b.v - a.v, s1), c.v - a.v, s2);
-      return L::moved(x, 1.0, L::source(0.0, 16.0 * ulp32(mag * en.kappa + spread * en.reach)));
+      return L::moved(x, 1.0, L::source(0.0, 16.0 * ulp32(mag * w.kappa + spread * w.reach)));
     };
     const auto interp = [&](Vec3<L> V::*f) {
       return Vec3<L>(interp1((v[0].*f).x, (v[1].*f).x, (v[2].*f).x), interp1((v[0].*f).y, (v[1].*f).y, (v[2].*f).y),
@@ -757,11 +781,11 @@ class Rasterizer {
 
   // The band over every candidate surface of a pixel, written into `lo` and `hi`.
   template <typename R>
-  void pixel_band(const std::vector<const Entry*>& cand, const std::vector<VertexBand<R>>& vb,
+  void pixel_band(const std::vector<const Entry*>& cand, const std::vector<Where>& where, const std::vector<VertexBand<R>>& vb,
                   const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, std::size_t pix, Plane& lo,
                   Plane& hi, bool& undefined) const {
     for (std::size_t k = 0; k < cand.size(); ++k) {
-      const std::array<Band<R>, 4> b = evaluate_band(*cand[k], vb, L, kernel, undefined);
+      const std::array<Band<R>, 4> b = evaluate_band(*cand[k], where[k], vb, L, kernel, undefined);
       for (std::size_t c = 0; c < 4; ++c) {
         double& l = lo[4 * pix + c];
         double& h = hi[4 * pix + c];
@@ -828,11 +852,12 @@ class Rasterizer {
 
   // pixel_band for per-fragment scenes, on the lanes: the interpolation here, the kernel there
   template <typename R>
-  void pixel_band_lanes(const std::vector<const Entry*>& cand, const std::vector<VertexBand<R>>& vb, LaneQueue<R>& q,
+  void pixel_band_lanes(const std::vector<const Entry*>& cand, const std::vector<Where>& where,
+                        const std::vector<VertexBand<R>>& vb, LaneQueue<R>& q,
                         std::size_t pix, Plane& lo, Plane& hi,
                         std::vector<std::uint8_t>& undef) const {
     for (std::size_t k = 0; k < cand.size(); ++k) {
-      const FragmentBands<R> f = fragment_bands(*cand[k], vb);
+      const FragmentBands<R> f = fragment_bands(*cand[k], where[k], vb);
       push(q, pix, k == 0, false, f.p, f.n, f.color, lo, hi, undef);
       if (raw_normals_differ_) push(q, pix, false, true, f.p, f.n_raw, f.color, lo, hi, undef);
       const Band<R>& alpha = f.alpha;
@@ -892,6 +917,7 @@ class Rasterizer {
           for (std::size_t c = 0; c < 4; ++c) (*p)[4 * i + c] = s_.clear_color[static_cast<int>(c)];
     }
     std::vector<const Entry*> cand;
+    std::vector<Where> where;  // per candidate, where a band is
     Tape tape;
     // The per-fragment bands go to the SIMD lanes in batches (band_lanes.h), where given
     const bool use_lanes = opt_.band_lanes && bands_ && fx_.has(kPerFragment);
@@ -921,8 +947,8 @@ class Rasterizer {
         for (std::size_t i = 0; !covered && i < cand.size(); ++i)
           for (std::size_t j = i + 1; !covered && j < cand.size(); ++j)
             covered = cand[i]->near_count == 1 && cand[j]->near_count == 1 &&
-                      cand[i]->near_edge == cand[j]->near_edge &&
-                      cand[i]->near_side != cand[j]->near_side;
+                      rb.tris[cand[i]->info].key[cand[i]->near_i] == rb.tris[cand[j]->info].key[cand[j]->near_i] &&
+                      rb.tris[cand[i]->info].side[cand[i]->near_i] != rb.tris[cand[j]->info].side[cand[j]->near_i];
         // The nominal winner: the nearest exactly-covering candidate, earlier on ties
         const Entry* win = nullptr;
         for (const Entry* en : cand)
@@ -963,13 +989,15 @@ class Rasterizer {
         }
         ex.undefined[out_pix] = undefined ? 1 : 0;
         if (bands_ && ex.coverage[out_pix] == Coverage::full) {
+          where.clear();
+          for (const Entry* en : cand) where.push_back(where_of(*en, rb, px, py));
           if (lanes_t) {
-            pixel_band_lanes(cand, vt_, *lanes_t, out_pix, ex.lo, ex.hi, ex.undefined);
-            if (opt_.loose) pixel_band_lanes(cand, vl_, *lanes_l, out_pix, ex.loose_lo, ex.loose_hi, loose_undef);
+            pixel_band_lanes(cand, where, vt_, *lanes_t, out_pix, ex.lo, ex.hi, ex.undefined);
+            if (opt_.loose) pixel_band_lanes(cand, where, vl_, *lanes_l, out_pix, ex.loose_lo, ex.loose_hi, loose_undef);
           } else {
             bool band_undefined = false, loose_undefined = false;
-            pixel_band(cand, vt_, Lt_, kernel_t_, out_pix, ex.lo, ex.hi, band_undefined);
-            if (opt_.loose) pixel_band(cand, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, loose_undefined);
+            pixel_band(cand, where, vt_, Lt_, kernel_t_, out_pix, ex.lo, ex.hi, band_undefined);
+            if (opt_.loose) pixel_band(cand, where, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, loose_undefined);
             if (band_undefined) ex.undefined[out_pix] = 1;
             if (loose_undefined) loose_undef[out_pix] = 1;
           }
@@ -977,8 +1005,8 @@ class Rasterizer {
           if (opt_.first_order) {
             dvec3 flo(HUGE_VAL), fhi(-HUGE_VAL);
             bool kink = false;
-            for (const Entry* en : cand) {
-              evaluate_lin(*en, tape, flo, fhi);
+            for (std::size_t k = 0; k < cand.size(); ++k) {
+              evaluate_lin(*cand[k], where[k], tape, flo, fhi);
               kink = kink || tape.kink;
             }
             for (int c = 0; c < 3; ++c) {
