@@ -33,6 +33,9 @@ dvec3 to_glm(const V3& v) { return {v.x, v.y, v.z}; }
 
 constexpr std::int64_t kSubpixel = 256;  // 8 sub-pixel bits (llvmpipe's FIXED_ORDER)
 constexpr double kGuard = 8.0;           // guard band, in NDC units, for x and y clipping
+// The clip planes (dot(plane, clip) >= 0 inside): near, far, and the guard band's four sides
+const std::array<dvec4, 6> kClipPlanes = {dvec4(0, 0, 1, 1),       dvec4(0, 0, -1, 1),     dvec4(1, 0, 0, kGuard),
+                                          dvec4(-1, 0, 0, kGuard), dvec4(0, 1, 0, kGuard), dvec4(0, -1, 0, kGuard)};
 
 // A vertex of the clipped polygon: its clip position and its barycentric coordinates with
 // respect to the original triangle, through which every attribute is interpolated.
@@ -71,9 +74,28 @@ struct WinVertex {
   dvec3 bary{0.0};
 };
 
+// A clip-space vertex in window space (w > 0), for a width x height viewport
+WinVertex window_vertex(const ClipVertex& cv, int width, int height) {
+  const double iw = 1.0 / cv.clip.w;
+  const double xw = (cv.clip.x * iw + 1.0) * 0.5 * width;
+  const double yw = (cv.clip.y * iw + 1.0) * 0.5 * height;
+  WinVertex w;
+  w.X = std::llround(xw * kSubpixel);
+  w.Y = std::llround(yw * kSubpixel);
+  w.x = xw;
+  w.y = yw;
+  w.z = cv.clip.z * iw * 0.5 + 0.5;
+  w.inv_w = iw;
+  w.bary = cv.bary;
+  return w;
+}
+
 // Per-vertex results of the vertex stage.
 struct VertexOut {
   dvec4 clip;
+  bool unclipped = false;   // inside every clip plane (kClipPlanes)
+  bool positive_w = false;  // and w > 0: its window position is
+  WinVertex win;
   dvec3 world_pos;
   dvec3 world_normal;  // the model matrix's normal matrix times the normal, normalised (as the
                        // textbook shaders do before interpolating); zero where it was zero
@@ -322,6 +344,10 @@ class Rasterizer {
       VertexOut& v = verts_[i];
       const dvec4 p(m.positions[i], 1.0);
       v.clip = mvp * p;
+      v.unclipped = true;
+      for (const dvec4& pl : kClipPlanes) v.unclipped = v.unclipped && glm::dot(pl, v.clip) >= 0.0;
+      v.positive_w = v.clip.w > 0.0;
+      if (v.unclipped && v.positive_w) v.win = window_vertex({v.clip, dvec3(0.0)}, s_.width, s_.height);
       v.world_pos = mk == VertexMistake::positions_untransformed ? dvec3(to_world * p) : dvec3(s_.model * p);
       const dvec3 n_obj = i < m.normals.size() ? m.normals[i] : dvec3(0.0);
       const dvec3 raw = mk == VertexMistake::normals_as_points ? dmat3(to_world) * dvec3(carry * dvec4(n_obj, 1.0)) : nm * n_obj;
@@ -350,7 +376,7 @@ class Rasterizer {
     }
     if (bands_) {
       vertex_bands(vt_, Lt_, kernel_t_);
-      vertex_bands(vl_, Ll_, kernel_l_);
+      if (opt_.loose) vertex_bands(vl_, Ll_, kernel_l_);  // left to demand: made by complete_loose's render
     }
   }
 
@@ -412,17 +438,22 @@ class Rasterizer {
 
   void primitive(std::uint32_t prim, RowBand& rb) {
     const auto& idx = s_.mesh.indices;
-    Polygon poly = {{verts_[idx[3 * prim]].clip, {1, 0, 0}},
-                    {verts_[idx[3 * prim + 1]].clip, {0, 1, 0}},
-                    {verts_[idx[3 * prim + 2]].clip, {0, 0, 1}}};
-    static const std::array<dvec4, 6> planes = {
-        dvec4(0, 0, 1, 1),  dvec4(0, 0, -1, 1),  dvec4(1, 0, 0, kGuard),
-        dvec4(-1, 0, 0, kGuard), dvec4(0, 1, 0, kGuard), dvec4(0, -1, 0, kGuard)};
+    // Inside every clip plane (the vertex stage's flag): the vertices' window positions as they
+    // are, no polygon
+    const std::uint32_t i0 = idx[3 * prim], i1 = idx[3 * prim + 1], i2 = idx[3 * prim + 2];
+    if (verts_[i0].unclipped && verts_[i1].unclipped && verts_[i2].unclipped) {
+      if (!verts_[i0].positive_w || !verts_[i1].positive_w || !verts_[i2].positive_w) return;
+      WinVertex w[3] = {verts_[i0].win, verts_[i1].win, verts_[i2].win};
+      w[0].bary = {1, 0, 0}, w[1].bary = {0, 1, 0}, w[2].bary = {0, 0, 1};
+      triangle(prim, w[0], w[1], w[2], rb);
+      return;
+    }
+    Polygon poly = {{verts_[i0].clip, {1, 0, 0}}, {verts_[i1].clip, {0, 1, 0}}, {verts_[i2].clip, {0, 0, 1}}};
     bool inside_all = true;
-    for (const dvec4& pl : planes)
+    for (const dvec4& pl : kClipPlanes)
       for (const ClipVertex& v : poly) inside_all = inside_all && glm::dot(pl, v.clip) >= 0.0;
     if (!inside_all) {
-      for (const dvec4& pl : planes) {
+      for (const dvec4& pl : kClipPlanes) {
         poly = clip_against(poly, pl);
         if (poly.size() < 3) return;
       }
@@ -431,18 +462,7 @@ class Rasterizer {
     win.reserve(poly.size());
     for (const ClipVertex& cv : poly) {
       if (!(cv.clip.w > 0.0)) return;
-      const double iw = 1.0 / cv.clip.w;
-      const double xw = (cv.clip.x * iw + 1.0) * 0.5 * s_.width;
-      const double yw = (cv.clip.y * iw + 1.0) * 0.5 * s_.height;
-      WinVertex w;
-      w.X = std::llround(xw * kSubpixel);
-      w.Y = std::llround(yw * kSubpixel);
-      w.x = xw;
-      w.y = yw;
-      w.z = cv.clip.z * iw * 0.5 + 0.5;
-      w.inv_w = iw;
-      w.bary = cv.bary;
-      win.push_back(w);
+      win.push_back(window_vertex(cv, s_.width, s_.height));
     }
     for (std::size_t k = 1; k + 1 < win.size(); ++k) triangle(prim, win[0], win[k], win[k + 1], rb);
   }
