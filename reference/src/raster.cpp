@@ -306,7 +306,7 @@ class Rasterizer {
       row_hi = std::max(row_hi, row_lo);
     }
     const int span = row_hi - row_lo;
-    int threads = opt_.threads > 0 ? opt_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    int threads = thread_count();
     threads = std::clamp(threads, 1, std::max(1, span / 8));
     rows_.resize(static_cast<std::size_t>(threads));
     for (int k = 0; k < threads; ++k) {
@@ -327,6 +327,22 @@ class Rasterizer {
   }
 
  private:
+  int thread_count() const {
+    return opt_.threads > 0 ? opt_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  }
+  // f(i) for i in [0, n), in contiguous chunks over the threads where n is large enough to pay
+  // for them; each i is independent (its own outputs)
+  template <typename F> void for_each_vertex(std::size_t n, F&& f) const {
+    const std::size_t threads = std::clamp<std::size_t>(n / 512, 1, static_cast<std::size_t>(thread_count()));
+    const auto chunk = [&](std::size_t k) {
+      for (std::size_t i = n * k / threads; i < n * (k + 1) / threads; ++i) f(i);
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t k = 1; k < threads; ++k) pool.emplace_back(chunk, k);
+    chunk(0);
+    for (std::thread& t : pool) t.join();
+  }
+
   // 1. Vertex stage
   void vertex_stage() {
     const Mesh& m = s_.mesh;
@@ -340,7 +356,7 @@ class Rasterizer {
     const bool per_vertex = shade_ && !fx_.has(kPerFragment);
     verts_.resize(m.positions.size());
     if (mk == VertexMistake::light_vector_per_vertex) light_vecs_.assign(m.positions.size() * L_.lights.size(), dvec3(0.0));
-    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    for_each_vertex(m.positions.size(), [&](std::size_t i) {
       VertexOut& v = verts_[i];
       const dvec4 p(m.positions[i], 1.0);
       v.clip = mvp * p;
@@ -364,7 +380,7 @@ class Rasterizer {
         v.front = shade(v.color, to_v3(v.world_pos), to_v3(v.world_normal));
         if (fx_.has(kTwoSided)) v.back = shade(v.color, to_v3(v.world_pos), -to_v3(v.world_normal));
       }
-    }
+    });
     if (bands_ && fx_.has(kPerFragment)) {
       // Do the transformed normals differ in length (non-uniform scale, or normals of a file)?
       double lo = HUGE_VAL, hi = 0.0;
@@ -409,7 +425,7 @@ class Rasterizer {
     const dmat3 nm = normal_matrix(frame_.model);
     const bool per_vertex = !fx_.has(kPerFragment);
     out.resize(m.positions.size());
-    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    for_each_vertex(m.positions.size(), [&](std::size_t i) {
       VertexBand<R>& v = out[i];
       const auto in3 = [](const dvec3& x) { return Vec3<B>(B::input(x.x), B::input(x.y), B::input(x.z)); };
       v.world_pos = transform(frame_.model, in3(m.positions[i]), 1.0, B::input);
@@ -424,7 +440,7 @@ class Rasterizer {
         v.front = kernel(L, material_for(s_, v.color, B::input), v.world_pos, v.world_normal).total();
         if (fx_.has(kTwoSided)) v.back = kernel(L, material_for(s_, v.color, B::input), v.world_pos, -v.world_normal).total();
       }
-    }
+    });
   }
 
   // 2.-5. Clip, project, snap, and find the pixels each piece may cover
