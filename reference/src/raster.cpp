@@ -538,7 +538,8 @@ class Rasterizer {
     }
     const double margin = opt_.edge_margin_px * static_cast<double>(kSubpixel);
     // E / len (rounded) compares with the margin as E with margin len, once E is a few ULPs past it
-    for (Edge& E : e) E.far = margin * E.len * (1.0 + 0x1p-50);
+    // (a margin below zero, which no caller sets, always takes the division)
+    for (Edge& E : e) E.far = margin >= 0.0 ? margin * E.len * (1.0 + 0x1p-50) : HUGE_VAL;
     std::int64_t minX = std::min({a.X, b.X, c.X}), maxX = std::max({a.X, b.X, c.X});
     std::int64_t minY = std::min({a.Y, b.Y, c.Y}), maxY = std::max({a.Y, b.Y, c.Y});
     const auto px_lo = [&](std::int64_t lo) {
