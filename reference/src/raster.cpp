@@ -464,15 +464,11 @@ class Rasterizer {
       triangle(prim, w[0], w[1], w[2], rb);
       return;
     }
+    // Some corner outside a plane: clipped
     Polygon poly = {{verts_[i0].clip, {1, 0, 0}}, {verts_[i1].clip, {0, 1, 0}}, {verts_[i2].clip, {0, 0, 1}}};
-    bool inside_all = true;
-    for (const dvec4& pl : kClipPlanes)
-      for (const ClipVertex& v : poly) inside_all = inside_all && glm::dot(pl, v.clip) >= 0.0;
-    if (!inside_all) {
-      for (const dvec4& pl : kClipPlanes) {
-        poly = clip_against(poly, pl);
-        if (poly.size() < 3) return;
-      }
+    for (const dvec4& pl : kClipPlanes) {
+      poly = clip_against(poly, pl);
+      if (poly.size() < 3) return;
     }
     std::vector<WinVertex> win;
     win.reserve(poly.size());
@@ -981,11 +977,12 @@ class Rasterizer {
         }
         bool covered = z_sure < std::numeric_limits<double>::infinity();
         // Both sides of a shared edge: GL's rules leave no gap, so one of them covers it.
+        const auto key = [&](const Entry* en) { return rb.tris[en->info].key[en->near_i]; };
+        const auto side = [&](const Entry* en) { return rb.tris[en->info].side[en->near_i]; };
         for (std::size_t i = 0; !covered && i < cand.size(); ++i)
           for (std::size_t j = i + 1; !covered && j < cand.size(); ++j)
-            covered = cand[i]->near_count == 1 && cand[j]->near_count == 1 &&
-                      rb.tris[cand[i]->info].key[cand[i]->near_i] == rb.tris[cand[j]->info].key[cand[j]->near_i] &&
-                      rb.tris[cand[i]->info].side[cand[i]->near_i] != rb.tris[cand[j]->info].side[cand[j]->near_i];
+            covered = cand[i]->near_count == 1 && cand[j]->near_count == 1 && key(cand[i]) == key(cand[j]) &&
+                      side(cand[i]) != side(cand[j]);
         // The nominal winner: the nearest exactly-covering candidate, earlier on ties
         const Entry* win = nullptr;
         for (const Entry* en : cand)

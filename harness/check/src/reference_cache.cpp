@@ -94,7 +94,7 @@ std::uint64_t checksum(const char* p, std::size_t n, std::uint64_t seed = 0) {
 // What a pixel holds: value, tight band, loose band (RGBA each)
 constexpr std::size_t kPerPixel = 20;
 ref::Plane ref::Expected::*const kPlanes[5] = {&ref::Expected::value, &ref::Expected::lo, &ref::Expected::hi,
-                                                        &ref::Expected::loose_lo, &ref::Expected::loose_hi};
+                                               &ref::Expected::loose_lo, &ref::Expected::loose_hi};
 // The planes stored for a pixel: all five, or where the image has no loose arrays yet or its
 // loose band is still to be computed there (the image's loose_known), the first three
 std::size_t planes_at(bool loose_arrays, const std::vector<std::uint8_t>& loose_known, std::size_t i) {
