@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -32,6 +33,9 @@ V3 to_v3(const dvec3& v) { return {v.x, v.y, v.z}; }
 dvec3 to_glm(const V3& v) { return {v.x, v.y, v.z}; }
 
 constexpr std::int64_t kSubpixel = 256;  // 8 sub-pixel bits (llvmpipe's FIXED_ORDER)
+// Rows a resolving thread takes at a time: small beside a 256-row image's share of a thread,
+// large beside the lanes' last, partly filled batch of each chunk
+constexpr int kResolveChunkRows = 4;
 constexpr double kGuard = 8.0;           // guard band, in NDC units, for x and y clipping
 // The clip planes (dot(plane, clip) >= 0 inside): near, far, and the guard band's four sides
 const std::array<dvec4, 6> kClipPlanes = {dvec4(0, 0, 1, 1),       dvec4(0, 0, -1, 1),     dvec4(1, 0, 0, kGuard),
@@ -309,10 +313,11 @@ class Rasterizer {
     int threads = thread_count();
     threads = std::clamp(threads, 1, std::max(1, span / 8));
     rows_.resize(static_cast<std::size_t>(threads));
+    const std::vector<int> cut = row_cuts(row_lo, row_hi, threads);
     for (int k = 0; k < threads; ++k) {
       RowBand& rb = rows_[static_cast<std::size_t>(k)];
-      rb.y0 = row_lo + span * k / threads;
-      rb.y1 = row_lo + span * (k + 1) / threads;
+      rb.y0 = cut[static_cast<std::size_t>(k)];
+      rb.y1 = cut[static_cast<std::size_t>(k) + 1];
       rb.entries.reserve(static_cast<std::size_t>(rb.y1 - rb.y0) * static_cast<std::size_t>(s_.width));  // about one a pixel
     }
     const auto walk = [this](RowBand& rb) {
@@ -327,6 +332,49 @@ class Rasterizer {
   }
 
  private:
+  // Where the rasterizer's bands of rows begin and end (threads + 1 rows, ascending, from row_lo
+  // to row_hi, each band 8 rows at least): equal shares of the pixels the triangles' bounding
+  // boxes span, which is what walking them costs (the triangles inside every clip plane, less
+  // those culled; the rest, a few, are not counted). Equal heights where nothing is counted.
+  std::vector<int> row_cuts(int row_lo, int row_hi, int threads) const {
+    const int span = row_hi - row_lo;
+    std::vector<int> cut(static_cast<std::size_t>(threads) + 1);
+    for (int k = 0; k <= threads; ++k) cut[static_cast<std::size_t>(k)] = row_lo + span * k / threads;
+    if (threads < 2) return cut;
+    std::vector<double> diff(static_cast<std::size_t>(span) + 1, 0.0);
+    const auto& idx = s_.mesh.indices;
+    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+      const VertexOut* v[3] = {&verts_[idx[t]], &verts_[idx[t + 1]], &verts_[idx[t + 2]]};
+      if (!(v[0]->unclipped && v[1]->unclipped && v[2]->unclipped && v[0]->positive_w && v[1]->positive_w &&
+            v[2]->positive_w))
+        continue;
+      const WinVertex &a = v[0]->win, &b = v[1]->win, &c = v[2]->win;
+      const std::int64_t area = (b.X - a.X) * (c.Y - a.Y) - (b.Y - a.Y) * (c.X - a.X);
+      if (area == 0 || (s_.cull == CullMode::back && area < 0) || (s_.cull == CullMode::front && area > 0)) continue;
+      const int y0 = std::max(row_lo, static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))));
+      const int y1 = std::min(row_hi - 1, static_cast<int>(std::ceil(std::max({a.y, b.y, c.y}))));
+      if (y0 > y1) continue;
+      const double width = std::clamp(std::max({a.x, b.x, c.x}), 0.0, static_cast<double>(s_.width)) -
+                           std::clamp(std::min({a.x, b.x, c.x}), 0.0, static_cast<double>(s_.width)) + 1.0;
+      diff[static_cast<std::size_t>(y0 - row_lo)] += width;
+      diff[static_cast<std::size_t>(y1 - row_lo) + 1] -= width;
+    }
+    std::vector<double> cum(static_cast<std::size_t>(span) + 1, 0.0);  // cum[i]: rows below row_lo + i
+    double level = 0.0;
+    for (int i = 0; i < span; ++i) {
+      level += diff[static_cast<std::size_t>(i)];
+      cum[static_cast<std::size_t>(i) + 1] = cum[static_cast<std::size_t>(i)] + level;
+    }
+    const double total = cum[static_cast<std::size_t>(span)];
+    if (!(total > 0.0)) return cut;
+    for (int k = 1; k < threads; ++k) {
+      const double goal = total * k / threads;
+      int i = static_cast<int>(std::lower_bound(cum.begin(), cum.end(), goal) - cum.begin());
+      const int lo = cut[static_cast<std::size_t>(k) - 1] + 8, hi = row_hi - 8 * (threads - k);
+      cut[static_cast<std::size_t>(k)] = std::clamp(row_lo + i, lo, std::max(lo, hi));
+    }
+    return cut;
+  }
   int thread_count() const {
     return opt_.threads > 0 ? opt_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   }
@@ -939,9 +987,25 @@ class Rasterizer {
       ex.fo_hi.resize(4 * n);
       ex.fo_kink.assign(n, 0);
     }
-    const auto rows = [&](const RowBand& rb) {
-    const int row0 = rb.y0, row1 = rb.y1;
+    // The threads take chunks of rows, each within one band of the rasterizer's, from a shared
+    // counter: the rasterizer's bands are halves of the image by rows, whose work differs where
+    // the surface is not centred; each pixel is resolved as it would be by any thread.
+    struct Worker {
+      std::vector<const Entry*> cand;
+      std::vector<Where> where;  // per candidate, where a band is
+      Tape tape;
+      // The per-fragment bands go to the SIMD lanes in batches (band_lanes.h), where given
+      std::unique_ptr<LaneQueue<TR>> lanes_t;
+      std::unique_ptr<LaneQueue<LR>> lanes_l;
+    };
+    const bool use_lanes = opt_.band_lanes && bands_ && fx_.has(kPerFragment);
+    const auto rows = [&](const RowBand& rb, const int row0, const int row1, Worker& wk) {
     const std::vector<Entry>& entries = rb.entries;
+    std::vector<const Entry*>& cand = wk.cand;
+    std::vector<Where>& where = wk.where;
+    Tape& tape = wk.tape;
+    LaneQueue<TR>* const lanes_t = wk.lanes_t.get();
+    LaneQueue<LR>* const lanes_l = wk.lanes_l.get();
     if (row1 > row0) {  // output rows: y down
       const std::size_t first = static_cast<std::size_t>(s_.height - row1) * static_cast<std::size_t>(s_.width),
                         last = static_cast<std::size_t>(s_.height - row0) * static_cast<std::size_t>(s_.width);
@@ -949,13 +1013,6 @@ class Rasterizer {
         for (std::size_t i = first; i < last; ++i)
           for (std::size_t c = 0; c < 4; ++c) (*p)[4 * i + c] = s_.clear_color[static_cast<int>(c)];
     }
-    std::vector<const Entry*> cand;
-    std::vector<Where> where;  // per candidate, where a band is
-    Tape tape;
-    // The per-fragment bands go to the SIMD lanes in batches (band_lanes.h), where given
-    const bool use_lanes = opt_.band_lanes && bands_ && fx_.has(kPerFragment);
-    const std::unique_ptr<LaneQueue<TR>> lanes_t = use_lanes ? lane_queue<TR>(Lt_) : nullptr;
-    const std::unique_ptr<LaneQueue<LR>> lanes_l = use_lanes ? lane_queue<LR>(Ll_) : nullptr;
     for (int py = row0; py < row1; ++py) {
       for (int px = 0; px < s_.width; ++px) {
         const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
@@ -1079,9 +1136,23 @@ class Rasterizer {
       }
     }
     };
+    struct Chunk {
+      const RowBand* rb;
+      int y0, y1;
+    };
+    std::vector<Chunk> chunks;
+    for (const RowBand& rb : rows_)
+      for (int y = rb.y0; y < rb.y1; y += kResolveChunkRows) chunks.push_back({&rb, y, std::min(rb.y1, y + kResolveChunkRows)});
+    std::atomic<std::size_t> next{0};
+    const auto work = [&] {
+      Worker wk;
+      if (use_lanes) wk.lanes_t = lane_queue<TR>(Lt_), wk.lanes_l = lane_queue<LR>(Ll_);
+      for (std::size_t k; (k = next.fetch_add(1, std::memory_order_relaxed)) < chunks.size();)
+        rows(*chunks[k].rb, chunks[k].y0, chunks[k].y1, wk);
+    };
     std::vector<std::thread> pool;
-    for (std::size_t k = 1; k < rows_.size(); ++k) pool.emplace_back(rows, std::cref(rows_[k]));
-    rows(rows_[0]);
+    for (std::size_t k = 1; k < rows_.size(); ++k) pool.emplace_back(work);
+    work();
     for (std::thread& t : pool) t.join();
     return ex;
   }

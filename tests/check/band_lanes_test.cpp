@@ -58,6 +58,38 @@ std::string outcome(const CaseResult& r) {
   return buf;
 }
 
+// The rasterizer's bands of rows are cut where the triangles' work is shared equally, and the
+// resolving threads take chunks of rows as they come: neither may change a bit of the image. One
+// thread against two and three, for every library case as the runner computes it, and against
+// two with both bands everywhere (the per-vertex and per-fragment paths, the lanes and the loose
+// band's arrays).
+TEST(RasterThreads, EveryLibraryCaseGetsTheSameImageOnAnyNumberOfThreads) {
+  const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases"});
+  ASSERT_GE(suite.cases.size(), 100u);
+  int off_centre = 0;
+  for (const CaseSpec& c : suite.cases) {
+    for (const bool lazy : {false, true}) {
+      ref::RasterOptions o = reference_options(c, false, false, 0.0, lazy);
+      o.threads = 1;
+      const ref::Expected one = ref::render(c.scene, o);
+      for (const int t : {2, 3}) {
+        if (t == 3 && !lazy) continue;
+        o.threads = t;
+        EXPECT_EQ(first_difference(one, ref::render(c.scene, o)), "") << c.name << ", " << t << " threads"
+                                                                      << (lazy ? ", the runner's image" : "");
+      }
+      if (lazy) continue;
+      // (that the cuts are tried away from the middle: cases whose covered pixels lie mostly in
+      // one half of the rows)
+      std::size_t top = 0, all = 0;
+      for (std::size_t i = 0; i < one.coverage.size(); ++i)
+        if (one.coverage[i] != ref::Coverage::none) ++all, top += i < one.coverage.size() / 2;
+      off_centre += all > 0 && (3 * top < all || 3 * top > 2 * all);
+    }
+  }
+  EXPECT_GE(off_centre, 5);
+}
+
 TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
   const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases"});
   ASSERT_GE(suite.cases.size(), 100u);
