@@ -369,7 +369,7 @@ class Rasterizer {
     if (!(total > 0.0)) return cut;
     for (int k = 1; k < threads; ++k) {
       const double goal = total * k / threads;
-      int i = static_cast<int>(std::lower_bound(cum.begin(), cum.end(), goal) - cum.begin());
+      const int i = static_cast<int>(std::lower_bound(cum.begin(), cum.end(), goal) - cum.begin());
       const int lo = cut[static_cast<std::size_t>(k) - 1] + 8, hi = row_hi - 8 * (threads - k);
       cut[static_cast<std::size_t>(k)] = std::clamp(row_lo + i, lo, std::max(lo, hi));
     }
@@ -988,8 +988,9 @@ class Rasterizer {
       ex.fo_kink.assign(n, 0);
     }
     // The threads take chunks of rows, each within one band of the rasterizer's, from a shared
-    // counter: the rasterizer's bands are halves of the image by rows, whose work differs where
-    // the surface is not centred; each pixel is resolved as it would be by any thread.
+    // counter: the bands are cut by what walking the triangles costs (row_cuts), which is not
+    // what resolving their pixels costs (per-fragment bands, several candidates); each pixel is
+    // resolved as it would be by any thread.
     struct Worker {
       std::vector<const Entry*> cand;
       std::vector<Where> where;  // per candidate, where a band is
