@@ -1,8 +1,9 @@
 // The bands' kernel on Highway vectors of doubles (band_lanes.h). Every function below is its
 // band.h namesake lane by lane: the same double operations in the same order, std::min(a, b) as
 // (b < a ? b : a) and std::max(a, b) as (a < b ? b : a) (min_element and max_element keep the
-// first of equals), and the transcendental functions (atan2, asin, cos, log2, exp2) called from
-// the same C library per lane, so that a lane's band is the scalar band bit for bit.
+// first of equals), and the transcendental functions (log2, exp2; atan2, asin and cos in the lanes
+// beyond the reach of band.h's bounds for small angles) called from the same C library per lane,
+// so that a lane's band is the scalar band bit for bit.
 //
 // Control flow that band.h takes per value becomes a choice per lane: an undefined normalize
 // or division gives the lanes that failed band.h's answer, and the kernel's "undefined" flag,
@@ -167,20 +168,59 @@ template <typename R> SC_INLINE VBand<R> sqrt(const VBand<R>& x) {
 template <typename R> using V3 = Vec3<VBand<R>>;
 
 SC_INLINE VD norm3(VD x, VD y, VD z) { return hn::Sqrt(hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z))); }
-VD angle3(const VD a[3], const VD b[3]) {
+SC_INLINE void cross_dot(const VD a[3], const VD b[3], VD& s, VD& d) {
   const VD c0 = hn::Sub(hn::Mul(a[1], b[2]), hn::Mul(a[2], b[1]));
   const VD c1 = hn::Sub(hn::Mul(a[2], b[0]), hn::Mul(a[0], b[2]));
   const VD c2 = hn::Sub(hn::Mul(a[0], b[1]), hn::Mul(a[1], b[0]));
-  const VD dp = hn::Add(hn::Add(hn::Mul(a[0], b[0]), hn::Mul(a[1], b[1])), hn::Mul(a[2], b[2]));
-  return per_lane2(norm3(c0, c1, c2), dp, [](double y, double x) { return std::atan2(y, x); });
+  s = norm3(c0, c1, c2);
+  d = hn::Add(hn::Add(hn::Mul(a[0], b[0]), hn::Mul(a[1], b[1])), hn::Mul(a[2], b[2]));
+}
+VD atan2_v(VD s, VD d) { return per_lane2(s, d, [](double y, double x) { return std::atan2(y, x); }); }
+VD angle3(const VD a[3], const VD b[3]) {
+  VD s, d;
+  cross_dot(a, b, s, d);
+  return atan2_v(s, d);
 }
 VD asin_v(VD x) { return per_lane(x, [](double v) { return std::asin(v); }); }
+// band.h's asin_up, angle_up and cos_range: the C library only in the lanes beyond their reach
+SC_INLINE VD asin_up(VD x) {
+  const VD one = S(1.0);
+  const MD fast = hn::And(hn::Ge(x, S(0.0)), hn::Le(x, S(detail::kSmallAngle)));
+  const VD t = hn::Mul(hn::Div(x, hn::Sqrt(hn::Mul(hn::Sub(one, x), hn::Add(one, x)))), S(detail::kRoundUp));
+  if (hn::AllTrue(DD(), fast)) return t;
+  return hn::IfThenElse(fast, t, asin_v(x));
+}
+SC_INLINE VD angle_up(const VD a[3], const VD b[3]) {
+  VD s, d;
+  cross_dot(a, b, s, d);
+  const MD fast = hn::And(hn::Gt(d, S(0.0)), hn::Le(s, hn::Mul(S(detail::kSmallAngle), d)));
+  const VD t = hn::Mul(hn::Div(s, d), S(detail::kRoundUp));
+  if (hn::AllTrue(DD(), fast)) return t;
+  return hn::IfThenElse(fast, t, atan2_v(s, d));
+}
+SC_INLINE MD cos_range(const VD a[3], const VD b[3], VD rho, VD& lo, VD& hi) {
+  const VD nn = hn::Mul(norm3(a[0], a[1], a[2]), norm3(b[0], b[1], b[2]));
+  const MD ok = hn::And(hn::And(hn::Ge(rho, S(0.0)), hn::Le(rho, S(detail::kSmallAngle))),
+                        hn::And(hn::Ge(nn, S(1e-100)), hn::Le(nn, S(1e100))));
+  VD s, d;
+  cross_dot(a, b, s, d);
+  const VD c = hn::Div(d, nn), sn = hn::Div(s, nn), r2 = hn::Mul(rho, rho);
+  const VD cos_lo = hn::Sub(S(1.0), hn::Mul(S(0.5), r2)), cos_hi = hn::Add(cos_lo, hn::Div(hn::Mul(r2, r2), S(24.0)));
+  const MD near = hn::Le(sn, hn::Add(rho, S(detail::kCosErr)));
+  const MD pos = hn::Ge(c, S(0.0));
+  const VD turn = hn::Mul(sn, rho);
+  hi = hn::IfThenElse(hn::And(hn::Gt(c, S(0.0)), near), S(1.0),
+                      smin(S(1.0), hn::Add(hn::Add(hn::Mul(c, hn::IfThenElse(pos, cos_hi, cos_lo)), turn), S(detail::kCosErr))));
+  lo = hn::IfThenElse(hn::And(hn::Lt(c, S(0.0)), near), S(-1.0),
+                      smax(S(-1.0), hn::Sub(hn::Sub(hn::Mul(c, hn::IfThenElse(pos, cos_lo, cos_hi)), turn), S(detail::kCosErr))));
+  return ok;
+}
 template <typename R> void mids(const V3<R>& v, VD m[3]) { m[0] = v.x.mid(), m[1] = v.y.mid(), m[2] = v.z.mid(); }
 template <typename R> VD box_radius(const V3<R>& v) {
   VD m[3];
   mids(v, m);
   const VD h = hn::Mul(S(0.5), norm3(v.x.width(), v.y.width(), v.z.width())), c = norm3(m[0], m[1], m[2]);
-  return hn::IfThenElse(hn::Lt(h, c), asin_v(hn::Div(h, c)), S(M_PI));
+  return hn::IfThenElse(hn::Lt(h, c), asin_up(hn::Div(h, c)), S(M_PI));
 }
 template <typename R> MD marked(const V3<R>& v) {
   return hn::And(hn::And(hn::Ge(v.x.slack, S(0.0)), hn::Ge(v.y.slack, S(0.0))), hn::Ge(v.z.slack, S(0.0)));
@@ -197,9 +237,15 @@ template <typename R> VBand<R> unit_dot(const V3<R>& a, const V3<R>& b) {
   VD ca[3], cb[3];
   mids(a, ca);
   mids(b, cb);
-  const VD theta = angle3(ca, cb), rho = hn::Add(radius_of(a), radius_of(b));
-  const auto cos_v = [](VD x) { return per_lane(x, [](double v) { return std::cos(v); }); };
-  const VD c_hi = cos_v(smax(S(0.0), hn::Sub(theta, rho))), c_lo = cos_v(smin(S(M_PI), hn::Add(theta, rho)));
+  const VD rho = hn::Add(radius_of(a), radius_of(b));
+  VD c_lo, c_hi;
+  const MD fast = cos_range(ca, cb, rho, c_lo, c_hi);
+  if (!hn::AllTrue(DD(), fast)) {
+    const VD theta = angle3(ca, cb);
+    const auto cos_v = [](VD x) { return per_lane(x, [](double v) { return std::cos(v); }); };
+    c_hi = hn::IfThenElse(fast, c_hi, cos_v(smax(S(0.0), hn::Sub(theta, rho))));
+    c_lo = hn::IfThenElse(fast, c_lo, cos_v(smin(S(M_PI), hn::Add(theta, rho))));
+  }
   const VD sa = slack_of(a), sb = slack_of(b);
   const VD l_lo = smax(S(0.0), hn::Mul(hn::Sub(S(1.0), sa), hn::Sub(S(1.0), sb)));
   const VD l_hi = hn::Mul(hn::Add(S(1.0), sa), hn::Add(S(1.0), sb));
@@ -234,7 +280,7 @@ template <typename R> bool normalize_checked(const V3<R>& v, V3<R>& out) {
   mids(out, co);
   const VD hv = hn::Mul(S(0.5), norm3(v.x.width(), v.y.width(), v.z.width())), nv = norm3(cv[0], cv[1], cv[2]);
   const VD radius = hn::IfThenElse(
-      hn::Lt(hv, nv), hn::Add(hn::Add(hn::Add(asin_v(hn::Div(hv, nv)), S(1.01 * d_prod)), angle3(cv, co)), S(1e-12)),
+      hn::Lt(hv, nv), hn::Add(hn::Add(hn::Add(asin_up(hn::Div(hv, nv)), S(1.01 * d_prod)), angle_up(cv, co)), S(1e-12)),
       S(M_PI));
   mark_unit(out, S(slack), radius);
   const VBand<R> zero(S(0.0), S(0.0), all());
@@ -274,8 +320,8 @@ template <typename R> V3<R> reflect(const V3<R>& i, const V3<R>& n) {
   for (int k = 0; k < 3; ++k) ex[k] = hn::Sub(ui[k], hn::Mul(hn::Mul(S(2.0), c), un[k]));
   const VD dev = hn::Add(hn::Mul(hn::Mul(hn::Mul(S(2.0), ni), n2), sn1), e);
   const VD radius = hn::Add(
-      hn::Add(hn::Add(hn::Add(radius_of(i), hn::Mul(S(2.0), radius_of(n))), asin_v(smin(one, hn::Div(dev, len_lo)))),
-              angle3(ex, cr)),
+      hn::Add(hn::Add(hn::Add(radius_of(i), hn::Mul(S(2.0), radius_of(n))), asin_up(smin(one, hn::Div(dev, len_lo)))),
+              angle_up(ex, cr)),
       S(1e-12));
   V3<R> marked_r = r;
   mark_unit(marked_r, smax(hn::Sub(one, len_lo), hn::Sub(len_hi, one)), radius);

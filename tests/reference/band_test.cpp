@@ -234,6 +234,80 @@ struct Adversary {
 // Unit vectors carry their length and direction (band.h): the dot of two is bounded by the angle
 // between them, so near alignment it is second order in their direction errors, and every value
 // a conforming implementation computes from inputs in the boxes still lies inside.
+// The marks' bounds for small angles (band.h: asin_up, angle_up, cos_range) against the C
+// library's functions in long double: each holds the true range, and is at most what its comment
+// says wider. Angles are set between two vectors on purpose at the radius, at half and one and a
+// half radii, and as far from pi, where the range reaches 1 or -1 or nearly does.
+TEST(Band, SmallAngleBoundsHoldTheAnglesAndCosinesTheyReplace) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int ranges = 0, fallbacks = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    // a unit direction a, a unit direction p perpendicular to it, b at angle theta in their plane
+    long double a[3], p[3];
+    for (int k = 0; k < 3; ++k) a[k] = g(rng), p[k] = g(rng);
+    const long double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    for (long double& x : a) x /= la;
+    const long double ap = a[0] * p[0] + a[1] * p[1] + a[2] * p[2];
+    for (int k = 0; k < 3; ++k) p[k] -= ap * a[k];
+    const long double lp = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    for (long double& x : p) x /= lp;
+    const double radii[] = {0.0, 1e-9, 1e-7, 1e-5, 3e-4, 0x1p-10, 2e-3};
+    const double rho = radii[trial % 7];
+    const double where[] = {0.0, 0.5, 1.0, 1.5, 3.0};
+    const int pick = (trial / 7) % 8;
+    long double theta = pick < 5 ? where[pick] * rho : pick == 5 ? u(rng) * M_PI : u(rng) * 1e-4;
+    if (trial % 2) theta = M_PIl - theta;  // the same near pi
+    const double sa = 0.5 + u(rng), sb = 0.5 + u(rng);  // lengths near 1
+    double da[3], db[3];
+    for (int k = 0; k < 3; ++k) {
+      da[k] = static_cast<double>(sa * a[k]);
+      db[k] = static_cast<double>(sb * (std::cos(theta) * a[k] + std::sin(theta) * p[k]));
+    }
+    // the true angle between the two double vectors
+    const auto L = [](double v) { return static_cast<long double>(v); };
+    const long double cx = L(da[1]) * db[2] - L(da[2]) * db[1];
+    const long double cy = L(da[2]) * db[0] - L(da[0]) * db[2];
+    const long double cz = L(da[0]) * db[1] - L(da[1]) * db[0];
+    const long double dd = L(da[0]) * db[0] + L(da[1]) * db[1] + L(da[2]) * db[2];
+    const long double t = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), dd);
+    const long double want_hi = t <= rho ? 1.0L : std::cos(t - rho);
+    const long double want_lo = t + rho >= M_PIl ? -1.0L : std::cos(t + rho);
+    double lo = 0.0, hi = 0.0;
+    if (!detail::cos_range(da, db, rho, lo, hi)) {
+      EXPECT_GT(rho, detail::kSmallAngle) << trial;
+      ++fallbacks;
+    } else {
+      ASSERT_GE(hi, want_hi) << "trial " << trial << " theta " << static_cast<double>(t) << " rho " << rho;
+      ASSERT_LE(lo, want_lo) << "trial " << trial << " theta " << static_cast<double>(t) << " rho " << rho;
+      const double loose = 2e-14 + rho * rho * rho / 6.0;
+      EXPECT_LE(hi - want_hi, loose) << trial;
+      EXPECT_LE(want_lo - lo, loose) << trial;
+      ++ranges;
+    }
+    // angle_up: at least the angle, and within tan's excess of it where it does not defer to atan2
+    const double up = detail::angle_up(da, db);
+    // (the cross product's cancellation, as atan2's argument has it too: the radii's 1e-12 covers it)
+    EXPECT_GE(L(up), t * (1.0L - 1e-15L) - 1e-15L) << trial;
+    if (t < 5e-4) {
+      EXPECT_LE(L(up), t * (1.0L + 1e-6L) + 1e-15L) << trial;
+    }
+    // asin_up: at least asin, and within 4e-7 (relative) of it up to the reach
+    const double x = std::ldexp(u(rng), -(trial % 40));
+    const double as = detail::asin_up(x);
+    const long double want = std::asin(static_cast<long double>(x));
+    if (x <= detail::kSmallAngle) {
+      EXPECT_GE(static_cast<long double>(as), want) << x;
+      EXPECT_LE(static_cast<long double>(as), want * (1.0L + 4e-7L)) << x;
+    } else {
+      EXPECT_NEAR(static_cast<double>(want), as, 0x1p-52 * as) << x;  // the C library's asin, as before
+    }
+  }
+  EXPECT_GT(ranges, 15000);
+  EXPECT_GT(fallbacks, 2000);  // 2e-3 is beyond the reach: atan2 and cos there
+}
+
 TEST(Band, DotsOfUnitVectorsHoldEveryConformingResultAndStayTightNearAlignment) {
   Adversary adv;
   std::mt19937 rng(99);

@@ -162,9 +162,59 @@ template <typename R> Band<R> sqrt(const Band<R>& x) {
 
 namespace detail {
 inline double norm3(double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); }
-inline double angle3(const double a[3], const double b[3]) {
+// |a x b| and a.b
+inline void cross_dot(const double a[3], const double b[3], double& s, double& d) {
   const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  return std::atan2(norm3(c[0], c[1], c[2]), a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+  s = norm3(c[0], c[1], c[2]);
+  d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+inline double angle3(const double a[3], const double b[3]) {
+  double s = 0.0, d = 0.0;
+  cross_dot(a, b, s, d);
+  return std::atan2(s, d);
+}
+
+// The marks' small angles without the C library (which the kernel called about a dozen times a
+// pixel and light, a sixth of its time). A radius only has to be an upper bound, and tan y >= y on
+// [0, pi/2): tan(asin x) = x / sqrt((1 - x)(1 + x)) >= asin x, and s / d = tan(atan2(s, d)) >=
+// atan2(s, d) where 0 <= s <= d. The factor 1 + 2^-48 covers their own roundings (at most 3.5
+// double roundings, relative). Beyond kSmallAngle (x, or s / d; the marks' radii are usually near
+// 1e-7) the C library's asin and atan2, so that tan's excess (a third of x^2, relative) stays
+// below 4e-7 of the radius.
+inline constexpr double kSmallAngle = 0x1p-10;
+inline constexpr double kRoundUp = 1.0 + 0x1p-48;
+inline double asin_up(double x) {
+  if (x >= 0.0 && x <= kSmallAngle) return x / std::sqrt((1.0 - x) * (1.0 + x)) * kRoundUp;
+  return std::asin(x);
+}
+inline double angle_up(const double a[3], const double b[3]) {
+  double s = 0.0, d = 0.0;
+  cross_dot(a, b, s, d);
+  if (d > 0.0 && s <= kSmallAngle * d) return s / d * kRoundUp;
+  return std::atan2(s, d);
+}
+
+// The range of cos over [theta - rho, theta + rho] within [0, pi], theta the angle between a and
+// b, without atan2 and cos: cos theta = a.b / (|a||b|) and sin theta = |a x b| / (|a||b|) are each
+// within 2e-15 of their values (the cross product's cancellation included), cos rho lies in
+// [1 - rho^2 / 2, 1 - rho^2 / 2 + rho^4 / 24] and sin rho in [0, rho], and cos(theta -+ rho) =
+// cos theta cos rho +- sin theta sin rho. The range reaches 1 where theta <= rho is possible (then
+// sin theta <= rho and cos theta > 0) and -1 where theta + rho >= pi is (sin theta <= rho, cos
+// theta < 0). kCosErr covers the errors of cos theta and sin theta and the roundings after; sin rho
+// taken as rho adds at most rho^3 / 6 (2e-10). False where rho > kSmallAngle or |a||b| is far from
+// 1: the caller then takes atan2 and cos.
+inline constexpr double kCosErr = 1e-14;
+inline bool cos_range(const double a[3], const double b[3], double rho, double& lo, double& hi) {
+  const double nn = norm3(a[0], a[1], a[2]) * norm3(b[0], b[1], b[2]);
+  if (!(rho >= 0.0 && rho <= kSmallAngle && nn >= 1e-100 && nn <= 1e100)) return false;
+  double s = 0.0, d = 0.0;
+  cross_dot(a, b, s, d);
+  const double c = d / nn, sn = s / nn, r2 = rho * rho;
+  const double cos_lo = 1.0 - 0.5 * r2, cos_hi = cos_lo + r2 * r2 / 24.0;  // cos rho within
+  const bool near = sn <= rho + kCosErr;
+  hi = c > 0.0 && near ? 1.0 : std::min(1.0, c * (c >= 0.0 ? cos_hi : cos_lo) + sn * rho + kCosErr);
+  lo = c < 0.0 && near ? -1.0 : std::max(-1.0, c * (c >= 0.0 ? cos_lo : cos_hi) - sn * rho - kCosErr);
+  return true;
 }
 template <typename R> void mids(const Vec3<Band<R>>& v, double m[3]) { m[0] = v.x.mid(), m[1] = v.y.mid(), m[2] = v.z.mid(); }
 // The angular radius, about the midpoints' direction, of every vector in the components' box
@@ -173,7 +223,7 @@ template <typename R> double box_radius(const Vec3<Band<R>>& v) {
   double m[3];
   mids(v, m);
   const double h = 0.5 * norm3(v.x.width(), v.y.width(), v.z.width()), c = norm3(m[0], m[1], m[2]);
-  return h < c ? std::asin(h / c) : M_PI;
+  return h < c ? asin_up(h / c) : M_PI;
 }
 template <typename R> bool marked(const Vec3<Band<R>>& v) { return v.x.slack >= 0.0 && v.y.slack >= 0.0 && v.z.slack >= 0.0; }
 template <typename R> double slack_of(const Vec3<Band<R>>& v) { return std::max({v.x.slack, v.y.slack, v.z.slack}); }
@@ -194,12 +244,17 @@ template <typename R> Band<R> unit_dot(const Vec3<Band<R>>& a, const Vec3<Band<R
   double ca[3], cb[3];
   detail::mids(a, ca);
   detail::mids(b, cb);
-  const double theta = detail::angle3(ca, cb), rho = detail::radius_of(a) + detail::radius_of(b);
-  const double c_hi = std::cos(std::max(0.0, theta - rho)), c_lo = std::cos(std::min(M_PI, theta + rho));
+  const double rho = detail::radius_of(a) + detail::radius_of(b);
+  double c_lo = 0.0, c_hi = 0.0;
+  if (!detail::cos_range(ca, cb, rho, c_lo, c_hi)) {
+    const double theta = detail::angle3(ca, cb);
+    c_hi = std::cos(std::max(0.0, theta - rho)), c_lo = std::cos(std::min(M_PI, theta + rho));
+  }
   const double sa = detail::slack_of(a), sb = detail::slack_of(b);
   const double l_lo = std::max(0.0, (1.0 - sa) * (1.0 - sb)), l_hi = (1.0 + sa) * (1.0 + sb);
   const double p[4] = {l_lo * c_lo, l_lo * c_hi, l_hi * c_lo, l_hi * c_hi};
-  // the cosines' own rounding in double, far below a binary32 rounding, is covered by 1e-15
+  // the products' rounding in double (and, where atan2 and cos are taken, theirs), far below a
+  // binary32 rounding, is covered by 1e-15
   return Band<R>(*std::min_element(p, p + 4) - 1e-15, *std::max_element(p, p + 4) + 1e-15)
       .widened(2.0 * (2.0 * R::add + R::mul), l_hi);  // a ULP at m is at least m 2^-24
 }
@@ -238,7 +293,7 @@ template <typename R> bool normalize_checked(const Vec3<Band<R>>& v, Vec3<Band<R
   detail::mids(v, cv);
   detail::mids(out, co);
   const double hv = 0.5 * detail::norm3(v.x.width(), v.y.width(), v.z.width()), nv = detail::norm3(cv[0], cv[1], cv[2]);
-  const double radius = hv < nv ? std::asin(hv / nv) + 1.01 * d_prod + detail::angle3(cv, co) + 1e-12 : M_PI;
+  const double radius = hv < nv ? detail::asin_up(hv / nv) + 1.01 * d_prod + detail::angle_up(cv, co) + 1e-12 : M_PI;
   mark_unit(out, slack, radius);
   return true;
 }
@@ -272,8 +327,8 @@ template <typename R> Vec3<Band<R>> reflect(const Vec3<Band<R>>& i, const Vec3<B
   const double c = ui[0] * un[0] + ui[1] * un[1] + ui[2] * un[2];
   for (int k = 0; k < 3; ++k) ex[k] = ui[k] - 2.0 * c * un[k];
   const double dev = 2.0 * ni * n2 * (1.0 + sn) + e;  // |computed r - reflection of I by N's direction|
-  const double radius = detail::radius_of(i) + 2.0 * detail::radius_of(n) + std::asin(std::min(1.0, dev / len_lo)) +
-                        detail::angle3(ex, cr) + 1e-12;
+  const double radius = detail::radius_of(i) + 2.0 * detail::radius_of(n) + detail::asin_up(std::min(1.0, dev / len_lo)) +
+                        detail::angle_up(ex, cr) + 1e-12;
   mark_unit(r, std::max(1.0 - len_lo, len_hi - 1.0), radius);
   return r;
 }
