@@ -4,9 +4,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <string_view>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include <unistd.h>
@@ -91,6 +94,28 @@ std::uint64_t checksum(const char* p, std::size_t n, std::uint64_t seed = 0) {
   return r;
 }
 
+// Runs f on a thread of its own while g runs on this one, and returns when both have (both on
+// this one where no thread can be had); what g throws is thrown once f is done
+template <typename F, typename G> void beside(F&& f, G&& g) {
+  std::thread t;
+  try {
+    t = std::thread(std::ref(f));
+  } catch (const std::system_error&) {
+    f();
+    g();
+    return;
+  }
+  try {
+    g();
+  } catch (...) {
+    t.join();
+    throw;
+  }
+  t.join();
+}
+
+// Images from this many pixels up are read from an entry on two threads
+constexpr std::size_t kSplitPixels = 16384;
 // What a pixel holds: value, tight band, loose band (RGBA each)
 constexpr std::size_t kPerPixel = 20;
 ref::Plane ref::Expected::*const kPlanes[5] = {&ref::Expected::value, &ref::Expected::lo, &ref::Expected::hi,
@@ -168,14 +193,19 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
   if (!r.ok || cov.size() != px || explicit_px.size() != px || n_explicit > px || arrays_flag > 1 ||
       (!ex.loose_known.empty() && ex.loose_known.size() != px) || (!loose_arrays && ex.loose_known.empty()))
     return false;
-  std::size_t doubles = 0, counted = 0;
+  // The pixels are written in two halves on two threads (writing the planes is most of a warm
+  // run's reference time: 10 MiB for a 256x256 image); where the second half's values begin in
+  // the payload is counted on the way
+  const std::size_t half = px >= kSplitPixels ? px / 2 : px;
+  std::size_t doubles = 0, counted = 0, doubles_before_half = 0;
   for (std::size_t i = 0; i < px; ++i) {
+    if (i == half) doubles_before_half = doubles;
     if (explicit_px[i] > 1 || (!ex.loose_known.empty() && ex.loose_known[i] > 1)) return false;
     if (explicit_px[i]) doubles += 4 * planes_at(loose_arrays, ex.loose_known, i), ++counted;
   }
   if (counted != n_explicit || r.at + doubles * sizeof(double) > payload.size()) return false;
-  // One pass over the pixels: each written from its stored values or the clear colour
-  // Without loose arrays (every loose band still to be computed), three planes
+  // Each pixel written from its stored values or the clear colour. Without loose arrays (every
+  // loose band still to be computed), three planes
   const std::size_t n_planes = loose_arrays ? 5 : 3;
   double* planes[5] = {};
   for (std::size_t p = 0; p < n_planes; ++p) {
@@ -184,21 +214,32 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
   }
   for (std::size_t p = n_planes; p < 5; ++p) (ex.*kPlanes[p]).clear();
   const double background[4] = {clear.x, clear.y, clear.z, clear.w};
-  const char* d = payload.data() + r.at;
   ex.coverage.resize(px);
-  for (std::size_t i = 0; i < px; ++i) {
-    if (cov[i] > 2) return false;
-    ex.coverage[i] = static_cast<ref::Coverage>(cov[i]);
-    if (explicit_px[i]) {
-      // 20 or 12 doubles, not aligned: by memcpy; a loose band still to be computed is the tight
-      const std::size_t stored = planes_at(loose_arrays, ex.loose_known, i);
-      for (std::size_t p = 0; p < n_planes; ++p)
-        std::memcpy(planes[p] + 4 * i, d + 4 * (p < stored ? p : p - 2) * sizeof(double), 4 * sizeof(double));
-      d += 4 * stored * sizeof(double);
-    } else {
-      for (std::size_t p = 0; p < n_planes; ++p) std::memcpy(planes[p] + 4 * i, background, sizeof background);
+  const auto fill = [&](std::size_t from, std::size_t to, const char* d) {
+    for (std::size_t i = from; i < to; ++i) {
+      if (cov[i] > 2) return false;
+      ex.coverage[i] = static_cast<ref::Coverage>(cov[i]);
+      if (explicit_px[i]) {
+        // 20 or 12 doubles, not aligned: by memcpy; a loose band still to be computed is the tight
+        const std::size_t stored = planes_at(loose_arrays, ex.loose_known, i);
+        for (std::size_t p = 0; p < n_planes; ++p)
+          std::memcpy(planes[p] + 4 * i, d + 4 * (p < stored ? p : p - 2) * sizeof(double), 4 * sizeof(double));
+        d += 4 * stored * sizeof(double);
+      } else {
+        for (std::size_t p = 0; p < n_planes; ++p) std::memcpy(planes[p] + 4 * i, background, sizeof background);
+      }
     }
+    return true;
+  };
+  const char* values = payload.data() + r.at;
+  bool first_ok = true, second_ok = true;
+  if (half < px) {
+    beside([&] { first_ok = fill(0, half, values); },
+           [&] { second_ok = fill(half, px, values + doubles_before_half * sizeof(double)); });
+  } else {
+    first_ok = fill(0, px, values);
   }
+  if (!first_ok || !second_ok) return false;
   r.at += doubles * sizeof(double);
   ex.effects.mask = r.get<std::uint32_t>();
   ex.effects.light_count = r.get<std::int32_t>();
@@ -311,8 +352,17 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
   r.at += key_len;
   const auto size = r.get<std::uint64_t>(), sum = r.get<std::uint64_t>();
   if (!r.ok || size != file.size() - r.at) return ignored("truncated");
-  if (checksum(file.data() + r.at, static_cast<std::size_t>(size)) != sum) return ignored("its checksum does not match");
-  if (!expected_from_payload(file.substr(r.at), out, recycle)) return ignored("its contents are malformed");
+  // The checksum on a thread of its own while the payload is parsed (which checks every size and
+  // bound itself, so a corrupt payload parses into nothing worse than a wrong image); the image
+  // is kept only if the checksum matches
+  std::uint64_t got = 0;
+  ref::Expected parsed;
+  bool well_formed = false;
+  beside([&] { got = checksum(file.data() + r.at, static_cast<std::size_t>(size)); },
+         [&] { well_formed = expected_from_payload(file.substr(r.at), parsed, recycle); });
+  if (got != sum) return ignored("its checksum does not match");
+  if (!well_formed) return ignored("its contents are malformed");
+  out = std::move(parsed);
   return true;
 }
 
