@@ -92,12 +92,16 @@ int main(int argc, char** argv) {
     if (args.part(1)) {
     std::printf("1. Reference in float mode (Highway %s, %d lanes, 2 threads) vs llvmpipe (LP_NUM_THREADS=%s), ms per image\n",
                 ref::fast_simd_target(), ref::fast_simd_lanes(), std::getenv("LP_NUM_THREADS"));
+    // The lanes this process takes (the widest target the CPU supports) and the baseline's
+    const ref::BandLanes& lanes = ref::simd_band_lanes();
+    const ref::BandLanes& base = ref::baseline_band_lanes();
     std::printf("   the expected image with both bands: scalar, and on SIMD lanes (Highway %s, %d doubles); the runner's:\n"
-                "   the loose band only where llvmpipe's image lies outside the tight one; against llvmpipe\n",
-                ref::simd_band_lanes().target, ref::simd_band_lanes().lanes);
-    std::printf("%-40s %9s %9s %7s | %10s %10s %10s %10s %7s\n", "case (golden shaders)", "ref float", "llvmpipe", "ratio",
-                "ref double", "bands scal", "bands simd", "runner's", "ratio");
-    double log_sum = 0.0, log_bands = 0.0, log_full = 0.0, width_sum = 0.0, width_max = 0.0;
+                "   the loose band only where llvmpipe's image lies outside the tight one; against llvmpipe; and the\n"
+                "   runner's on the baseline's lanes (Highway %s, %d doubles)\n",
+                lanes.target, lanes.lanes, base.target, base.lanes);
+    std::printf("%-40s %9s %9s %7s | %10s %10s %10s %10s %7s | %9s\n", "case (golden shaders)", "ref float", "llvmpipe", "ratio",
+                "ref double", "bands scal", "bands simd", "runner's", "ratio", "baseline");
+    double log_sum = 0.0, log_bands = 0.0, log_full = 0.0, log_base = 0.0, width_sum = 0.0, width_max = 0.0;
     int n = 0;
     double worst = 1e300, worst_bands = 1e300;
     for (const CaseSpec& c : suite.cases) {
@@ -126,8 +130,18 @@ int main(int argc, char** argv) {
         lazy = expected_image(c, false, false, 0.0, true);
         if (!need.empty()) ref::complete_loose(c.scene, lazy, need);
       });
-      std::printf("%-40s %9.2f %9.2f %6.2fx | %10.2f %10.2f %10.2f %10.2f %6.2fx\n", c.name.c_str(), 1e3 * tf, 1e3 * tg,
-                  tg / tf, 1e3 * td, 1e3 * tb, 1e3 * ts, 1e3 * tl, tg / tl);
+      double tl_base = tl;
+      if (&base != &lanes) {
+        ref::RasterOptions o = reference_options(c, false, false, 0.0, true);
+        o.band_lanes = &base;
+        tl_base = median_time(std::max(1, reps / 3), [&] {
+          ref::Expected e = ref::render(c.scene, o);
+          if (!need.empty()) ref::complete_loose(c.scene, e, need);
+        });
+      }
+      log_base += std::log(tg / tl_base);
+      std::printf("%-40s %9.2f %9.2f %6.2fx | %10.2f %10.2f %10.2f %10.2f %6.2fx | %9.2f\n", c.name.c_str(), 1e3 * tf,
+                  1e3 * tg, tg / tf, 1e3 * td, 1e3 * tb, 1e3 * ts, 1e3 * tl, tg / tl, 1e3 * tl_base);
       log_sum += std::log(tg / tf);
       worst = std::min(worst, tg / tf);
       log_bands += std::log(tg / tl);
@@ -151,6 +165,8 @@ int main(int argc, char** argv) {
     std::printf("llvmpipe / reference float: geometric mean %.2fx, lowest %.2fx over %d cases (goal: >= 1)\n",
                 std::exp(log_sum / n), worst, n);
     std::printf("both bands everywhere (bands simd) vs llvmpipe: geometric mean %.3f\n", std::exp(log_full / n));
+    std::printf("the runner's on the baseline's lanes (%s) vs llvmpipe: geometric mean %.3f; %s / %s: %.2fx\n", base.target,
+                std::exp(log_base / n), lanes.target, base.target, std::exp((log_bands - log_base) / n));
     std::printf("bands vs llvmpipe: geometric mean %.3f, lowest %.3f over %d cases (goal: >= 1.0, >= 0.5)\n",
                 std::exp(log_bands / n), worst_bands, n);
     std::printf("runner's tight band width / scalar band width: mean %.4f, largest %.4f (goal: <= 1.5 on every case)\n\n",

@@ -33,6 +33,20 @@ target_compile_definitions(cli_tests PRIVATE ${SHADECHECK_TEST_DEFS})
 add_dependencies(cli_tests shadecheck)
 gtest_discover_tests(cli_tests PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
 
+# The bands' kernel compiled for wider targets defines nothing but its entries (the check the
+# build runs after shadecheck_fast), and the check refuses an AVX2 object that defines a shared
+# inline function
+if(SHADECHECK_LANES_CHECK)
+  add_test(NAME lanes.wide_objects_define_only_their_entries COMMAND ${SHADECHECK_LANES_CHECK})
+  add_library(lanes_shared_inline_probe OBJECT lanes/shared_inline_probe.cpp)
+  target_compile_options(lanes_shared_inline_probe PRIVATE -mavx2 -mfma)
+  add_test(NAME lanes.check_refuses_a_shared_inline_function
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:lanes_shared_inline_probe>,|>"
+                   -P ${PROJECT_SOURCE_DIR}/reference/fast/lanes_objects.cmake)
+  set_tests_properties(lanes.check_refuses_a_shared_inline_function PROPERTIES
+                       PASS_REGULAR_EXPRESSION "probe.cpp.o: [0-9a-f]+ W _ZN10shadecheck5probe3sumEPKdm")
+endif()
+
 # The layers held by the build: an upward include does not compile
 add_subdirectory(layers)
 

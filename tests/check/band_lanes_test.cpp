@@ -17,6 +17,7 @@
 #include "shadecheck/backend.h"
 #include "shadecheck/case_file.h"
 #include "shadecheck/renderer.h"
+#include "shadecheck/reference/band_lanes.h"
 #include "shadecheck/runner.h"
 
 namespace shadecheck {
@@ -147,6 +148,38 @@ TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
   EXPECT_LT(completed, left_out / 2);
   std::printf("loose band: %zu of %zu banded pixels left out, %zu computed on demand by the runs\n", left_out, banded,
               completed);
+}
+
+// The lanes are compiled for several targets (on x86-64: the baseline, AVX2, AVX-512) and the
+// widest the CPU supports is taken: every other one this CPU runs gives the same image bit for
+// bit, for every per-fragment case of the library (the lanes' only users), under highp and
+// mediump rules, with both bands everywhere (both rules' kernels)
+TEST(BandLanes, EveryTargetTheCpuRunsGivesTheSameImageOnEveryLibraryCase) {
+  const std::vector<const ref::BandLanes*>& targets = ref::band_lane_targets();
+  ASSERT_FALSE(targets.empty());
+  EXPECT_EQ(targets.front(), &ref::simd_band_lanes());
+  EXPECT_EQ(targets.back(), &ref::baseline_band_lanes());
+  for (std::size_t k = 1; k < targets.size(); ++k) EXPECT_GT(targets[k - 1]->lanes, targets[k]->lanes);
+  std::string names;
+  for (const ref::BandLanes* t : targets) names += std::string(names.empty() ? "" : ", ") + t->target;
+  if (targets.size() == 1) GTEST_SKIP() << "this CPU runs one target of the lanes only (" << names << ")";
+  const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases"});
+  int compared = 0;
+  for (const CaseSpec& c : suite.cases) {
+    if (!ref::derive_effects(c.scene).has(ref::kPerFragment)) continue;
+    for (const bool mediump : {false, true}) {
+      ref::RasterOptions o = reference_options(c, mediump, false);
+      const ref::Expected widest = ref::render(c.scene, o);
+      for (std::size_t k = 1; k < targets.size(); ++k) {
+        o.band_lanes = targets[k];
+        EXPECT_EQ(first_difference(widest, ref::render(c.scene, o)), "")
+            << c.name << (mediump ? " (mediump)" : "") << ": " << targets[k]->target << " against " << targets[0]->target;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GE(compared, 100);
+  std::printf("lanes: %d images compared over the targets %s\n", compared, names.c_str());
 }
 
 TEST(BandLanes, TheComparisonSeesASingleBitOfDifference) {

@@ -67,19 +67,22 @@ TEST(FastRender, OneThreadAndManyGiveTheSameImage) {
 // the band kernel: both light kinds and both specular models, two-sided lighting, normals of
 // differing lengths (both interpolations allowed), zero normals (undefined), a light's own
 // distance term, the ungated specular, an infinite viewer, the eye's frame, mediump rules.
+// Every target of the lanes this CPU runs (band_lane_targets) is tried.
 void expect_lanes_same(const Scene& s, RasterOptions o = {}) {
   const Expected a = render(s, o);
-  o.band_lanes = &simd_band_lanes();
-  const Expected b = render(s, o);
-  ASSERT_EQ(a.lo.size(), b.lo.size());
-  std::size_t differ = 0, full = 0;
-  for (std::size_t i = 0; i < a.lo.size(); ++i)
-    differ += a.lo[i] != b.lo[i] || a.hi[i] != b.hi[i] || a.loose_lo[i] != b.loose_lo[i] || a.loose_hi[i] != b.loose_hi[i];
-  for (const Coverage c : a.coverage) full += c == Coverage::full;
-  EXPECT_EQ(differ, 0u);
-  EXPECT_EQ(a.undefined, b.undefined);
-  EXPECT_GT(full, 1000u);
   EXPECT_GE(simd_band_lanes().lanes, 1);
+  for (const BandLanes* t : band_lane_targets()) {
+    o.band_lanes = t;
+    const Expected b = render(s, o);
+    ASSERT_EQ(a.lo.size(), b.lo.size());
+    std::size_t differ = 0, full = 0;
+    for (std::size_t i = 0; i < a.lo.size(); ++i)
+      differ += a.lo[i] != b.lo[i] || a.hi[i] != b.hi[i] || a.loose_lo[i] != b.loose_lo[i] || a.loose_hi[i] != b.loose_hi[i];
+    for (const Coverage c : a.coverage) full += c == Coverage::full;
+    EXPECT_EQ(differ, 0u) << t->target;
+    EXPECT_EQ(a.undefined, b.undefined) << t->target;
+    EXPECT_GT(full, 1000u);
+  }
 }
 
 TEST(BandLanes, MixedLightsTwoSidedAndAStretchedModelGiveTheScalarBands) {

@@ -1,18 +1,21 @@
 // The bands' kernel on SIMD lanes: the per-fragment band of up to kBandLanesMax pixels in one
 // call, each lane one pixel's interpolated inputs.
 //
-// The implementation (reference/fast/band_lanes.cpp, target shadecheck::fast) instantiates the
+// The implementation (reference/fast/band_lanes-inl.h, target shadecheck::fast) instantiates the
 // same templated model (model.h) over a vector interval type whose every operation is band.h's,
 // lane by lane and in the same order: the same IEEE double operations, std::min and std::max's
 // choices on ties, the same library calls for the transcendental functions of the unit-vector
 // marks (per lane). Its bands are therefore the scalar path's, bit for bit; the scalar path
-// stays as the check (tests compare the two on every case of the library).
+// stays as the check (tests compare the two on every case of the library). It is compiled for
+// several targets (on x86-64: the baseline, AVX2, AVX-512), which give the same bits; the widest
+// the CPU supports is taken.
 //
 // The reference proper keeps to GLM: it reaches the lanes only through RasterOptions::band_lanes,
 // a table of function pointers the harness hands it.
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "shadecheck/reference/band.h"
 #include "shadecheck/reference/model.h"
@@ -54,7 +57,10 @@ template <typename R> BandLaneFn<R> band_lane_fn(const BandLanes& t) {
   else return t.mediump_loose;
 }
 
-// The lanes of this build (shadecheck::fast).
+// The lanes of this build (shadecheck::fast): the widest target the CPU supports
 const BandLanes& simd_band_lanes();
+// Every target of this build the CPU supports, widest first; the last is the baseline
+const std::vector<const BandLanes*>& band_lane_targets();
+const BandLanes& baseline_band_lanes();
 
 }  // namespace shadecheck::ref

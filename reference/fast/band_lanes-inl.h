@@ -1,0 +1,469 @@
+// The bands' kernel on Highway vectors of doubles (band_lanes.h), compiled once per x86 target
+// (band_lanes_ssse3.cpp, band_lanes_avx2.cpp, band_lanes_avx3.cpp; each names its entry in
+// SHADECHECK_LANES_ENTRY and is compiled with its target's flags, which Highway reads as the static
+// target). Everything here but that entry has internal linkage: the kernel's templates are
+// instantiated over types of this file's unnamed namespace, so no inline function compiled for a
+// wider target can stand in for another file's copy at link time (the build checks this:
+// lanes_objects.cmake).
+//
+// Every function below is its band.h namesake lane by lane: the same double operations in the
+// same order, std::min(a, b) as (b < a ? b : a) and std::max(a, b) as (a < b ? b : a)
+// (min_element and max_element keep the first of equals), and the transcendental functions (log2,
+// exp2; atan2, asin and cos in the lanes beyond the reach of band.h's bounds for small angles)
+// called from the same C library per lane, so that a lane's band is the scalar band bit for bit,
+// on every target (IEEE additions, multiplications, divisions and square roots are correctly
+// rounded at any width, and -ffp-contract=off keeps them from fusing).
+//
+// Control flow that band.h takes per value becomes a choice per lane: an undefined normalize
+// or division gives the lanes that failed band.h's answer, and the kernel's "undefined" flag,
+// a bool for one pixel, is kept per lane in a thread-local mask (`g_flags`), raised only in the
+// lanes a branch of the kernel actually runs (where_positive's gate).
+#ifndef SHADECHECK_LANES_ENTRY
+#error "band_lanes-inl.h is included by a band_lanes_<target>.cpp that names its entry"
+#endif
+
+#include "shadecheck/reference/band_lanes.h"
+#include "lanes_targets.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include <hwy/highway.h>
+
+#include "shadecheck/reference/kernel_inputs.h"
+#include "shadecheck/reference/model.h"
+
+namespace shadecheck::ref {
+
+namespace {
+
+namespace hn = hwy::HWY_NAMESPACE;
+using DD = hn::ScalableTag<double>;
+using DU = hn::RebindToUnsigned<DD>;
+using VD = hn::Vec<DD>;
+using MD = hn::Mask<DD>;
+constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
+
+#define SC_INLINE inline __attribute__((always_inline))
+
+SC_INLINE VD S(double x) { return hn::Set(DD(), x); }
+SC_INLINE VD smin(VD a, VD b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }  // std::min(a, b)
+SC_INLINE VD smax(VD a, VD b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }  // std::max(a, b)
+SC_INLINE MD none() { return hn::Lt(S(0.0), S(0.0)); }
+SC_INLINE MD all() { return hn::Eq(S(0.0), S(0.0)); }
+
+// The kernel's "undefined" per lane, and the lanes the current branch runs in
+struct LaneFlags {
+  MD undef = none();
+  MD active = all();
+};
+thread_local LaneFlags g_flags;
+void flag_undefined(MD lanes) { g_flags.undef = hn::Or(g_flags.undef, hn::And(lanes, g_flags.active)); }
+
+// f applied per lane through the C library (bit-identical to the scalar path)
+template <typename F> VD per_lane(VD x, F f) {
+  const DD d;
+  alignas(64) double a[kMaxLanes];
+  hn::Store(x, d, a);
+  for (std::size_t i = 0; i < hn::Lanes(d); ++i) a[i] = f(a[i]);
+  return hn::Load(d, a);
+}
+template <typename F> VD per_lane2(VD x, VD y, F f) {
+  const DD d;
+  alignas(64) double a[kMaxLanes], b[kMaxLanes];
+  hn::Store(x, d, a);
+  hn::Store(y, d, b);
+  for (std::size_t i = 0; i < hn::Lanes(d); ++i) a[i] = f(a[i], b[i]);
+  return hn::Load(d, a);
+}
+
+// ulp32 (band.h) per lane, from the exponent bits; 2^-24 for infinity (glibc's frexp gives an
+// exponent of 0 there), 2^-149 below the normal range and for NaN
+SC_INLINE VD ulp32v(VD m) {
+  const DD d;
+  const DU du;
+  const auto bits = hn::And(hn::BitCast(du, m), hn::Set(du, 0x7ff0000000000000ULL));
+  VD u = hn::BitCast(d, hn::Sub(bits, hn::Set(du, std::uint64_t{23} << 52)));
+  u = hn::IfThenElse(hn::Le(m, S(1.79769313486231570815e+308)), u, S(0x1p-24));
+  return hn::IfThenElse(hn::Ge(m, S(kMinNormal32)), u, S(0x1p-149));
+}
+template <typename R> SC_INLINE VD rounding_v(VD m) {
+  if constexpr (R::relative > 0.0) return hn::Mul(S(R::relative), m);
+  else return ulp32v(m);
+}
+
+template <typename R>
+struct VBand {
+  VD lo = S(0.0), hi = S(0.0);
+  MD undef = none();
+  VD slack = S(-1.0), radius = S(0.0);
+
+  VBand() = default;
+  VBand(double v) : lo(S(v)), hi(S(v)) {}  // NOLINT: implicit, as Band's
+  VBand(VD l, VD h, MD u) : lo(l), hi(h), undef(u) {}
+  explicit VBand(const Band<R>& b)
+      : lo(S(b.lo)), hi(S(b.hi)), undef(b.undef ? all() : none()), slack(S(b.slack)), radius(S(b.radius)) {}
+
+  [[nodiscard]] VD mid() const { return hn::Mul(S(0.5), hn::Add(lo, hi)); }
+  [[nodiscard]] VD width() const { return hn::Sub(hi, lo); }
+  [[nodiscard]] VD mag() const { return smax(hn::Abs(lo), hn::Abs(hi)); }
+
+  // Band::widened(ulps, at) with `at` >= 0 taken, else mag(); ulps per lane
+  [[nodiscard]] SC_INLINE VBand widened_v(VD ulps, VD at) const {
+    const VD m = hn::IfThenElse(hn::Ge(at, S(0.0)), at, mag());
+    const VD d = hn::Add(hn::Mul(hn::Mul(ulps, S(R::scale)), rounding_v<R>(m)), S(kMinNormal32));
+    const MD over = hn::Not(hn::Le(mag(), S(R::range)));
+    VD l = hn::Sub(lo, d), h = hn::Add(hi, d);
+    l = hn::IfThenElse(over, smax(l, S(-kMaxFloat32)), l);
+    h = hn::IfThenElse(over, smin(h, S(kMaxFloat32)), h);
+    return {l, h, hn::Or(undef, over)};
+  }
+  [[nodiscard]] SC_INLINE VBand widened(double ulps) const { return widened_v(S(ulps), S(-1.0)); }
+  [[nodiscard]] SC_INLINE VBand widened(double ulps, VD at) const { return widened_v(S(ulps), at); }
+};
+
+template <typename R> SC_INLINE VBand<R> select(MD m, const VBand<R>& a, const VBand<R>& b) {
+  VBand<R> r(hn::IfThenElse(m, a.lo, b.lo), hn::IfThenElse(m, a.hi, b.hi),
+             hn::Or(hn::And(m, a.undef), hn::AndNot(m, b.undef)));
+  r.slack = hn::IfThenElse(m, a.slack, b.slack);
+  r.radius = hn::IfThenElse(m, a.radius, b.radius);
+  return r;
+}
+
+template <typename R> SC_INLINE VBand<R> hull(const VBand<R>& a, const VBand<R>& b) {
+  return {smin(a.lo, b.lo), smax(a.hi, b.hi), hn::Or(a.undef, b.undef)};
+}
+template <typename R> SC_INLINE VBand<R> intersect(const VBand<R>& a, const VBand<R>& b) {
+  return {smax(a.lo, b.lo), smin(a.hi, b.hi), hn::Or(a.undef, b.undef)};
+}
+
+template <typename R> SC_INLINE VBand<R> operator+(const VBand<R>& a, const VBand<R>& b) {
+  return VBand<R>(hn::Add(a.lo, b.lo), hn::Add(a.hi, b.hi), hn::Or(a.undef, b.undef)).widened(R::add);
+}
+template <typename R> SC_INLINE VBand<R> operator-(const VBand<R>& a, const VBand<R>& b) {
+  return VBand<R>(hn::Sub(a.lo, b.hi), hn::Sub(a.hi, b.lo), hn::Or(a.undef, b.undef)).widened(R::add);
+}
+template <typename R> SC_INLINE VBand<R> operator-(const VBand<R>& a) {
+  VBand<R> r(hn::Neg(a.hi), hn::Neg(a.lo), a.undef);
+  r.slack = a.slack;
+  r.radius = a.radius;
+  return r;
+}
+template <typename R> SC_INLINE VBand<R> operator*(const VBand<R>& a, const VBand<R>& b) {
+  const VD p0 = hn::Mul(a.lo, b.lo), p1 = hn::Mul(a.lo, b.hi), p2 = hn::Mul(a.hi, b.lo), p3 = hn::Mul(a.hi, b.hi);
+  return VBand<R>(smin(smin(smin(p0, p1), p2), p3), smax(smax(smax(p0, p1), p2), p3), hn::Or(a.undef, b.undef))
+      .widened(R::mul);
+}
+template <typename R> SC_INLINE VBand<R> operator/(const VBand<R>& a, const VBand<R>& b) {
+  const MD tiny = hn::And(hn::Le(b.lo, S(kMinNormal32)), hn::Ge(b.hi, S(-kMinNormal32)));
+  const MD bad = hn::Or(tiny, hn::Gt(b.mag(), S(kMaxDivisor32)));
+  const VD q0 = hn::Div(a.lo, b.lo), q1 = hn::Div(a.lo, b.hi), q2 = hn::Div(a.hi, b.lo), q3 = hn::Div(a.hi, b.hi);
+  const VBand<R> q = VBand<R>(smin(smin(smin(q0, q1), q2), q3), smax(smax(smax(q0, q1), q2), q3),
+                              hn::Or(a.undef, b.undef))
+                         .widened(R::div);
+  return select(bad, VBand<R>(S(0.0), S(0.0), all()), q);
+}
+
+template <typename R> SC_INLINE VBand<R> max0(const VBand<R>& a) { return {smax(a.lo, S(0.0)), smax(a.hi, S(0.0)), a.undef}; }
+
+template <typename R> SC_INLINE VBand<R> inversesqrt(const VBand<R>& x) {
+  const MD bad = hn::Not(hn::Gt(x.lo, S(kMinNormal32)));
+  const VBand<R> r = VBand<R>(hn::Div(S(1.0), hn::Sqrt(x.hi)), hn::Div(S(1.0), hn::Sqrt(x.lo)), x.undef).widened(R::isqrt);
+  return select(bad, VBand<R>(S(0.0), S(0.0), all()), r);
+}
+template <typename R> SC_INLINE VBand<R> sqrt(const VBand<R>& x) {
+  const MD bad = hn::Lt(x.hi, S(0.0));
+  const VBand<R> r = VBand<R>(hn::Sqrt(smax(x.lo, S(0.0))), hn::Sqrt(x.hi), hn::Or(x.undef, hn::Lt(x.lo, S(0.0))))
+                         .widened(R::isqrt + R::div);
+  return select(bad, VBand<R>(S(0.0), S(0.0), all()), r);
+}
+
+template <typename R> using V3 = Vec3<VBand<R>>;
+
+SC_INLINE VD norm3(VD x, VD y, VD z) { return hn::Sqrt(hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z))); }
+SC_INLINE void cross_dot(const VD a[3], const VD b[3], VD& s, VD& d) {
+  const VD c0 = hn::Sub(hn::Mul(a[1], b[2]), hn::Mul(a[2], b[1]));
+  const VD c1 = hn::Sub(hn::Mul(a[2], b[0]), hn::Mul(a[0], b[2]));
+  const VD c2 = hn::Sub(hn::Mul(a[0], b[1]), hn::Mul(a[1], b[0]));
+  s = norm3(c0, c1, c2);
+  d = hn::Add(hn::Add(hn::Mul(a[0], b[0]), hn::Mul(a[1], b[1])), hn::Mul(a[2], b[2]));
+}
+VD atan2_v(VD s, VD d) { return per_lane2(s, d, [](double y, double x) { return std::atan2(y, x); }); }
+VD angle3(const VD a[3], const VD b[3]) {
+  VD s, d;
+  cross_dot(a, b, s, d);
+  return atan2_v(s, d);
+}
+VD asin_v(VD x) { return per_lane(x, [](double v) { return std::asin(v); }); }
+// band.h's asin_up, angle_up and cos_range: the C library only in the lanes beyond their reach
+SC_INLINE VD asin_up(VD x) {
+  const VD one = S(1.0);
+  const MD fast = hn::And(hn::Ge(x, S(0.0)), hn::Le(x, S(detail::kSmallAngle)));
+  const VD t = hn::Mul(hn::Div(x, hn::Sqrt(hn::Mul(hn::Sub(one, x), hn::Add(one, x)))), S(detail::kRoundUp));
+  if (hn::AllTrue(DD(), fast)) return t;
+  return hn::IfThenElse(fast, t, asin_v(x));
+}
+SC_INLINE VD angle_up(const VD a[3], const VD b[3]) {
+  VD s, d;
+  cross_dot(a, b, s, d);
+  const MD fast = hn::And(hn::Gt(d, S(0.0)), hn::Le(s, hn::Mul(S(detail::kSmallAngle), d)));
+  const VD t = hn::Mul(hn::Div(s, d), S(detail::kRoundUp));
+  if (hn::AllTrue(DD(), fast)) return t;
+  return hn::IfThenElse(fast, t, atan2_v(s, d));
+}
+SC_INLINE MD cos_range(const VD a[3], const VD b[3], VD rho, VD& lo, VD& hi) {
+  const VD nn = hn::Mul(norm3(a[0], a[1], a[2]), norm3(b[0], b[1], b[2]));
+  const MD ok = hn::And(hn::And(hn::Ge(rho, S(0.0)), hn::Le(rho, S(detail::kSmallAngle))),
+                        hn::And(hn::Ge(nn, S(1e-100)), hn::Le(nn, S(1e100))));
+  VD s, d;
+  cross_dot(a, b, s, d);
+  const VD c = hn::Div(d, nn), sn = hn::Div(s, nn), r2 = hn::Mul(rho, rho);
+  const VD cos_lo = hn::Sub(S(1.0), hn::Mul(S(0.5), r2)), cos_hi = hn::Add(cos_lo, hn::Div(hn::Mul(r2, r2), S(24.0)));
+  const MD near = hn::Le(sn, hn::Add(rho, S(detail::kCosErr)));
+  const MD pos = hn::Ge(c, S(0.0));
+  const VD turn = hn::Mul(sn, rho);
+  hi = hn::IfThenElse(hn::And(hn::Gt(c, S(0.0)), near), S(1.0),
+                      smin(S(1.0), hn::Add(hn::Add(hn::Mul(c, hn::IfThenElse(pos, cos_hi, cos_lo)), turn), S(detail::kCosErr))));
+  lo = hn::IfThenElse(hn::And(hn::Lt(c, S(0.0)), near), S(-1.0),
+                      smax(S(-1.0), hn::Sub(hn::Sub(hn::Mul(c, hn::IfThenElse(pos, cos_lo, cos_hi)), turn), S(detail::kCosErr))));
+  return ok;
+}
+template <typename R> void mids(const V3<R>& v, VD m[3]) { m[0] = v.x.mid(), m[1] = v.y.mid(), m[2] = v.z.mid(); }
+template <typename R> VD box_radius(const V3<R>& v) {
+  VD m[3];
+  mids(v, m);
+  const VD h = hn::Mul(S(0.5), norm3(v.x.width(), v.y.width(), v.z.width())), c = norm3(m[0], m[1], m[2]);
+  return hn::IfThenElse(hn::Lt(h, c), asin_up(hn::Div(h, c)), S(M_PI));
+}
+template <typename R> MD marked(const V3<R>& v) {
+  return hn::And(hn::And(hn::Ge(v.x.slack, S(0.0)), hn::Ge(v.y.slack, S(0.0))), hn::Ge(v.z.slack, S(0.0)));
+}
+template <typename R> VD slack_of(const V3<R>& v) { return smax(smax(v.x.slack, v.y.slack), v.z.slack); }
+template <typename R> VD radius_of(const V3<R>& v) { return smax(smax(v.x.radius, v.y.radius), v.z.radius); }
+
+template <typename R> void mark_unit(V3<R>& v, VD slack, VD radius) {
+  const VD r = smin(smin(radius, box_radius(v)), S(M_PI));
+  for (VBand<R>* c : {&v.x, &v.y, &v.z}) c->slack = slack, c->radius = r;
+}
+
+template <typename R> VBand<R> unit_dot(const V3<R>& a, const V3<R>& b) {
+  VD ca[3], cb[3];
+  mids(a, ca);
+  mids(b, cb);
+  const VD rho = hn::Add(radius_of(a), radius_of(b));
+  VD c_lo, c_hi;
+  const MD fast = cos_range(ca, cb, rho, c_lo, c_hi);
+  if (!hn::AllTrue(DD(), fast)) {
+    const VD theta = angle3(ca, cb);
+    const auto cos_v = [](VD x) { return per_lane(x, [](double v) { return std::cos(v); }); };
+    c_hi = hn::IfThenElse(fast, c_hi, cos_v(smax(S(0.0), hn::Sub(theta, rho))));
+    c_lo = hn::IfThenElse(fast, c_lo, cos_v(smin(S(M_PI), hn::Add(theta, rho))));
+  }
+  const VD sa = slack_of(a), sb = slack_of(b);
+  const VD l_lo = smax(S(0.0), hn::Mul(hn::Sub(S(1.0), sa), hn::Sub(S(1.0), sb)));
+  const VD l_hi = hn::Mul(hn::Add(S(1.0), sa), hn::Add(S(1.0), sb));
+  const VD p0 = hn::Mul(l_lo, c_lo), p1 = hn::Mul(l_lo, c_hi), p2 = hn::Mul(l_hi, c_lo), p3 = hn::Mul(l_hi, c_hi);
+  return VBand<R>(hn::Sub(smin(smin(smin(p0, p1), p2), p3), S(1e-15)),
+                  hn::Add(smax(smax(smax(p0, p1), p2), p3), S(1e-15)), none())
+      .widened(2.0 * (2.0 * R::add + R::mul), l_hi);
+}
+
+template <typename R> VBand<R> dot(const V3<R>& a, const V3<R>& b) {
+  const VBand<R> t0 = a.x * b.x, t1 = a.y * b.y, t2 = a.z * b.z;
+  const VD m = hn::Add(hn::Add(t0.mag(), t1.mag()), t2.mag());
+  const VBand<R> d = VBand<R>(hn::Add(hn::Add(t0.lo, t1.lo), t2.lo), hn::Add(hn::Add(t0.hi, t1.hi), t2.hi),
+                              hn::Or(hn::Or(t0.undef, t1.undef), t2.undef))
+                         .widened(2.0 * R::add, m);
+  const MD both = hn::And(marked(a), marked(b));
+  if (hn::AllFalse(DD(), both)) return d;
+  const VBand<R> u = unit_dot(a, b);
+  const MD disjoint = hn::Or(hn::Gt(u.lo, d.hi), hn::Lt(u.hi, d.lo));
+  return select(hn::AndNot(disjoint, both), intersect(d, u), d);
+}
+
+template <typename R> bool normalize_checked(const V3<R>& v, V3<R>& out) {
+  const VBand<R> len2 = dot(v, v);
+  const MD ok = hn::Ge(len2.lo, S(kMinNormal32));
+  flag_undefined(hn::Not(ok));
+  out = v * inversesqrt(len2);
+  const double u = unit_rounding<R>();
+  const double d_prod = R::mul * u, slack = (0.5 * (2.0 * R::add + R::mul) + R::isqrt) * u * 1.01 + d_prod + 1e-12;
+  VD cv[3], co[3];
+  mids(v, cv);
+  mids(out, co);
+  const VD hv = hn::Mul(S(0.5), norm3(v.x.width(), v.y.width(), v.z.width())), nv = norm3(cv[0], cv[1], cv[2]);
+  const VD radius = hn::IfThenElse(
+      hn::Lt(hv, nv), hn::Add(hn::Add(hn::Add(asin_up(hn::Div(hv, nv)), S(1.01 * d_prod)), angle_up(cv, co)), S(1e-12)),
+      S(M_PI));
+  mark_unit(out, S(slack), radius);
+  const VBand<R> zero(S(0.0), S(0.0), all());
+  out = {select(ok, out.x, zero), select(ok, out.y, zero), select(ok, out.z, zero)};
+  return true;  // the lanes that failed are flagged
+}
+
+template <typename R> V3<R> reflect(const V3<R>& i, const V3<R>& n) {
+  const VBand<R> d = dot(n, i);
+  V3<R> r = i - n * (VBand<R>(2.0) * d);
+  MD mk = hn::And(marked(i), marked(n));
+  if (hn::AllFalse(DD(), mk)) return r;
+  const VD si = slack_of(i), sn = slack_of(n), u = S(unit_rounding<R>());
+  const VD one = S(1.0), sn1 = hn::Add(one, sn), si1 = hn::Add(one, si);
+  const VD ni = smin(d.mag(), hn::Mul(si1, sn1));
+  const VD n2 = hn::Add(hn::Mul(S(2.0), sn), hn::Mul(sn, sn));
+  const VD spread = hn::Mul(hn::Mul(hn::Mul(S(4.0), ni), ni), n2);
+  const VD e = hn::Mul(
+      hn::Mul(hn::Mul(hn::Add(hn::Add(hn::Mul(hn::Mul(S(2.0 * (2.0 * R::add + R::mul)), sn1), si1), S(2.0 * R::mul)),
+                              S(R::add)),
+                      u),
+              sn1),
+      S(1.01));
+  const VD si_1 = hn::Sub(one, si);
+  const VD len_lo = hn::Sub(hn::Sqrt(smax(S(0.0), hn::Sub(hn::Mul(si_1, si_1), spread))), e);
+  const VD len_hi = hn::Add(hn::Sqrt(hn::Add(hn::Mul(si1, si1), spread)), e);
+  mk = hn::And(mk, hn::Gt(len_lo, S(0.5)));
+  VD ci[3], cn[3], cr[3];
+  mids(i, ci);
+  mids(n, cn);
+  mids(r, cr);
+  const VD li = norm3(ci[0], ci[1], ci[2]), ln = norm3(cn[0], cn[1], cn[2]);
+  mk = hn::And(mk, hn::And(hn::Gt(li, S(0.0)), hn::Gt(ln, S(0.0))));
+  VD ui[3], un[3], ex[3];
+  for (int k = 0; k < 3; ++k) ui[k] = hn::Div(ci[k], li), un[k] = hn::Div(cn[k], ln);
+  const VD c = hn::Add(hn::Add(hn::Mul(ui[0], un[0]), hn::Mul(ui[1], un[1])), hn::Mul(ui[2], un[2]));
+  for (int k = 0; k < 3; ++k) ex[k] = hn::Sub(ui[k], hn::Mul(hn::Mul(S(2.0), c), un[k]));
+  const VD dev = hn::Add(hn::Mul(hn::Mul(hn::Mul(S(2.0), ni), n2), sn1), e);
+  const VD radius = hn::Add(
+      hn::Add(hn::Add(hn::Add(radius_of(i), hn::Mul(S(2.0), radius_of(n))), asin_up(smin(one, hn::Div(dev, len_lo)))),
+              angle_up(ex, cr)),
+      S(1e-12));
+  V3<R> marked_r = r;
+  mark_unit(marked_r, smax(hn::Sub(one, len_lo), hn::Sub(len_hi, one)), radius);
+  return {select(mk, marked_r.x, r.x), select(mk, marked_r.y, r.y), select(mk, marked_r.z, r.z)};
+}
+
+template <typename R, typename F> V3<R> where_positive(const VBand<R>& x, F&& value) {
+  const MD lit = hn::Not(hn::Le(x.hi, S(0.0)));  // band.h returns zero where x.hi <= 0
+  if (hn::AllFalse(DD(), lit)) return V3<R>(VBand<R>(0.0));
+  const MD outer = g_flags.active;
+  g_flags.active = hn::And(outer, lit);
+  const V3<R> v = value();
+  g_flags.active = outer;
+  const MD positive = hn::Gt(x.lo, S(0.0));
+  const VBand<R> zero(0.0);
+  const auto one = [&](const VBand<R>& c) { return select(lit, select(positive, c, hull(c, zero)), zero); };
+  return {one(v.x), one(v.y), one(v.z)};
+}
+
+template <typename R> VBand<R> log2_band(VD lo, VD hi) {
+  const auto log2_v = [](VD x) { return per_lane(x, [](double v) { return std::log2(v); }); };
+  const VBand<R> L(log2_v(lo), log2_v(hi), none());
+  const MD near_one = hn::And(hn::Ge(hi, S(0.5)), hn::Le(lo, S(2.0)));
+  const MD far = hn::Or(hn::Lt(lo, S(0.5)), hn::Gt(hi, S(2.0)));
+  VD d = S(0.0);
+  d = hn::IfThenElse(near_one, smax(d, S(R::log2_abs * R::scale)), d);
+  d = hn::IfThenElse(far, smax(d, hn::Mul(S(R::log2_ulp * R::scale), rounding_v<R>(L.mag()))), d);
+  d = hn::Add(d, hn::Mul(S(R::transcendental_rel), smax(L.mag(), S(1.0))));
+  return {hn::Sub(L.lo, d), hn::Add(L.hi, d), none()};
+}
+template <typename R> VBand<R> exp2_band(const VBand<R>& t) {
+  const auto exp2_v = [](VD x) { return per_lane(x, [](double v) { return std::exp2(v); }); };
+  const VD ulps = hn::Add(S(R::exp2_ulp), hn::Mul(S(R::exp2_ulp_per_x), t.mag()));
+  VBand<R> E(exp2_v(t.lo), exp2_v(t.hi), t.undef);
+  E = E.widened_v(ulps, S(-1.0));
+  const VD rel = hn::Mul(S(R::transcendental_rel), E.hi);
+  return {smax(hn::Sub(E.lo, rel), S(0.0)), hn::Add(E.hi, rel), E.undef};
+}
+
+template <typename R> VBand<R> pow_checked(const VBand<R>& x, const VBand<R>& y, bool& /*per lane: g_flags*/) {
+  const MD may_be_zero = hn::Le(x.lo, S(0.0)), y_nonpos = hn::Le(y.lo, S(0.0));
+  flag_undefined(hn::And(may_be_zero, y_nonpos));
+  const MD dark = hn::Le(x.hi, S(0.0));
+  const VBand<R> at_zero(S(0.0), hn::IfThenElse(y_nonpos, S(1.0), S(0.0)), x.undef);
+  const VD lo = smax(x.lo, S(kMinNormal32));
+  const VBand<R> t = y * log2_band<R>(lo, x.hi);
+  VBand<R> out = exp2_band<R>(t);
+  const MD low = hn::Or(may_be_zero, hn::Lt(x.lo, S(kMinNormal32)));
+  out.lo = hn::IfThenElse(low, hn::IfThenElse(y_nonpos, smin(out.lo, S(0.0)), S(0.0)), out.lo);
+  out.hi = hn::IfThenElse(hn::And(y_nonpos, may_be_zero), smax(out.hi, S(1.0)), out.hi);
+  out.undef = hn::Or(hn::Or(out.undef, x.undef), y.undef);
+  return select(dark, at_zero, out);
+}
+
+// Per lane in g_flags and the bands' marks; never for the whole vector
+template <typename R> bool is_undefined(const V3<R>&) { return false; }
+
+template <typename R> MD any_undef(const V3<R>& v) { return hn::Or(hn::Or(v.x.undef, v.y.undef), v.z.undef); }
+
+template <typename R>
+void band_lanes(BandLaneBatch<R>& b) {
+  using B = VBand<R>;
+  const DD d;
+  const std::size_t L = hn::Lanes(d);
+  const LightingT<B> lighting = convert_lighting<B>(*b.lighting, [](const Band<R>& x) { return B(x); });
+  const KernelFn<B> kernel = kernel_for<B>(b.mask);
+  MaterialT<B> m;
+  m.ka = {B(b.material.ka.x), B(b.material.ka.y), B(b.material.ka.z)};
+  m.kd = {B(b.material.kd.x), B(b.material.kd.y), B(b.material.kd.z)};
+  m.ks = {B(b.material.ks.x), B(b.material.ks.y), B(b.material.ks.z)};
+  m.shininess = B(b.material.shininess);
+  alignas(64) double lo[kMaxLanes], hi[kMaxLanes], un[kMaxLanes];
+  alignas(64) double sl[kMaxLanes], ra[kMaxLanes];
+  for (int i0 = 0; i0 < b.n; i0 += static_cast<int>(L)) {
+    const auto lane = [&](std::size_t j) { return std::min(b.n - 1, i0 + static_cast<int>(j)); };
+    const auto load = [&](const Vec3<Band<R>>(&src)[kBandLanesMax]) {
+      B out[3];
+      for (int k = 0; k < 3; ++k) {
+        for (std::size_t j = 0; j < L; ++j) {
+          const Vec3<Band<R>>& v = src[lane(j)];
+          const Band<R>& x = k == 0 ? v.x : k == 1 ? v.y : v.z;
+          lo[j] = x.lo, hi[j] = x.hi, un[j] = x.undef ? 1.0 : 0.0, sl[j] = x.slack, ra[j] = x.radius;
+        }
+        out[k] = B(hn::Load(d, lo), hn::Load(d, hi), hn::Gt(hn::Load(d, un), S(0.0)));
+        out[k].slack = hn::Load(d, sl);
+        out[k].radius = hn::Load(d, ra);
+      }
+      return V3<R>(out[0], out[1], out[2]);
+    };
+    const V3<R> p = load(b.p), n = load(b.normal);
+    MaterialT<B> mat = m;
+    if (b.base_from_vertex) mat.ka = mat.kd = load(b.color);
+    g_flags = LaneFlags{};
+    const Shade<B> sh = kernel(lighting, mat, p, n);
+    const V3<R> rgb = sh.total();
+    const MD undefined =
+        hn::Or(g_flags.undef, hn::Or(hn::Or(any_undef(sh.ambient), any_undef(sh.diffuse)), any_undef(sh.specular)));
+    hn::Store(hn::VecFromMask(d, undefined), d, un);
+    const B* out[3] = {&rgb.x, &rgb.y, &rgb.z};
+    for (int k = 0; k < 3; ++k) {
+      hn::Store(out[k]->lo, d, lo);
+      hn::Store(out[k]->hi, d, hi);
+      hn::Store(hn::VecFromMask(d, out[k]->undef), d, sl);
+      for (std::size_t j = 0; j < L && i0 + static_cast<int>(j) < b.n; ++j) {
+        Band<R>& o = k == 0 ? b.rgb[i0 + j].x : k == 1 ? b.rgb[i0 + j].y : b.rgb[i0 + j].z;
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, &sl[j], sizeof bits);
+        o = Band<R>(lo[j], hi[j], bits != 0);
+      }
+    }
+    for (std::size_t j = 0; j < L && i0 + static_cast<int>(j) < b.n; ++j) {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &un[j], sizeof bits);
+      b.undefined[i0 + j] = bits != 0;
+    }
+  }
+}
+
+}  // namespace
+
+const BandLanes& SHADECHECK_LANES_ENTRY() {
+  static const BandLanes lanes{&band_lanes<HighpRules>,
+                               &band_lanes<LooseRules>,
+                               &band_lanes<MediumpRules>,
+                               &band_lanes<MediumpLooseRules>,
+                               hwy::TargetName(HWY_TARGET),
+                               static_cast<int>(hn::Lanes(DD()))};
+  return lanes;
+}
+
+}  // namespace shadecheck::ref
