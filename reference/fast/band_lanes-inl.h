@@ -41,6 +41,7 @@ namespace {
 namespace hn = hwy::HWY_NAMESPACE;
 using DD = hn::ScalableTag<double>;
 using DU = hn::RebindToUnsigned<DD>;
+using DI = hn::RebindToSigned<DD>;
 using VD = hn::Vec<DD>;
 using MD = hn::Mask<DD>;
 constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
@@ -395,10 +396,39 @@ template <typename R> bool is_undefined(const V3<R>&) { return false; }
 
 template <typename R> MD any_undef(const V3<R>& v) { return hn::Or(hn::Or(v.x.undef, v.y.undef), v.z.undef); }
 
+// The rasterizer's interpolate() of one component, lane by lane: the three vertices' bands of
+// it gathered from the table at `at` (per lane), weighted by the barycentrics, then widened by
+// the barycentrics' uncertainty and the interpolators' binary32 arithmetic
+template <typename R>
+SC_INLINE VBand<R> interpolate_v(const double* tab, const hn::Vec<DI> at[3], const VD bary[3], VD db, VD kappa, VD reach) {
+  const DD d;
+  const DI di;
+  VD lo = S(0.0), hi = S(0.0), vmin = S(0.0), vmax = S(0.0), mag = S(0.0);
+  MD undef = none();
+  for (int i = 0; i < 3; ++i) {
+    const VD l = hn::GatherIndex(d, tab, at[i]), h = hn::GatherIndex(d, tab, hn::Add(at[i], hn::Set(di, 1)));
+    const VD u = hn::GatherIndex(d, tab, hn::Add(at[i], hn::Set(di, 2)));
+    if (i == 0) vmin = l, vmax = h;
+    const VD bl = hn::Mul(bary[i], l), bh = hn::Mul(bary[i], h);
+    lo = hn::Add(lo, smin(bl, bh));
+    hi = hn::Add(hi, smax(bl, bh));
+    vmin = smin(vmin, l);
+    vmax = smax(vmax, h);
+    mag = smax(mag, smax(hn::Abs(l), hn::Abs(h)));
+    undef = hn::Or(undef, hn::Gt(u, S(0.0)));
+  }
+  const VD spread = hn::Sub(vmax, vmin);
+  const VD dd = hn::Add(hn::Add(hn::Mul(hn::Mul(S(2.0), db), spread),
+                                hn::Mul(S(16.0 * R::scale), ulp32v(hn::Add(hn::Mul(mag, kappa), hn::Mul(spread, reach))))),
+                        hn::Mul(S(0.5 * R::relative), mag));
+  return VBand<R>(hn::Sub(lo, dd), hn::Add(hi, dd), undef);
+}
+
 template <typename R>
 void band_lanes(BandLaneBatch<R>& b) {
   using B = VBand<R>;
   const DD d;
+  const DI di;
   const std::size_t L = hn::Lanes(d);
   const LightingT<B> lighting = convert_lighting<B>(*b.lighting, [](const Band<R>& x) { return B(x); });
   const KernelFn<B> kernel = kernel_for<B>(b.mask);
@@ -407,27 +437,32 @@ void band_lanes(BandLaneBatch<R>& b) {
   m.kd = {B(b.material.kd.x), B(b.material.kd.y), B(b.material.kd.z)};
   m.ks = {B(b.material.ks.x), B(b.material.ks.y), B(b.material.ks.z)};
   m.shininess = B(b.material.shininess);
-  alignas(64) double lo[kMaxLanes], hi[kMaxLanes], un[kMaxLanes];
-  alignas(64) double sl[kMaxLanes], ra[kMaxLanes];
+  // The last vector's lanes past the batch repeat its last surface (their results are dropped)
+  const int padded = static_cast<int>((static_cast<std::size_t>(b.n) + L - 1) / L * L);
+  for (int j = b.n; j < padded && b.n > 0; ++j) {
+    for (int k = 0; k < 3; ++k) b.vertex[k][j] = b.vertex[k][b.n - 1], b.bary[k][j] = b.bary[k][b.n - 1];
+    b.db[j] = b.db[b.n - 1], b.kappa[j] = b.kappa[b.n - 1], b.reach[j] = b.reach[b.n - 1];
+    b.normal[j] = b.normal[b.n - 1], b.side[j] = b.side[b.n - 1];
+  }
+  alignas(64) double lo[kMaxLanes], hi[kMaxLanes], un[kMaxLanes], ud[kMaxLanes];
   for (int i0 = 0; i0 < b.n; i0 += static_cast<int>(L)) {
-    const auto lane = [&](std::size_t j) { return std::min(b.n - 1, i0 + static_cast<int>(j)); };
-    const auto load = [&](const Vec3<Band<R>>(&src)[kBandLanesMax]) {
-      B out[3];
-      for (int k = 0; k < 3; ++k) {
-        for (std::size_t j = 0; j < L; ++j) {
-          const Vec3<Band<R>>& v = src[lane(j)];
-          const Band<R>& x = k == 0 ? v.x : k == 1 ? v.y : v.z;
-          lo[j] = x.lo, hi[j] = x.hi, un[j] = x.undef ? 1.0 : 0.0, sl[j] = x.slack, ra[j] = x.radius;
-        }
-        out[k] = B(hn::Load(d, lo), hn::Load(d, hi), hn::Gt(hn::Load(d, un), S(0.0)));
-        out[k].slack = hn::Load(d, sl);
-        out[k].radius = hn::Load(d, ra);
-      }
-      return V3<R>(out[0], out[1], out[2]);
+    hn::Vec<DI> vtx[3];
+    VD bary[3];
+    for (int k = 0; k < 3; ++k) vtx[k] = hn::LoadU(di, &b.vertex[k][i0]), bary[k] = hn::LoadU(d, &b.bary[k][i0]);
+    const VD db = hn::LoadU(d, &b.db[i0]), kappa = hn::LoadU(d, &b.kappa[i0]), reach = hn::LoadU(d, &b.reach[i0]);
+    // Component c of the attribute whose first element is `first` (per lane)
+    const auto component = [&](hn::Vec<DI> first, int c) {
+      hn::Vec<DI> at[3];
+      for (int k = 0; k < 3; ++k) at[k] = hn::Add(vtx[k], hn::Add(first, hn::Set(di, 3 * c)));
+      return interpolate_v<R>(b.vertices, at, bary, db, kappa, reach);
     };
-    const V3<R> p = load(b.p), n = load(b.normal);
+    const auto attribute = [&](hn::Vec<DI> first) { return V3<R>(component(first, 0), component(first, 1), component(first, 2)); };
+    const V3<R> p = attribute(hn::Set(di, 3 * kLaneAttrP));
+    V3<R> n = attribute(hn::LoadU(di, &b.normal[i0]));
+    const MD back = hn::Lt(hn::LoadU(d, &b.side[i0]), S(0.0));
+    n = {select(back, -n.x, n.x), select(back, -n.y, n.y), select(back, -n.z, n.z)};
     MaterialT<B> mat = m;
-    if (b.base_from_vertex) mat.ka = mat.kd = load(b.color);
+    if (b.base_from_vertex) mat.ka = mat.kd = attribute(hn::Set(di, 3 * kLaneAttrColor));
     g_flags = LaneFlags{};
     const Shade<B> sh = kernel(lighting, mat, p, n);
     const V3<R> rgb = sh.total();
@@ -438,11 +473,11 @@ void band_lanes(BandLaneBatch<R>& b) {
     for (int k = 0; k < 3; ++k) {
       hn::Store(out[k]->lo, d, lo);
       hn::Store(out[k]->hi, d, hi);
-      hn::Store(hn::VecFromMask(d, out[k]->undef), d, sl);
+      hn::Store(hn::VecFromMask(d, out[k]->undef), d, ud);
       for (std::size_t j = 0; j < L && i0 + static_cast<int>(j) < b.n; ++j) {
         Band<R>& o = k == 0 ? b.rgb[i0 + j].x : k == 1 ? b.rgb[i0 + j].y : b.rgb[i0 + j].z;
         std::uint64_t bits = 0;
-        std::memcpy(&bits, &sl[j], sizeof bits);
+        std::memcpy(&bits, &ud[j], sizeof bits);
         o = Band<R>(lo[j], hi[j], bits != 0);
       }
     }

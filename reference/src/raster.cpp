@@ -746,7 +746,9 @@ class Rasterizer {
       f.n_raw = interpolate(v[0]->world_normal_raw, v[1]->world_normal_raw, v[2]->world_normal_raw, ip);
       if (back) f.n_raw = -f.n_raw;
     }
-    f.color = interpolate(v[0]->color, v[1]->color, v[2]->color, ip);
+    // (the colour only where the material takes it from the vertices: material_for reads it
+    // nowhere else, and the lanes load it only then)
+    if (s_.material.base_from_vertex) f.color = interpolate(v[0]->color, v[1]->color, v[2]->color, ip);
     f.alpha = interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, ip);
     return f;
   }
@@ -887,10 +889,11 @@ class Rasterizer {
     bool alt[kBandLanesMax] = {};    // the raw-normal variant: hulled in where defined
   };
   template <typename R>
-  std::unique_ptr<LaneQueue<R>> lane_queue(const LightingT<Band<R>>& L) const {
+  std::unique_ptr<LaneQueue<R>> lane_queue(const LightingT<Band<R>>& L, const std::vector<double>& vertices) const {
     auto q = std::make_unique<LaneQueue<R>>();
     q->fn = band_lane_fn<R>(*opt_.band_lanes);
     q->batch.lighting = &L;
+    q->batch.vertices = vertices.data();
     q->batch.mask = fx_.mask;
     q->batch.material = material_for(s_, Vec3<Band<R>>(Band<R>(0.0)), Band<R>::input);
     q->batch.base_from_vertex = s_.material.base_from_vertex;
@@ -917,31 +920,53 @@ class Rasterizer {
     }
     b.n = 0;
   }
+  // One surface at one pixel for the lanes, which interpolate its inputs as fragment_bands does
+  // (the normal at `normal`: kLaneAttrN, or kLaneAttrNRaw)
   template <typename R>
-  void push(LaneQueue<R>& q, std::size_t pix, bool first, bool alt, const Vec3<Band<R>>& p, const Vec3<Band<R>>& n,
-            const Vec3<Band<R>>& color, Plane& lo, Plane& hi,
-            std::vector<std::uint8_t>& undef) const {
+  void push(LaneQueue<R>& q, std::size_t pix, bool first, bool alt, const Entry& en, const Where& w, int normal, Plane& lo,
+            Plane& hi, std::vector<std::uint8_t>& undef) const {
     if (q.batch.n == kBandLanesMax) flush(q, lo, hi, undef);
-    const int j = q.batch.n++;
-    q.batch.p[j] = p;
-    q.batch.normal[j] = n;
-    q.batch.color[j] = color;
+    BandLaneBatch<R>& b = q.batch;
+    const int j = b.n++;
+    const auto& idx = s_.mesh.indices;
+    for (std::size_t k = 0; k < 3; ++k) {
+      b.vertex[k][j] = 3 * kLaneAttrs * static_cast<std::int64_t>(idx[3 * en.prim + k]);
+      b.bary[k][j] = en.bary[static_cast<int>(k)];
+    }
+    b.db[j] = w.db, b.kappa[j] = w.kappa, b.reach[j] = w.reach;
+    b.normal[j] = 3 * normal;
+    b.side[j] = fx_.has(kTwoSided) && !en.front ? -1.0 : 1.0;
     q.pix[j] = pix;
     q.first[j] = first;
     q.alt[j] = alt;
   }
 
-  // pixel_band for per-fragment scenes, on the lanes: the interpolation here, the kernel there
+  // The vertices' bands as the lanes read them (band_lanes.h: BandLaneBatch::vertices)
+  template <typename R>
+  static std::vector<double> lane_vertices(const std::vector<VertexBand<R>>& vb) {
+    std::vector<double> t(3 * kLaneAttrs * vb.size());
+    for (std::size_t i = 0; i < vb.size(); ++i) {
+      const Vec3<Band<R>>* attr[4] = {&vb[i].world_pos, &vb[i].world_normal, &vb[i].world_normal_raw, &vb[i].color};
+      double* o = &t[3 * kLaneAttrs * i];
+      for (const Vec3<Band<R>>* a : attr)
+        for (const Band<R>* c : {&a->x, &a->y, &a->z}) *o++ = c->lo, *o++ = c->hi, *o++ = c->undef ? 1.0 : 0.0;
+    }
+    return t;
+  }
+
+  // pixel_band for per-fragment scenes, on the lanes: the surfaces there, their alpha here
   template <typename R>
   void pixel_band_lanes(const std::vector<const Entry*>& cand, const std::vector<Where>& where,
                         const std::vector<VertexBand<R>>& vb, LaneQueue<R>& q,
                         std::size_t pix, Plane& lo, Plane& hi,
                         std::vector<std::uint8_t>& undef) const {
+    const auto& idx = s_.mesh.indices;
     for (std::size_t k = 0; k < cand.size(); ++k) {
-      const FragmentBands<R> f = fragment_bands(*cand[k], where[k], vb);
-      push(q, pix, k == 0, false, f.p, f.n, f.color, lo, hi, undef);
-      if (raw_normals_differ_) push(q, pix, false, true, f.p, f.n_raw, f.color, lo, hi, undef);
-      const Band<R>& alpha = f.alpha;
+      const Entry& en = *cand[k];
+      push(q, pix, k == 0, false, en, where[k], kLaneAttrN, lo, hi, undef);
+      if (raw_normals_differ_) push(q, pix, false, true, en, where[k], kLaneAttrNRaw, lo, hi, undef);
+      const Interp ip{en.bary, where[k].db, where[k].kappa, where[k].reach};
+      const Band<R> alpha = interpolate(vb[idx[3 * en.prim]].alpha, vb[idx[3 * en.prim + 1]].alpha, vb[idx[3 * en.prim + 2]].alpha, ip);
       double& l = lo[4 * pix + 3];
       double& h = hi[4 * pix + 3];
       l = k == 0 ? alpha.lo : std::min(l, alpha.lo);
@@ -1000,6 +1025,11 @@ class Rasterizer {
       std::unique_ptr<LaneQueue<LR>> lanes_l;
     };
     const bool use_lanes = opt_.band_lanes && bands_ && fx_.has(kPerFragment);
+    std::vector<double> lanes_vt, lanes_vl;
+    if (use_lanes) {
+      lanes_vt = lane_vertices(vt_);
+      if (opt_.loose) lanes_vl = lane_vertices(vl_);
+    }
     const auto rows = [&](const RowBand& rb, const int row0, const int row1, Worker& wk) {
     const std::vector<Entry>& entries = rb.entries;
     std::vector<const Entry*>& cand = wk.cand;
@@ -1147,7 +1177,7 @@ class Rasterizer {
     std::atomic<std::size_t> next{0};
     const auto work = [&] {
       Worker wk;
-      if (use_lanes) wk.lanes_t = lane_queue<TR>(Lt_), wk.lanes_l = lane_queue<LR>(Ll_);
+      if (use_lanes) wk.lanes_t = lane_queue<TR>(Lt_, lanes_vt), wk.lanes_l = lane_queue<LR>(Ll_, lanes_vl);
       for (std::size_t k; (k = next.fetch_add(1, std::memory_order_relaxed)) < chunks.size();)
         rows(*chunks[k].rb, chunks[k].y0, chunks[k].y1, wk);
     };

@@ -1,5 +1,5 @@
 // The bands' kernel on SIMD lanes: the per-fragment band of up to kBandLanesMax pixels in one
-// call, each lane one pixel's interpolated inputs.
+// call, each lane one surface at one pixel: its inputs interpolated, then lit.
 //
 // The implementation (reference/fast/band_lanes-inl.h, target shadecheck::fast) instantiates the
 // same templated model (model.h) over a vector interval type whose every operation is band.h's,
@@ -24,16 +24,28 @@ namespace shadecheck::ref {
 
 inline constexpr int kBandLanesMax = 64;
 
-// One call's pixels: the kernel's inputs as bands (interpolated position, normal and colour),
-// the scene-wide lighting and the material, and the outputs.
+// The vertices' bands the lanes interpolate: per vertex, kLaneAttrs components (position,
+// normal, raw normal, colour: three each), each as lo, hi and undef (1 or 0), at
+// vertices[3 * (kLaneAttrs * vertex + attribute + component) + {0, 1, 2}]
+inline constexpr int kLaneAttrP = 0, kLaneAttrN = 3, kLaneAttrNRaw = 6, kLaneAttrColor = 9, kLaneAttrs = 12;
+
+// One call's pixels: per lane, one surface at one pixel as the rasterizer found it (its
+// triangle's vertices, the barycentrics and how uncertain they and the interpolators are: the
+// rasterizer's Interp), which the lanes interpolate (its interpolate(), lane by lane) into the
+// kernel's inputs; the scene-wide lighting and the material; and the outputs.
 template <typename R>
 struct BandLaneBatch {
   const LightingT<Band<R>>* lighting = nullptr;
   std::uint32_t mask = 0;         // the kernel's effect mask (kernel_for)
   MaterialT<Band<R>> material;    // ka and kd are replaced by the colour where base_from_vertex
   bool base_from_vertex = false;
+  const double* vertices = nullptr;  // the table above, in rules R's bands
   int n = 0;
-  Vec3<Band<R>> p[kBandLanesMax], normal[kBandLanesMax], color[kBandLanesMax];
+  std::int64_t vertex[3][kBandLanesMax];  // the triangle's vertices' first elements in `vertices`
+  double bary[3][kBandLanesMax];
+  double db[kBandLanesMax], kappa[kBandLanesMax], reach[kBandLanesMax];
+  std::int64_t normal[kBandLanesMax];  // the normal lit: 3 * kLaneAttrN, or 3 * kLaneAttrNRaw
+  double side[kBandLanesMax];          // -1 where the normal is negated (the back of a two-sided surface), else 1
   // Out: the lit colour (the kernel's total) and whether GLSL leaves it open (Shade::undefined)
   Vec3<Band<R>> rgb[kBandLanesMax];
   bool undefined[kBandLanesMax] = {};
