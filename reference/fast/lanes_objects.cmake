@@ -1,5 +1,5 @@
 # Fails where an object compiled for a wider target (band_lanes_avx2.cpp, band_lanes_avx3.cpp)
-# defines a symbol other objects may bind to, besides its entry: an inline function or template
+# defines code other objects may bind to, besides its entry: an inline function or template
 # instance of shared linkage emitted there could be the copy the linker keeps for the whole
 # program, and run its AVX instructions on a CPU without them. Run by the build after
 # shadecheck_fast is linked, and as a test.
@@ -20,15 +20,18 @@ foreach(object IN LISTS objects)
     if(line STREQUAL "")
       continue()
     endif()
-    # The entry (shadecheck::ref::band_lanes_<target>()) and the exception personality's pointer
-    # (the same data in every object)
-    if(line MATCHES " [TD] _ZN10shadecheck3ref[0-9]+band_lanes_[a-z0-9]+Ev$" OR line MATCHES " DW\\.ref\\.__gxx_personality_v0$")
+    # The entry (shadecheck::ref::band_lanes_<target>()), and data: nm's D, B, R (initialised,
+    # zeroed, read-only), V (a weak object: the exception personality's pointer, the type
+    # information a sanitizer's checks emit) and u (a unique global) hold no instructions. Code
+    # other than the entry, T (global) or W (weak: an inline function's copy) or i (an indirect
+    # function), is refused.
+    if(line MATCHES " T _ZN10shadecheck3ref[0-9]+band_lanes_[a-z0-9]+Ev$" OR line MATCHES " [DBRVu] [^ ]+$")
       continue()
     endif()
     string(APPEND bad "\n  ${object}: ${line}")
   endforeach()
 endforeach()
 if(NOT bad STREQUAL "")
-  message(FATAL_ERROR "objects compiled for a wider target define symbols other objects may link to (give them "
+  message(FATAL_ERROR "objects compiled for a wider target define code other objects may link to (give it "
                       "internal linkage: reference/fast/band_lanes-inl.h):${bad}")
 endif()
