@@ -32,8 +32,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   # (Highway's static target), and band_lanes.cpp takes the widest the CPU supports. Code built
   # with such flags must not be reachable from anywhere else: a shared inline function it emitted
   # could be the copy the linker keeps, and run on a CPU without the instructions. So these
-  # objects may define nothing outside themselves but their entries, which the build checks
-  # (lanes_objects.cmake, also a test).
+  # objects may define no code outside themselves but their entries (data holds no
+  # instructions), which the build checks (lanes_objects.cmake, also a test).
   set(avx2_flags -msse4.2 -mpopcnt -mpclmul -maes -mavx -mavx2 -mfma -mbmi -mbmi2 -mf16c)
   add_library(shadecheck_lanes_wide OBJECT fast/band_lanes_avx2.cpp fast/band_lanes_avx3.cpp)
   target_link_libraries(shadecheck_lanes_wide PRIVATE shadecheck::reference PkgConfig::HWY shadecheck_warnings)
