@@ -28,6 +28,12 @@ add_library(shadecheck::fast ALIAS shadecheck_fast)
 target_link_libraries(shadecheck_fast PUBLIC shadecheck::reference PRIVATE PkgConfig::HWY Threads::Threads shadecheck_warnings)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_compile_options(shadecheck_fast PRIVATE -msse4.2 -mpopcnt)
+endif()
+# The fuzz preset turns this off: its targets never need the lanes' speed (they get the baseline's
+# lanes, the same code), and compiling the kernel twice more with clang's sanitizers added about a
+# fifth to CI's time.
+option(SHADECHECK_WIDE_LANES "Compile the bands' lanes for AVX2 and AVX-512 as well (x86-64)" ON)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND SHADECHECK_WIDE_LANES)
   # The bands' kernel is compiled for AVX2 and AVX-512 too, each file with its target's flags
   # (Highway's static target), and band_lanes.cpp takes the widest the CPU supports. Code built
   # with such flags must not be reachable from anywhere else: a shared inline function it emitted
