@@ -652,12 +652,16 @@ class Rasterizer {
         const double l0 = ((c.x - b.x) * (cy - b.y) - (c.y - b.y) * (cx - b.x)) * inv_area;
         const double l1 = ((a.x - c.x) * (cy - c.y) - (a.y - c.y) * (cx - c.x)) * inv_area;
         const double l2 = 1.0 - l0 - l1;
-        Entry en;
+        const double w0 = l0 * a.inv_w, w1 = l1 * b.inv_w, w2 = l2 * c.inv_w;
+        const double ws = w0 + w1 + w2;
+        const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
+                                static_cast<std::size_t>(px);
+        // Written in place: an entry built on the stack and copied in was read back wider than it
+        // was written (a stalled store forward per pixel, a tenth of the walk)
+        Entry& en = rb.entries.emplace_back();
         en.tri = tri;
         en.prim = prim;
         en.z = l0 * a.z + l1 * b.z + l2 * c.z;
-        const double w0 = l0 * a.inv_w, w1 = l1 * b.inv_w, w2 = l2 * c.inv_w;
-        const double ws = w0 + w1 + w2;
         en.bary = (a.bary * w0 + b.bary * w1 + c.bary * w2) / ws;
         en.sure = sure;
         en.exact = exact;
@@ -665,11 +669,8 @@ class Rasterizer {
         en.near_count = static_cast<std::uint8_t>(near_count);
         en.near_i = static_cast<std::uint8_t>(near_count == 1 ? near_i : 0);
         en.info = info;
-        const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
-                                static_cast<std::size_t>(px);
         en.next = heads_[pix];
-        heads_[pix] = static_cast<std::int32_t>(rb.entries.size());
-        rb.entries.push_back(en);
+        heads_[pix] = static_cast<std::int32_t>(rb.entries.size() - 1);
       }
     }
   }
@@ -996,7 +997,7 @@ class Rasterizer {
     if (shade_) {
       planes = {&ex.value, &ex.lo, &ex.hi};
       if (loose_arrays) planes.insert(planes.end(), {&ex.loose_lo, &ex.loose_hi});
-      for (Plane* p : planes) p->resize(4 * n);
+      for (Plane* p : planes) p->resize(4 * n);  // uninitialised: every element is written below
       ex.undefined.assign(n, 0);
       if (opt_.terms) {
         ex.ambient.assign(3 * n, 0.0);
@@ -1004,6 +1005,8 @@ class Rasterizer {
         ex.specular.assign(3 * n, 0.0);
       }
     }
+    // The planes every pixel with a value writes whole; the first-order ones after them
+    const std::size_t n_valued = planes.size();
     // Rows in bands over threads: each pixel is resolved from read-only entry lists and
     // written once, so the bands need no locking.
     if (opt_.first_order && shade_) {
@@ -1037,21 +1040,38 @@ class Rasterizer {
     Tape& tape = wk.tape;
     LaneQueue<TR>* const lanes_t = wk.lanes_t.get();
     LaneQueue<LR>* const lanes_l = wk.lanes_l.get();
+    // The clear colour: in the first-order planes over the whole chunk first (a pixel writes only
+    // their RGB), in the others at each pixel left without a value (a pixel with one writes all
+    // four channels of all of them, below: written once, not twice)
     if (row1 > row0) {  // output rows: y down
       const std::size_t first = static_cast<std::size_t>(s_.height - row1) * static_cast<std::size_t>(s_.width),
                         last = static_cast<std::size_t>(s_.height - row0) * static_cast<std::size_t>(s_.width);
-      for (Plane* p : planes)
+      for (std::size_t p = n_valued; p < planes.size(); ++p)
         for (std::size_t i = first; i < last; ++i)
-          for (std::size_t c = 0; c < 4; ++c) (*p)[4 * i + c] = s_.clear_color[static_cast<int>(c)];
+          for (std::size_t c = 0; c < 4; ++c) (*planes[p])[4 * i + c] = s_.clear_color[static_cast<int>(c)];
     }
+    const auto background = [&](const std::size_t out_pix) {
+      for (std::size_t p = 0; p < n_valued; ++p)
+        for (std::size_t c = 0; c < 4; ++c) (*planes[p])[4 * out_pix + c] = s_.clear_color[static_cast<int>(c)];
+    };
+    // A pixel's entries were written when its triangles were walked, far apart in memory from
+    // its neighbours' on a fine mesh: the first entry of the pixel kPrefetchAhead along is
+    // asked for ahead (waiting for it was a third of this loop on a torus)
+    constexpr std::size_t kPrefetchAhead = 4;
+    const std::size_t rows_end = static_cast<std::size_t>(row1) * static_cast<std::size_t>(s_.width);
     for (int py = row0; py < row1; ++py) {
       for (int px = 0; px < s_.width; ++px) {
         const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
                                 static_cast<std::size_t>(px);
-        if (heads_[pix] < 0) continue;
-        if (opt_.only && !(*opt_.only)[static_cast<std::size_t>(s_.height - 1 - py) * static_cast<std::size_t>(s_.width) +
-                                       static_cast<std::size_t>(px)])
+        if (pix + kPrefetchAhead < rows_end && heads_[pix + kPrefetchAhead] >= 0)
+          __builtin_prefetch(&entries[static_cast<std::size_t>(heads_[pix + kPrefetchAhead])]);
+        const std::size_t out_pix = static_cast<std::size_t>(s_.height - 1 - py) *
+                                        static_cast<std::size_t>(s_.width) +
+                                    static_cast<std::size_t>(px);
+        if (heads_[pix] < 0 || (opt_.only && !(*opt_.only)[out_pix])) {
+          background(out_pix);
           continue;
+        }
         // The nearest surface sure to cover the centre hides whatever lies behind it.
         double z_sure = std::numeric_limits<double>::infinity();
         for (std::int32_t k = heads_[pix]; k >= 0; k = entries[static_cast<std::size_t>(k)].next) {
@@ -1076,12 +1096,12 @@ class Rasterizer {
         for (const Entry* en : cand)
           if (en->exact && (!win || en->z < win->z || (en->z == win->z && en->tri < win->tri)))
             win = en;
-        const std::size_t out_pix = static_cast<std::size_t>(s_.height - 1 - py) *
-                                        static_cast<std::size_t>(s_.width) +
-                                    static_cast<std::size_t>(px);
         if (!covered || !win) {
           ex.coverage[out_pix] = Coverage::partial;
-          if (!shade_ || !win) continue;
+          if (!shade_ || !win) {
+            background(out_pix);
+            continue;
+          }
         }
         if (!shade_) {
           ex.coverage[out_pix] = Coverage::full;

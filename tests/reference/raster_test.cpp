@@ -46,6 +46,34 @@ TEST(Raster, HalfScreenTriangleCoversTheLowerRightHalf) {
   EXPECT_DOUBLE_EQ(ex.value[4 * i + 2], 1.0);
 }
 
+// The planes are allocated unwritten and each pixel is written once: wherever nothing covers a
+// pixel it must still hold the clear colour, in every plane, also in memory an image with
+// another clear colour had just used (what the heap hands back first)
+TEST(Raster, UncoveredPixelsHoldTheClearColourInEveryPlane) {
+  for (const bool loose : {true, false}) {
+    Scene s = triangle_scene({-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0, 0.5, 0}, 96, 80);
+    s.clear_color = dvec4(0.75, 0.5, 0.25, 1.0);
+    RasterOptions o;
+    o.loose = loose;
+    { const Expected before = render(s, o); }
+    s.clear_color = dvec4(0.125, -2.0, 3.5, 0.0);
+    const Expected ex = render(s, o);
+    std::vector<const Plane*> planes = {&ex.value, &ex.lo, &ex.hi};
+    if (loose) planes.insert(planes.end(), {&ex.loose_lo, &ex.loose_hi});
+    ASSERT_EQ(ex.loose_lo.size(), loose ? ex.value.size() : 0u);
+    std::size_t none = 0;
+    for (std::size_t i = 0; i < ex.coverage.size(); ++i) {
+      if (ex.coverage[i] != Coverage::none) continue;
+      ++none;
+      for (std::size_t k = 0; k < planes.size(); ++k)
+        for (std::size_t c = 0; c < 4; ++c)
+          ASSERT_EQ((*planes[k])[4 * i + c], s.clear_color[static_cast<int>(c)]) << "pixel " << i << " plane " << k;
+    }
+    EXPECT_GT(none, 4000u);
+    EXPECT_GT(ex.count(Coverage::full), 500u);
+  }
+}
+
 TEST(Raster, SharedEdgeOfTwoTrianglesIsFullOnAFlatQuad) {
   Scene s = triangle_scene({-1, -1, 0}, {1, -1, 0}, {1, 1, 0});
   s.mesh.positions.push_back({-1, 1, 0});
