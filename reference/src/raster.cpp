@@ -991,8 +991,8 @@ class Rasterizer {
     const bool loose_arrays = !bands_ || opt_.loose;
     if (!loose_arrays) ex.loose_known.assign(n, 1);
     ex.coverage.assign(n, Coverage::none);
-    // The planes hold the clear colour where nothing covers a pixel: written by each thread over
-    // its own rows, below (with `only`, rows no thread resolves are left at zero: nobody reads them)
+    // The planes hold the clear colour where a pixel gets no value (nothing covers it, no surface
+    // wins it, or `only` leaves it out): written by each thread over its own rows, below
     std::vector<Plane*> planes;
     if (shade_) {
       planes = {&ex.value, &ex.lo, &ex.hi};
