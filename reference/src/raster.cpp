@@ -26,6 +26,16 @@ std::size_t Expected::count(Coverage c) const {
   return static_cast<std::size_t>(std::count(coverage.begin(), coverage.end(), c));
 }
 
+void write_background(Expected& ex) {
+  const double colour[4] = {ex.background.x, ex.background.y, ex.background.z, ex.background.w};
+  for (Plane* plane : {&ex.value, &ex.lo, &ex.hi, &ex.loose_lo, &ex.loose_hi}) {
+    if (plane->size() != 4 * ex.coverage.size()) continue;
+    for (const auto& [from, to] : ex.unwritten_background)
+      for (std::size_t i = from; i < to; ++i) std::copy(colour, colour + 4, plane->data() + 4 * i);
+  }
+  ex.unwritten_background.clear();
+}
+
 namespace {
 
 using V3 = Vec3<double>;

@@ -3,11 +3,14 @@
 // undefined flags, effects); keys differ where the image does; damage is refused.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 
 #include "shadecheck/case_file.h"
+#include "shadecheck/compare.h"
+#include "shadecheck/report.h"
 #include "shadecheck/reference_cache.h"
 #include "shadecheck/runner.h"
 #include "test_util.h"
@@ -77,8 +80,97 @@ TEST(ReferenceCache, EveryLibraryCaseReadsBackExactlyAsComputed) {
   std::ofstream(path, std::ios::binary) << "not an entry";
   EXPECT_FALSE(load_expected(cache, k0, back, note));
   EXPECT_NE(note.find("not a shadecheck reference cache entry"), std::string::npos) << note;
+  std::ofstream(path, std::ios::binary) << "SC";  // shorter than the magic: read, not mapped
+  EXPECT_FALSE(load_expected(cache, k0, back, note));
+  EXPECT_NE(note.find("not a shadecheck reference cache entry"), std::string::npos) << note;
   EXPECT_FALSE(load_expected(cache, "0123", back, note));  // none: no note
   EXPECT_EQ(note, "");
+}
+
+// What a verdict is made of, every number to the last bit
+std::string outcome(const CompareResult& m) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "%s max %.17g at %d,%d,%d band use %.17g outside %zu/%zu width %.17g extra %zu missing %zu: %s",
+                verdict_name(m.verdict), m.max_error, m.worst.x, m.worst.y, m.worst.channel, m.max_band_use, m.over_fail,
+                m.over_warn, m.mean_band_width, m.extra, m.missing, m.reason.c_str());
+  return buf;
+}
+
+// The runner reads entries leaving the background unwritten (two thirds of a typical image's
+// pixels): for every library case, the runs it records are exactly the pixels of the image that
+// hold the clear colour and no surface, every other pixel is the image's, a comparison reads the
+// same verdict, worst pixel and band use from it as from the full image (with a drawing that
+// misses pixels, covers background and strays from the band), it stores the same entry, and
+// once write_background has run it is the full image, whatever the recycled arrays held. Until
+// then, no image of it is written.
+TEST(ReferenceCache, AReadThatLeavesTheBackgroundComparesAsTheFullImageAndIsWrittenOnDemand) {
+  const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases"});
+  testing::TempDir dir;
+  const ReferenceCache cache{dir.str() + "/cache"};
+  ref::Expected stale;
+  std::size_t left_total = 0, pixels_total = 0;
+  for (const CaseSpec& c : suite.cases) {
+    const ref::Expected ex = expected_image(c);
+    const std::string key = expected_image_key(c);
+    ASSERT_EQ(store_expected(cache, key, ex, c.scene.clear_color), "") << c.name;
+    // The arrays lent: the last case's planes, every value of them made absurd
+    for (ref::Plane* p : {&stale.value, &stale.lo, &stale.hi, &stale.loose_lo, &stale.loose_hi}) p->assign(p->size(), -7.25);
+    ref::Expected left;
+    std::string note;
+    ASSERT_TRUE(load_expected(cache, key, left, note, &stale, true)) << c.name << ": " << note;
+    const std::size_t n = ex.coverage.size();
+    std::vector<std::uint8_t> is_background(n, 0);
+    for (const auto& [from, to] : left.unwritten_background) {
+      ASSERT_LE(from, to);
+      ASSERT_LE(to, n);
+      for (std::size_t i = from; i < to; ++i) is_background[i] = 1;
+    }
+    EXPECT_EQ(left.background, c.scene.clear_color) << c.name;
+    std::size_t left_px = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      bool background = ex.coverage[i] == ref::Coverage::none;
+      for (const ref::Plane* p : {&ex.value, &ex.lo, &ex.hi, &ex.loose_lo, &ex.loose_hi})
+        for (std::size_t ch = 0; ch < 4; ++ch) background = background && (*p)[4 * i + ch] == c.scene.clear_color[static_cast<int>(ch)];
+      ASSERT_EQ(is_background[i] != 0, background) << c.name << " pixel " << i;
+      left_px += is_background[i];
+      if (background) continue;
+      for (std::size_t k = 4 * i; k < 4 * i + 4; ++k)
+        ASSERT_TRUE(left.value[k] == ex.value[k] && left.lo[k] == ex.lo[k] && left.hi[k] == ex.hi[k] &&
+                    left.loose_lo[k] == ex.loose_lo[k] && left.loose_hi[k] == ex.loose_hi[k])
+            << c.name << " pixel " << i;
+    }
+    left_total += left_px;
+    pixels_total += n;
+    // A drawing of the value, a channel of every fifth covered pixel pushed off it, every
+    // eleventh covered pixel missed, every thirteenth background pixel covered
+    Image act(ex.width, ex.height);
+    std::vector<std::uint8_t> covered(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t k = 4 * i; k < 4 * i + 4; ++k) act.rgba[k] = static_cast<float>(ex.value[k]);
+      const bool surface = ex.coverage[i] != ref::Coverage::none;
+      covered[i] = surface ? i % 11 != 0 : i % 13 == 0;
+      if (surface && i % 5 == 0) act.rgba[4 * i + i % 3] += 3e-3f;
+    }
+    for (const Target t : {Target::rgba32f, Target::rgba8})
+      EXPECT_EQ(outcome(compare(left, act, covered, t, c.tolerance(t))), outcome(compare(ex, act, covered, t, c.tolerance(t))))
+          << c.name << " " << target_name(t);
+    EXPECT_EQ(expected_payload(left, c.scene.clear_color), expected_payload(ex, c.scene.clear_color)) << c.name;
+    // No image of it is written before its background is
+    if (c.name == suite.cases.front().name) {
+      EXPECT_THROW((void)write_case_images(dir.str() + "/images", left, act, compare(left, act, covered, Target::rgba32f,
+                                                                                      c.tolerance(Target::rgba32f)),
+                                           Target::rgba32f, c.tolerance(Target::rgba32f)),
+                   std::logic_error);
+    }
+    ref::write_background(left);
+    EXPECT_TRUE(left.unwritten_background.empty());
+    EXPECT_TRUE(left.value == ex.value && left.lo == ex.lo && left.hi == ex.hi && left.loose_lo == ex.loose_lo &&
+                left.loose_hi == ex.loose_hi && left.coverage == ex.coverage)
+        << c.name;
+    stale = std::move(left);
+  }
+  // The library's images are mostly background: what the read leaves is most of their pixels
+  EXPECT_GT(left_total, pixels_total / 2);
 }
 
 // A GL that snaps vertices to 4 sub-pixel bits (the browser backend) is judged against an image

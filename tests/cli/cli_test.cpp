@@ -733,13 +733,13 @@ TEST(Cli, TheReferenceCacheServesASecondRunAndNeverTrustsABadEntry) {
   TempDir dir;
   const std::string hist = dir.str() + "/h/history.db", cache = dir.str() + "/h/reference-cache";
   const std::string run = "run '" + kCases + "/seed' --history '" + hist + "' --target rgba8";
-  const Outcome first = shadecheck(run + " --out '" + dir.str() + "/a'");
+  const Outcome first = shadecheck(run + " --out '" + dir.str() + "/a' --images all");
   ASSERT_EQ(first.rc, 0) << first.out;
   EXPECT_EQ(first.out.find("from the reference cache"), std::string::npos) << first.out;
   std::vector<fs::path> entries;
   for (const auto& e : fs::directory_iterator(cache)) entries.push_back(e.path());
   ASSERT_EQ(entries.size(), 2u);
-  const Outcome second = shadecheck(run + " --out '" + dir.str() + "/b'");
+  const Outcome second = shadecheck(run + " --out '" + dir.str() + "/b' --images all");
   ASSERT_EQ(second.rc, 0) << second.out;
   EXPECT_NE(second.out.find("(2 expected images from the reference cache)"), std::string::npos) << second.out;
   const nlohmann::json a = nlohmann::json::parse(read(dir.str() + "/a/results.json"));
@@ -751,6 +751,18 @@ TEST(Cli, TheReferenceCacheServesASecondRunAndNeverTrustsABadEntry) {
     EXPECT_EQ(a["results"][i]["metrics"].dump(), b["results"][i]["metrics"].dump());
   }
   EXPECT_EQ(b["results"][0]["reference_cached"], true);
+  // The images of the second run (its expected images read from the cache, their background
+  // written only for the images) are the first's, byte for byte
+  std::size_t images = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir.str() + "/a")) {
+    const std::string ext = e.path().extension().string();
+    if (ext != ".png" && ext != ".exr") continue;
+    const fs::path other = fs::path(dir.str() + "/b") / fs::relative(e.path(), dir.str() + "/a");
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_TRUE(read(e.path().string()) == read(other.string())) << other;
+    ++images;
+  }
+  EXPECT_GE(images, 8u);
   // One entry corrupted (a byte of its data flipped), the other replaced by the first's
   std::string bytes = read(entries[0].string());
   bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5a);

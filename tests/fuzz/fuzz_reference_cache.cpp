@@ -4,8 +4,11 @@
 // band computed at half the pixels, by the first byte's parity): a length to cut it to, then
 // (offset, byte) pairs written over it. A payload the parser accepts must be a usable image:
 // every plane and flag array the size of the image, the loose arrays absent only where the
-// record of known pixels says some are still to be computed. Each is read into the arrays of the
-// image accepted before it, as the runner reads one case's image into the previous one's.
+// record of known pixels says some are still to be computed, and (read as the runner reads, the
+// background left unwritten: the first byte's second bit) the runs left in order, inside the
+// image and of pixels no surface covers, which a comparison never reads. Each is read into the
+// arrays of the image accepted before it, as the runner reads one case's image into the
+// previous one's.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -49,7 +52,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Read, as the runner does, into the arrays of the image read before (another size, stale values)
   static shadecheck::ref::Expected recycled;
   shadecheck::ref::Expected ex;
-  if (shadecheck::expected_from_payload(payload, ex, &recycled)) {
+  const bool leave_background = size > 0 && (data[0] & 2) != 0;
+  if (shadecheck::expected_from_payload(payload, ex, &recycled, leave_background)) {
     const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
     const bool loose_arrays = ex.loose_lo.size() == 4 * px && ex.loose_hi.size() == 4 * px;
     const bool loose_left = ex.loose_lo.empty() && ex.loose_hi.empty() && ex.loose_known.size() == px;
@@ -59,6 +63,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       __builtin_trap();
     for (const shadecheck::ref::Coverage c : ex.coverage)
       if (static_cast<int>(c) > 2) __builtin_trap();
+    if (!leave_background && !ex.unwritten_background.empty()) __builtin_trap();
+    std::size_t end = 0;
+    for (const auto& [from, to] : ex.unwritten_background) {
+      if (from < end || to <= from || to > px) __builtin_trap();
+      for (std::size_t i = from; i < to; ++i)
+        if (ex.coverage[i] != shadecheck::ref::Coverage::none) __builtin_trap();
+      end = to;
+    }
+    shadecheck::ref::write_background(ex);
     recycled = std::move(ex);
   }
   return 0;

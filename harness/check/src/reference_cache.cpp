@@ -1,17 +1,21 @@
 #include "shadecheck/reference_cache.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
-#include <sstream>
+#include <stdexcept>
 #include <string_view>
 #include <system_error>
 #include <thread>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -27,7 +31,7 @@ const char* reference_build_hash() { return SHADECHECK_REFERENCE_HASH; }
 
 namespace {
 
-constexpr char kMagic[8] = {'S', 'C', 'R', 'E', 'F', '0', '0', '4'};
+constexpr char kMagic[8] = {'S', 'C', 'R', 'E', 'F', '0', '0', '5'};
 
 // Bytes appended field by field (never a struct's padding)
 struct Bytes {
@@ -74,11 +78,12 @@ struct Reader {
   }
 };
 
-// The entry's checksum: FNV-1a over 64-bit words in four interleaved lanes (one multiply's
-// latency per four words, not per word: a warm run reads some 400 MB of entries), then the tail,
-// then the lanes folded into one
+constexpr std::uint64_t kBasis = 1469598103934665603ull, kPrime = 1099511628211ull;
+
+// A checksum of bytes: FNV-1a over 64-bit words in four interleaved lanes (one multiply's latency
+// per four words, not per word: a warm run reads some 300 MB of entries), then the tail, then the
+// lanes folded into one
 std::uint64_t checksum(const char* p, std::size_t n, std::uint64_t seed = 0) {
-  constexpr std::uint64_t kBasis = 1469598103934665603ull, kPrime = 1099511628211ull;
   std::uint64_t h[4] = {kBasis ^ seed, kBasis ^ 1, kBasis ^ 2, kBasis ^ 3};
   std::size_t i = 0;
   for (; i + 32 <= n; i += 32) {
@@ -93,6 +98,15 @@ std::uint64_t checksum(const char* p, std::size_t n, std::uint64_t seed = 0) {
   for (const std::uint64_t x : h) r = (r ^ x) * kPrime;
   return r;
 }
+
+// An entry's checksum: the checksums of its payload's pieces, in order, folded into one. The
+// pieces: what comes before the pixels' values, each run's values in each plane, what follows
+// them. The thread that copies a run's values into an image hashes them while they are in its
+// cache: the payload is read once.
+struct Fold {
+  std::uint64_t r = kBasis;
+  void add(std::uint64_t h) { r = (r ^ h) * kPrime; }
+};
 
 // Runs f on a thread of its own while g runs on this one, and returns when both have (both on
 // this one where no thread can be had); what g throws is thrown once f is done
@@ -116,8 +130,6 @@ template <typename F, typename G> void beside(F&& f, G&& g) {
 
 // Images from this many pixels up are read from an entry on two threads
 constexpr std::size_t kSplitPixels = 16384;
-// What a pixel holds: value, tight band, loose band (RGBA each)
-constexpr std::size_t kPerPixel = 20;
 ref::Plane ref::Expected::*const kPlanes[5] = {&ref::Expected::value, &ref::Expected::lo, &ref::Expected::hi,
                                                &ref::Expected::loose_lo, &ref::Expected::loose_hi};
 // The planes stored for a pixel: all five, or where the image has no loose arrays yet or its
@@ -126,86 +138,134 @@ std::size_t planes_at(bool loose_arrays, const std::vector<std::uint8_t>& loose_
   return loose_arrays && (loose_known.empty() || loose_known[i]) ? 5 : 3;
 }
 
+// A run of pixels of one kind, as the payload holds it: its length times four, plus the kind
+enum RunKind : std::uint32_t {
+  kBackground = 0,  // the clear colour, bands collapsed onto it
+  kFive = 1,        // explicit: value, tight and loose band stored
+  kThree = 2,       // explicit: value and tight band; the loose band is still to be computed there
+};
+// Runs are at most this long where they are stored (a read shares an image's runs among its
+// threads whole), any length up to the image's where they are read
+constexpr std::size_t kMaxRun = 4096;
+
 // The payload keeps what the verdict needs (value, both bands, coverage, undefined flags, which
 // pixels' loose band is known, the effects; not the per-term images, which grading computes for
-// itself, nor the first-order bounds of the benchmark): every pixel that differs from the
-// background (the clear colour, bands collapsed onto it) explicitly, the others by a bit.
-std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear) {
+// itself, nor the first-order bounds of the benchmark): the image as runs of background and
+// explicit pixels, then the explicit pixels' values plane by plane (value, tight band, then the
+// loose band of those whose loose band is known), so that a read copies each plane's run whole.
+std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear, std::uint64_t* sum = nullptr) {
   Bytes o;
   const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
   o.put(static_cast<std::int32_t>(ex.width)), o.put(static_cast<std::int32_t>(ex.height)), o.put4(clear);
-  std::vector<std::uint8_t> explicit_px(px, 0), cov(px);
-  std::size_t n_explicit = 0;
+  std::vector<std::uint8_t> cov(px);
+  std::vector<RunKind> kind(px);
   const bool loose_arrays = ex.loose_lo.size() == ex.value.size();
+  std::vector<std::uint32_t> runs;
+  std::vector<std::size_t> starts;
+  // Pixels a read left unwritten are background (of coverage none, holding the clear colour)
+  if (!ex.unwritten_background.empty() && ex.background != clear)
+    throw std::logic_error("reference cache: an image's unwritten background is not the clear colour it is stored with");
+  std::vector<std::uint8_t> unwritten(ex.unwritten_background.empty() ? 0 : px, 0);
+  for (const auto& [from, to] : ex.unwritten_background)
+    std::fill(unwritten.begin() + static_cast<std::ptrdiff_t>(from), unwritten.begin() + static_cast<std::ptrdiff_t>(to), 1);
   for (std::size_t i = 0; i < px; ++i) {
     cov[i] = static_cast<std::uint8_t>(ex.coverage[i]);
     bool background = ex.coverage[i] == ref::Coverage::none;
-    for (std::size_t c = 0; c < 4 && background; ++c)
-      for (std::size_t p = 0; p < (loose_arrays ? 5u : 3u); ++p)
-        background = background && (ex.*kPlanes[p])[4 * i + c] == clear[static_cast<int>(c)];
-    explicit_px[i] = background ? 0 : 1;
-    n_explicit += explicit_px[i];
+    if (unwritten.empty() || !unwritten[i])
+      for (std::size_t c = 0; c < 4 && background; ++c)
+        for (std::size_t p = 0; p < (loose_arrays ? 5u : 3u); ++p)
+          background = background && (ex.*kPlanes[p])[4 * i + c] == clear[static_cast<int>(c)];
+    const RunKind k = background ? kBackground : planes_at(loose_arrays, ex.loose_known, i) == 5 ? kFive : kThree;
+    if (i == 0 || k != kind[i - 1] || runs.back() >> 2 == kMaxRun) runs.push_back(k), starts.push_back(i);
+    kind[i] = k;
+    runs.back() += 4;
   }
   o.vec(cov);
   o.vec(ex.undefined);
-  o.vec(explicit_px);
   o.vec(ex.loose_known);
   o.put(static_cast<std::uint8_t>(loose_arrays));
-  o.put(static_cast<std::uint64_t>(n_explicit));
-  std::size_t doubles = 0;
-  for (std::size_t i = 0; i < px; ++i)
-    if (explicit_px[i]) doubles += 4 * planes_at(loose_arrays, ex.loose_known, i);
-  const std::size_t at = o.b.size();
-  o.b.resize(at + doubles * sizeof(double));
-  char* d = o.b.data() + at;
-  for (std::size_t i = 0; i < px; ++i) {
-    if (!explicit_px[i]) continue;
-    const std::size_t planes = planes_at(loose_arrays, ex.loose_known, i);
-    double tmp[kPerPixel];
-    for (std::size_t p = 0; p < planes; ++p)
-      for (std::size_t c = 0; c < 4; ++c) tmp[4 * p + c] = (ex.*kPlanes[p])[4 * i + c];
-    std::memcpy(d, tmp, 4 * planes * sizeof(double));
-    d += 4 * planes * sizeof(double);
+  o.vec(runs);
+  Fold fold;
+  fold.add(checksum(o.b.data(), o.b.size()));
+  for (std::size_t p = 0; p < (loose_arrays ? 5u : 3u); ++p) {
+    const ref::Plane& plane = ex.*kPlanes[p];
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if ((runs[k] & 3) == kBackground || ((runs[k] & 3) == kThree && p >= 3)) continue;
+      const std::size_t at = o.b.size(), bytes = 4 * sizeof(double) * (runs[k] >> 2);
+      o.b.append(reinterpret_cast<const char*>(plane.data() + 4 * starts[k]), bytes);
+      fold.add(checksum(o.b.data() + at, bytes));
+    }
   }
+  const std::size_t tail = o.b.size();
   o.put(ex.effects.mask), o.put(static_cast<std::int32_t>(ex.effects.light_count));
   o.put(static_cast<std::uint8_t>(ex.effects.infinite_viewer)), o.put(static_cast<std::uint8_t>(ex.effects.specular_ungated));
   o.put(static_cast<std::uint8_t>(ex.effects.per_light_attenuation));
+  fold.add(checksum(o.b.data() + tail, o.b.size() - tail));
+  if (sum) *sum = fold.r;
   return o.b;
 }
 
+// Whether any of the bytes is above `most` (one pass the compiler vectorises)
+bool any_above(const std::uint8_t* p, std::size_t n, std::uint8_t most) {
+  std::uint8_t above = 0;
+  for (std::size_t i = 0; i < n; ++i) above |= static_cast<std::uint8_t>(p[i] > most);
+  return above != 0;
+}
+
 // Into `ex`, a fresh image, or one whose arrays came from a recycled one: every element of every
-// array kept is written below, and the arrays the payload does not hold are emptied
-bool expected_of(std::string_view payload, ref::Expected& ex) {
+// array kept is written below (the background's, with `leave_background`, recorded as unwritten
+// instead), and the arrays the payload does not hold are emptied. `sum`: the entry's checksum of
+// the payload, where it parses.
+bool expected_of(std::string_view payload, ref::Expected& ex, bool leave_background, std::uint64_t& sum) {
   Reader r{payload};
   ex.width = r.get<std::int32_t>(), ex.height = r.get<std::int32_t>();
   ref::dvec4 clear;
   clear.x = r.get<double>(), clear.y = r.get<double>(), clear.z = r.get<double>(), clear.w = r.get<double>();
   if (!r.ok || ex.width <= 0 || ex.height <= 0 || ex.width > 8192 || ex.height > 8192) return false;
   const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
-  std::vector<std::uint8_t> cov, explicit_px;
+  std::vector<std::uint8_t> cov;
   r.vec(cov, px);
   r.vec(ex.undefined, px);
-  r.vec(explicit_px, px);
   r.vec(ex.loose_known, px);
   const auto arrays_flag = r.get<std::uint8_t>();
   const bool loose_arrays = arrays_flag == 1;
-  const auto n_explicit = r.get<std::uint64_t>();
-  if (!r.ok || cov.size() != px || explicit_px.size() != px || n_explicit > px || arrays_flag > 1 ||
-      (!ex.loose_known.empty() && ex.loose_known.size() != px) || (!loose_arrays && ex.loose_known.empty()))
+  std::vector<std::uint32_t> stored_runs;
+  r.vec(stored_runs, px);
+  if (!r.ok || cov.size() != px || arrays_flag > 1 || (!ex.loose_known.empty() && ex.loose_known.size() != px) ||
+      (!loose_arrays && ex.loose_known.empty()) || any_above(cov.data(), px, 2) ||
+      any_above(ex.loose_known.data(), ex.loose_known.size(), 1))
     return false;
-  // The pixels are written in two halves on two threads (writing the planes is most of a warm
-  // run's reference time: 10 MiB for a 256x256 image); where the second half's values begin in
-  // the payload is counted on the way
-  const std::size_t half = px >= kSplitPixels ? px / 2 : px;
-  std::size_t doubles = 0, counted = 0, doubles_before_half = 0;
-  for (std::size_t i = 0; i < px; ++i) {
-    if (i == half) doubles_before_half = doubles;
-    if (explicit_px[i] > 1 || (!ex.loose_known.empty() && ex.loose_known[i] > 1)) return false;
-    if (explicit_px[i]) doubles += 4 * planes_at(loose_arrays, ex.loose_known, i), ++counted;
+  // The runs, each with how many explicit pixels, and how many of them with five planes, come
+  // before it in the payload; a run's kind must agree with the pixels' record of a known loose band
+  struct Run {
+    std::size_t from, to;
+    RunKind kind;
+    std::size_t explicit_before, five_before;
+  };
+  std::vector<Run> runs;
+  runs.reserve(stored_runs.size() + 1);
+  std::size_t at = 0, n_explicit = 0, n_five = 0;
+  for (const std::uint32_t word : stored_runs) {
+    const std::size_t n = word >> 2;
+    const auto kind = static_cast<RunKind>(word & 3);
+    if (n == 0 || n > px - at || kind > kThree) return false;
+    if (kind == kBackground && any_above(cov.data() + at, n, 0)) return false;  // covered: not background
+    if (kind != kBackground) {
+      const std::uint8_t* known = ex.loose_known.data() + (ex.loose_known.empty() ? 0 : at);
+      const bool five = loose_arrays && (ex.loose_known.empty() || std::find(known, known + n, 0) == known + n);
+      const bool three = !loose_arrays || (!ex.loose_known.empty() && !any_above(known, n, 0));
+      if (kind == kFive ? !five : !three) return false;
+    }
+    runs.push_back({at, at + n, kind, n_explicit, n_five});
+    at += n;
+    n_explicit += kind != kBackground ? n : 0;
+    n_five += kind == kFive ? n : 0;
   }
-  if (counted != n_explicit || r.at + doubles * sizeof(double) > payload.size()) return false;
-  // Each pixel written from its stored values or the clear colour. Without loose arrays (every
-  // loose band still to be computed), three planes
+  const std::size_t doubles = 4 * (3 * n_explicit + 2 * n_five);
+  if (at != px || r.at + doubles * sizeof(double) > payload.size()) return false;
+  Fold fold;
+  fold.add(checksum(payload.data(), r.at));
+  // Without loose arrays (every loose band still to be computed), three planes
   const std::size_t n_planes = loose_arrays ? 5 : 3;
   double* planes[5] = {};
   for (std::size_t p = 0; p < n_planes; ++p) {
@@ -213,46 +273,74 @@ bool expected_of(std::string_view payload, ref::Expected& ex) {
     planes[p] = (ex.*kPlanes[p]).data();
   }
   for (std::size_t p = n_planes; p < 5; ++p) (ex.*kPlanes[p]).clear();
-  const double background[4] = {clear.x, clear.y, clear.z, clear.w};
   ex.coverage.resize(px);
-  const auto fill = [&](std::size_t from, std::size_t to, const char* d) {
-    for (std::size_t i = from; i < to; ++i) {
-      if (cov[i] > 2) return false;
-      ex.coverage[i] = static_cast<ref::Coverage>(cov[i]);
-      if (explicit_px[i]) {
-        // 20 or 12 doubles, not aligned: by memcpy; a loose band still to be computed is the tight
-        const std::size_t stored = planes_at(loose_arrays, ex.loose_known, i);
-        for (std::size_t p = 0; p < n_planes; ++p)
-          std::memcpy(planes[p] + 4 * i, d + 4 * (p < stored ? p : p - 2) * sizeof(double), 4 * sizeof(double));
-        d += 4 * stored * sizeof(double);
-      } else {
-        for (std::size_t p = 0; p < n_planes; ++p) std::memcpy(planes[p] + 4 * i, background, sizeof background);
+  std::memcpy(ex.coverage.data(), cov.data(), px);
+  // Where each plane's values begin in the payload
+  const char* values = payload.data() + r.at;
+  const char* section[5];
+  for (std::size_t p = 0; p < 5; ++p)
+    section[p] = values + 4 * sizeof(double) * (p < 3 ? p * n_explicit : 3 * n_explicit + (p - 3) * n_five);
+  const double background[4] = {clear.x, clear.y, clear.z, clear.w};
+  ex.unwritten_background.clear();
+  if (leave_background) {
+    ex.background = clear;
+    for (const Run& run : runs)
+      if (run.kind == kBackground) ex.unwritten_background.emplace_back(run.from, run.to);
+  }
+  // Runs [first, last) of every plane, one plane after another: a plane's run is a copy of its
+  // values (hashed as they are copied) or the clear colour (or nothing, where the background is
+  // left); a loose band still to be computed is the tight
+  std::vector<std::uint64_t> hashes(n_planes * runs.size());
+  const auto fill = [&](std::size_t first, std::size_t last) {
+    for (std::size_t p = 0; p < n_planes; ++p) {
+      for (std::size_t k = first; k < last; ++k) {
+        const Run& run = runs[k];
+        double* to = planes[p] + 4 * run.from;
+        const std::size_t n = run.to - run.from;
+        if (run.kind == kBackground) {
+          if (!leave_background)
+            for (std::size_t j = 0; j < n; ++j) std::memcpy(to + 4 * j, background, sizeof background);
+        } else {
+          const std::size_t p_from = run.kind == kThree && p >= 3 ? p - 2 : p;
+          const std::size_t before = p_from < 3 ? run.explicit_before : run.five_before;
+          const char* from = section[p_from] + 4 * sizeof(double) * before;
+          std::memcpy(to, from, 4 * sizeof(double) * n);
+          if (p_from == p) hashes[p * runs.size() + k] = checksum(from, 4 * sizeof(double) * n);
+        }
       }
     }
-    return true;
   };
-  const char* values = payload.data() + r.at;
-  bool first_ok = true, second_ok = true;
-  if (half < px) {
-    beside([&] { first_ok = fill(0, half, values); },
-           [&] { second_ok = fill(half, px, values + doubles_before_half * sizeof(double)); });
+  // Writing the planes is most of a warm run's reference time (10 MiB for a 256x256 image): on
+  // two threads, each about half of the pixels written, in whole runs
+  const auto written = [&](const Run& run) { return run.kind == kBackground && leave_background ? 0 : run.to - run.from; };
+  std::size_t total = 0;
+  for (const Run& run : runs) total += written(run);
+  if (px >= kSplitPixels && total > 0) {
+    std::size_t k = 0, before = 0;
+    while (k < runs.size() && before + written(runs[k]) / 2 < total / 2) before += written(runs[k++]);
+    beside([&] { fill(0, k); }, [&] { fill(k, runs.size()); });
   } else {
-    first_ok = fill(0, px, values);
+    fill(0, runs.size());
   }
-  if (!first_ok || !second_ok) return false;
+  for (std::size_t p = 0; p < n_planes; ++p)
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      if (runs[k].kind == kFive || (runs[k].kind == kThree && p < 3)) fold.add(hashes[p * runs.size() + k]);
   r.at += doubles * sizeof(double);
+  const std::size_t tail = r.at;
   ex.effects.mask = r.get<std::uint32_t>();
   ex.effects.light_count = r.get<std::int32_t>();
   ex.effects.infinite_viewer = r.get<std::uint8_t>() != 0;
   ex.effects.specular_ungated = r.get<std::uint8_t>() != 0;
   ex.effects.per_light_attenuation = r.get<std::uint8_t>() != 0;
-  return r.ok && r.at == payload.size() && (ex.undefined.empty() || ex.undefined.size() == px);
+  if (!r.ok || r.at != payload.size() || (!ex.undefined.empty() && ex.undefined.size() != px)) return false;
+  fold.add(checksum(payload.data() + tail, r.at - tail));
+  sum = fold.r;
+  return true;
 }
 
-}  // namespace
-
-std::string expected_payload(const ref::Expected& ex, const ref::dvec4& clear) { return payload_of(ex, clear); }
-bool expected_from_payload(std::string_view payload, ref::Expected& out, ref::Expected* recycle) {
+// The payload parsed into `out` (as expected_from_payload), and its checksum
+bool parse_payload(std::string_view payload, ref::Expected& out, ref::Expected* recycle, bool leave_background,
+                   std::uint64_t& sum) {
   ref::Expected ex;
   if (recycle) {
     // The arrays the payload fills, with their memory; the rest of the image stays fresh
@@ -262,14 +350,49 @@ bool expected_from_payload(std::string_view payload, ref::Expected& out, ref::Ex
     ex.loose_known.swap(recycle->loose_known);
     *recycle = ref::Expected{};
   }
-  if (!expected_of(payload, ex)) return false;
+  if (!expected_of(payload, ex, leave_background, sum)) return false;
   out = std::move(ex);
   return true;
+}
+
+}  // namespace
+
+std::string expected_payload(const ref::Expected& ex, const ref::dvec4& clear) { return payload_of(ex, clear); }
+bool expected_from_payload(std::string_view payload, ref::Expected& out, ref::Expected* recycle, bool leave_background) {
+  std::uint64_t sum = 0;
+  return parse_payload(payload, out, recycle, leave_background, sum);
 }
 
 namespace {
 
 fs::path entry_path(const ReferenceCache& cache, const std::string& key) { return fs::path(cache.dir) / (key + ".ref"); }
+
+// An open file, closed when it goes
+struct OpenFile {
+  int fd;
+  explicit OpenFile(const fs::path& path) : fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {}
+  OpenFile(const OpenFile&) = delete;
+  OpenFile& operator=(const OpenFile&) = delete;
+  ~OpenFile() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// The first `n` bytes of an open file mapped read-only, their pages mapped at once; unmapped
+// when it goes. `data` is null where the system cannot map them (or n is 0).
+struct Mapping {
+  const char* data = nullptr;
+  std::size_t n;
+  Mapping(int fd, std::size_t bytes) : n(bytes) {
+    void* p = n ? ::mmap(nullptr, n, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0) : MAP_FAILED;
+    if (p != MAP_FAILED) data = static_cast<const char*>(p);
+  }
+  Mapping(const Mapping&) = delete;
+  Mapping& operator=(const Mapping&) = delete;
+  ~Mapping() {
+    if (data) ::munmap(const_cast<char*>(data), n);
+  }
+};
 
 }  // namespace
 
@@ -282,14 +405,15 @@ std::string expected_image_key(const CaseSpec& c, bool mediump_shader, double ve
   k.put(o.edge_margin_px), k.put(o.vertex_snap_px);
   k.put(static_cast<std::uint8_t>(o.precision == ref::Precision::mediump ? 1 : 0));
   k.put(static_cast<std::uint8_t>(loose_on_demand));
-  const auto v3s = [&](const std::vector<ref::dvec3>& v) {
-    k.put(static_cast<std::uint64_t>(v.size()));
-    for (const ref::dvec3& x : v) k.put3(x);
-  };
-  v3s(s.mesh.positions);
-  v3s(s.mesh.normals);
-  k.put(static_cast<std::uint64_t>(s.mesh.colors.size()));
-  for (const ref::dvec4& x : s.mesh.colors) k.put4(x);
+  // The mesh's arrays whole (their elements are their doubles, unpadded: the bytes put3 and put4
+  // would append one by one)
+  static_assert(sizeof(ref::dvec3) == 3 * sizeof(double) && sizeof(ref::dvec4) == 4 * sizeof(double));
+  k.b.reserve(k.b.size() + 1024 +
+              (s.mesh.positions.size() + s.mesh.normals.size()) * sizeof(ref::dvec3) +
+              s.mesh.colors.size() * sizeof(ref::dvec4) + s.mesh.indices.size() * sizeof(s.mesh.indices[0]));
+  k.vec(s.mesh.positions);
+  k.vec(s.mesh.normals);
+  k.vec(s.mesh.colors);
   k.vec(s.mesh.indices);
   k.putm(s.model);
   k.putm(s.camera.view), k.putm(s.camera.projection), k.put3(s.camera.eye);
@@ -313,7 +437,7 @@ std::string expected_image_key(const CaseSpec& c, bool mediump_shader, double ve
 }
 
 bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Expected& out, std::string& note,
-                   ref::Expected* recycle) {
+                   ref::Expected* recycle, bool leave_background) {
   note.clear();
   if (cache.dir.empty()) return false;
   const fs::path path = entry_path(cache, key);
@@ -323,25 +447,37 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
     note = fmt::format("reference cache entry {} ignored ({}); the expected image is computed again", path.string(), why);
     return false;
   };
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  const std::streamoff length = in.tellg();
-  if (!in || length < 0 || length > (std::streamoff{1} << 34)) return ignored("it cannot be read");
-  // Read once, into memory nothing initialises first, kept for the next entry this thread reads
-  // (a warm run reads one after another: the same pages, no faults) unless it is large, and
-  // parsed in place
-  thread_local std::unique_ptr<char[]> buffer;
-  thread_local std::size_t capacity = 0;
-  constexpr std::size_t kKept = std::size_t{64} << 20;
-  if (static_cast<std::size_t>(length) > capacity || capacity > kKept) {
-    buffer.reset();
-    capacity = 0;
-    buffer.reset(new char[static_cast<std::size_t>(length)]);
-    capacity = static_cast<std::size_t>(length);
+  const OpenFile in(path);
+  struct stat st {};
+  if (in.fd < 0 || ::fstat(in.fd, &st) != 0 || st.st_size < 0 || st.st_size > (off_t{1} << 34))
+    return ignored("it cannot be read");
+  const auto length = static_cast<std::size_t>(st.st_size);
+  // Mapped, not copied: the page cache's own pages, mapped at once, cost a fraction of a copy
+  // into memory of ours. Entries are replaced by a rename and trimmed by unlinking, never cut in
+  // place, so a mapped entry does not shrink under the read.
+  const Mapping mapped(in.fd, length >= sizeof kMagic ? length : 0);
+  std::string_view file(mapped.data, mapped.data ? length : 0);
+  if (!mapped.data) {
+    // Where the system cannot map it: read, into memory nothing initialises first, kept for the
+    // next entry this thread reads unless it is large
+    thread_local std::unique_ptr<char[]> buffer;
+    thread_local std::size_t capacity = 0;
+    constexpr std::size_t kKept = std::size_t{64} << 20;
+    if (length > capacity || capacity > kKept) {
+      buffer.reset();
+      capacity = 0;
+      buffer.reset(new char[std::max<std::size_t>(length, 1)]);
+      capacity = length;
+    }
+    std::size_t got = 0;
+    while (got < length) {
+      const ssize_t n = ::pread(in.fd, buffer.get() + got, length - got, static_cast<off_t>(got));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return ignored("it cannot be read");
+      got += static_cast<std::size_t>(n);
+    }
+    file = std::string_view(buffer.get(), length);
   }
-  in.seekg(0);
-  in.read(buffer.get(), length);
-  if (!in) return ignored("it cannot be read");
-  const std::string_view file(buffer.get(), static_cast<std::size_t>(length));
   if (file.size() < sizeof kMagic || std::memcmp(file.data(), kMagic, sizeof kMagic) != 0)
     return ignored("not a shadecheck reference cache entry");
   Reader r{file};
@@ -352,16 +488,13 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
   r.at += key_len;
   const auto size = r.get<std::uint64_t>(), sum = r.get<std::uint64_t>();
   if (!r.ok || size != file.size() - r.at) return ignored("truncated");
-  // The checksum on a thread of its own while the payload is parsed (which checks every size and
-  // bound itself, so a corrupt payload parses into nothing worse than a wrong image); the image
-  // is kept only if the checksum matches
+  // Parsed (which checks every size and bound itself, so a corrupt payload parses into nothing
+  // worse than a wrong image) and hashed as it is copied; the image is kept only if the checksum
+  // matches
   std::uint64_t got = 0;
   ref::Expected parsed;
-  bool well_formed = false;
-  beside([&] { got = checksum(file.data() + r.at, static_cast<std::size_t>(size)); },
-         [&] { well_formed = expected_from_payload(file.substr(r.at), parsed, recycle); });
+  if (!parse_payload(file.substr(r.at), parsed, recycle, leave_background, got)) return ignored("its contents are malformed");
   if (got != sum) return ignored("its checksum does not match");
-  if (!well_formed) return ignored("its contents are malformed");
   out = std::move(parsed);
   return true;
 }
@@ -371,12 +504,13 @@ std::string store_expected(const ReferenceCache& cache, const std::string& key, 
   if (cache.dir.empty()) return {};
   std::error_code ec;
   fs::create_directories(cache.dir, ec);
-  const std::string payload = payload_of(ex, clear);
+  std::uint64_t sum = 0;
+  const std::string payload = payload_of(ex, clear, &sum);
   Bytes head;
   head.b.append(kMagic, sizeof kMagic);
   head.put(static_cast<std::uint32_t>(key.size()));
   head.b += key;
-  head.put(static_cast<std::uint64_t>(payload.size())), head.put(checksum(payload.data(), payload.size()));
+  head.put(static_cast<std::uint64_t>(payload.size())), head.put(sum);
   const fs::path path = entry_path(cache, key);
   const fs::path tmp = path.string() + fmt::format(".tmp{}", static_cast<long>(getpid()));
   {
@@ -411,13 +545,13 @@ std::string store_expected(const ReferenceCache& cache, const std::string& key, 
 
 ref::Expected cached_expected_image(const ReferenceCache& cache, const CaseSpec& c, bool& hit, std::string& note,
                                     double vertex_snap_px, bool mediump_shader, bool loose_on_demand,
-                                    ref::Expected* recycle) {
+                                    ref::Expected* recycle, bool leave_background) {
   hit = false;
   note.clear();
   if (cache.dir.empty()) return expected_image(c, mediump_shader, false, vertex_snap_px, loose_on_demand);
   const std::string key = expected_image_key(c, mediump_shader, vertex_snap_px, loose_on_demand);
   ref::Expected ex;
-  if (load_expected(cache, key, ex, note, recycle)) {
+  if (load_expected(cache, key, ex, note, recycle, leave_background)) {
     hit = true;
     // What complete_loose renders the rest with (the payload holds pixels, not options)
     ex.options = reference_options(c, mediump_shader, false, vertex_snap_px, loose_on_demand);

@@ -355,6 +355,11 @@ CaseResult run_case(Renderer& renderer, const CaseSpec& c, ref::Expected& ex, co
     r.reason = r.cmp.reason;
     r.time.compare = since(t2) - r.time.reference;
     if (write_images && !out_dir.empty() && wants_images(images, r)) {
+      if (!ex.unwritten_background.empty()) {  // a read from the cache left it for the images
+        const auto tb = Clock::now();
+        ref::write_background(ex);
+        r.time.reference += since(tb);
+      }
       const auto t3 = Clock::now();
       const std::string rel = run_name + "/" + target_name(t);
       try {  // a full disk or a refused path costs this run its images, not its verdict
@@ -442,10 +447,11 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
         keep(slot);
         const auto tr = Clock::now();
         std::string note;
-        // The previous case's image lends its arrays to this one's read from the cache
+        // The previous case's image lends its arrays to this one's read from the cache, which
+        // leaves the background to be written only where a run writes images (run_case)
         ref::Expected previous = std::move(slot.ex);
         slot.ex = cached_expected_image(opt.reference_cache, c, from_cache, note, renderer.vertex_snap_px(), mediump, true,
-                                        &previous);
+                                        &previous, true);
         if (!note.empty()) std::cerr << "shadecheck: note: " + terminal_safe(note) + "\n";
         ref_seconds = since(tr);
         slot.c = job.c;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
@@ -455,6 +456,8 @@ void write_image(const std::string& path, int width, int height, int channels, c
 
 std::vector<std::string> write_case_images(const std::string& dir, const ref::Expected& ex, const Image& actual,
                                            const CompareResult& cmp, Target target, const Tolerance& tol) {
+  if (!ex.unwritten_background.empty())  // a read from the cache that only a comparison may use
+    throw std::logic_error("write_case_images: the expected image's background is not written (ref::write_background)");
   fs::create_directories(dir);
   const int w = ex.width, h = ex.height;
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);

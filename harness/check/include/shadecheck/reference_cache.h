@@ -4,8 +4,9 @@
 // the options of the render (precision, frame), and the reference's build (a hash of the sources
 // of reference/, taken when CMake configures). Entries are written atomically and checked when
 // read (magic, key, sizes, checksum); a corrupt or foreign entry is ignored with a note and the
-// image recomputed, never trusted. Background pixels (the clear colour, bands collapsed onto it)
-// take a bit each, the others their doubles, uncompressed: a read is a copy. The folder is kept
+// image recomputed, never trusted. The image is held as runs of background pixels (the clear
+// colour, bands collapsed onto it) and of the others, whose doubles follow plane by plane,
+// uncompressed: a read maps the file and copies each plane's runs whole. The folder is kept
 // under a size cap, oldest entries first out.
 #pragma once
 
@@ -34,9 +35,12 @@ const char* reference_build_hash();
 // none, or (with `note` set) where it was corrupt or foreign; `out` is untouched then.
 // `recycle`: an image no longer wanted whose arrays the entry is read into (their memory already
 // in use: a warm run's reads cost no zero-filling and, in a worker process, no page faults);
-// its contents are gone afterwards, whatever the outcome.
+// its contents are gone afterwards, whatever the outcome. `leave_background`: the pixels the
+// entry holds as background are left unwritten (ref::Expected::unwritten_background), for a
+// reader that compares and may never write an image: they are two thirds of a typical image's
+// pixels, and writing them most of a read's time.
 bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Expected& out, std::string& note,
-                   ref::Expected* recycle = nullptr);
+                   ref::Expected* recycle = nullptr, bool leave_background = false);
 // Writes the entry (a temporary file renamed into place), then trims the folder to its cap.
 // Failures to write cost the cache its entry, never the run: they are returned as a note.
 // `clear`: the scene's clear colour, which background pixels hold (they are stored by a bit).
@@ -46,14 +50,16 @@ std::string store_expected(const ReferenceCache& cache, const std::string& key, 
 // load_expected runs on an entry whose checksum holds; the parser checks every size and index
 // itself (the fuzz target drives it with damaged payloads). `clear`: as for store_expected.
 std::string expected_payload(const ref::Expected& ex, const ref::dvec4& clear);
-bool expected_from_payload(std::string_view payload, ref::Expected& out, ref::Expected* recycle = nullptr);
+bool expected_from_payload(std::string_view payload, ref::Expected& out, ref::Expected* recycle = nullptr,
+                           bool leave_background = false);
 
 // The expected image through the cache: loaded where a sound entry exists, else computed and
 // stored. `hit` says which; `note` carries what a user should hear (an entry ignored).
-// `vertex_snap_px`, `mediump_shader`, `loose_on_demand`: as for expected_image; `recycle`: as
-// for load_expected.
+// `vertex_snap_px`, `mediump_shader`, `loose_on_demand`: as for expected_image; `recycle`,
+// `leave_background`: as for load_expected (an image computed has all its pixels).
 ref::Expected cached_expected_image(const ReferenceCache& cache, const CaseSpec& c, bool& hit, std::string& note,
                                     double vertex_snap_px = 0.0, bool mediump_shader = false,
-                                    bool loose_on_demand = false, ref::Expected* recycle = nullptr);
+                                    bool loose_on_demand = false, ref::Expected* recycle = nullptr,
+                                    bool leave_background = false);
 
 }  // namespace shadecheck

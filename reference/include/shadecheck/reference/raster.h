@@ -142,6 +142,13 @@ struct Expected {
   // Per-term images (RGB), for attribution of a student's image to terms (RasterOptions::terms).
   std::vector<double> ambient, diffuse, specular;
   Effects effects;
+  // A read from the reference cache may leave the background unwritten (harness:
+  // reference_cache.h): runs [from, to) of pixels in image order, each of coverage none, whose
+  // planes hold the clear colour `background` once write_background has run and are unwritten
+  // until then. The comparator reads no pixel of coverage none; anything else that reads the
+  // planes calls write_background first. Empty: every pixel written.
+  std::vector<std::pair<std::size_t, std::size_t>> unwritten_background;
+  dvec4 background{0.0};
 
   [[nodiscard]] std::size_t index(int x, int y) const {
     return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
@@ -155,6 +162,10 @@ MaterialT<double> scene_material(const Scene& scene, const dvec4& color);
 
 // Renders the scene with the model evaluated in double precision.
 Expected render(const Scene& scene, const RasterOptions& options = {});
+
+// Writes the background a read from the reference cache left unwritten (Expected::
+// unwritten_background) into every plane the image has; nothing where it left none.
+void write_background(Expected& ex);
 
 // Whether the loose band is known at pixel i (image order).
 inline bool loose_known(const Expected& ex, std::size_t i) {
