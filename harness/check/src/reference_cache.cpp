@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <memory>
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
@@ -158,7 +157,6 @@ std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear, std::ui
   const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
   o.put(static_cast<std::int32_t>(ex.width)), o.put(static_cast<std::int32_t>(ex.height)), o.put4(clear);
   std::vector<std::uint8_t> cov(px);
-  std::vector<RunKind> kind(px);
   const bool loose_arrays = ex.loose_lo.size() == ex.value.size();
   std::vector<std::uint32_t> runs;
   std::vector<std::size_t> starts;
@@ -176,8 +174,7 @@ std::string payload_of(const ref::Expected& ex, const ref::dvec4& clear, std::ui
         for (std::size_t p = 0; p < (loose_arrays ? 5u : 3u); ++p)
           background = background && (ex.*kPlanes[p])[4 * i + c] == clear[static_cast<int>(c)];
     const RunKind k = background ? kBackground : planes_at(loose_arrays, ex.loose_known, i) == 5 ? kFive : kThree;
-    if (i == 0 || k != kind[i - 1] || runs.back() >> 2 == kMaxRun) runs.push_back(k), starts.push_back(i);
-    kind[i] = k;
+    if (i == 0 || k != (runs.back() & 3) || runs.back() >> 2 == kMaxRun) runs.push_back(k), starts.push_back(i);
     runs.back() += 4;
   }
   o.vec(cov);
@@ -457,26 +454,18 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
   // place, so a mapped entry does not shrink under the read.
   const Mapping mapped(in.fd, length >= sizeof kMagic ? length : 0);
   std::string_view file(mapped.data, mapped.data ? length : 0);
+  std::vector<char> buffer;
   if (!mapped.data) {
-    // Where the system cannot map it: read, into memory nothing initialises first, kept for the
-    // next entry this thread reads unless it is large
-    thread_local std::unique_ptr<char[]> buffer;
-    thread_local std::size_t capacity = 0;
-    constexpr std::size_t kKept = std::size_t{64} << 20;
-    if (length > capacity || capacity > kKept) {
-      buffer.reset();
-      capacity = 0;
-      buffer.reset(new char[std::max<std::size_t>(length, 1)]);
-      capacity = length;
-    }
+    // Where the system cannot map it (or it is shorter than the magic): read
+    buffer.resize(length);
     std::size_t got = 0;
     while (got < length) {
-      const ssize_t n = ::pread(in.fd, buffer.get() + got, length - got, static_cast<off_t>(got));
+      const ssize_t n = ::pread(in.fd, buffer.data() + got, length - got, static_cast<off_t>(got));
       if (n < 0 && errno == EINTR) continue;
       if (n <= 0) return ignored("it cannot be read");
       got += static_cast<std::size_t>(n);
     }
-    file = std::string_view(buffer.get(), length);
+    file = std::string_view(buffer.data(), length);
   }
   if (file.size() < sizeof kMagic || std::memcmp(file.data(), kMagic, sizeof kMagic) != 0)
     return ignored("not a shadecheck reference cache entry");
