@@ -43,7 +43,7 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
                    ref::Expected* recycle = nullptr, bool leave_background = false);
 // Writes the entry (a temporary file renamed into place), then trims the folder to its cap.
 // Failures to write cost the cache its entry, never the run: they are returned as a note.
-// `clear`: the scene's clear colour, which background pixels hold (they are stored by a bit).
+// `clear`: the scene's clear colour, which background pixels hold (they are stored as runs).
 std::string store_expected(const ReferenceCache& cache, const std::string& key, const ref::Expected& ex, const ref::dvec4& clear);
 
 // An entry's payload (what follows its header: sizes, planes, flags) and its parser, which
