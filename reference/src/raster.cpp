@@ -214,26 +214,41 @@ struct Interp {
   double reach = 0.0;
 };
 
-template <typename R>
-Band<R> interpolate(const Band<R>& v0, const Band<R>& v1, const Band<R>& v2, const Interp& in) {
-  const dvec3& b = in.b;
-  const Band<R>* v[3] = {&v0, &v1, &v2};
-  double lo = 0.0, hi = 0.0, vmin = v0.lo, vmax = v0.hi, mag = 0.0;
+// What interpolate() takes of the three vertices' bands alone, whatever the pixel: their
+// extremes, their largest magnitude and whether any is undefined
+struct Corners {
+  double vmin = 0.0, vmax = 0.0, mag = 0.0;
   bool undef = false;
+};
+template <typename R> Corners corners_of(const Band<R>* const v[3]) {
+  Corners c{v[0]->lo, v[0]->hi, 0.0, false};
+  for (int i = 0; i < 3; ++i) {
+    c.vmin = std::min(c.vmin, v[i]->lo);
+    c.vmax = std::max(c.vmax, v[i]->hi);
+    c.mag = std::max(c.mag, v[i]->mag());
+    c.undef = c.undef || v[i]->undef;
+  }
+  return c;
+}
+template <typename R>
+Band<R> interpolate(const Band<R>* const v[3], const Corners& k, const Interp& in) {
+  const dvec3& b = in.b;
+  double lo = 0.0, hi = 0.0;
   for (int i = 0; i < 3; ++i) {
     lo += std::min(b[i] * v[i]->lo, b[i] * v[i]->hi);
     hi += std::max(b[i] * v[i]->lo, b[i] * v[i]->hi);
-    vmin = std::min(vmin, v[i]->lo);
-    vmax = std::max(vmax, v[i]->hi);
-    mag = std::max(mag, v[i]->mag());
-    undef = undef || v[i]->undef;
   }
-  const double spread = vmax - vmin;
+  const double spread = k.vmax - k.vmin;
   // Interpolators work in binary32 whatever the varying's precision; a mediump varying is then
   // converted to the lower precision (half a rounding of it).
-  const double d = 2.0 * in.db * spread + 16.0 * R::scale * ulp32(mag * in.kappa + spread * in.reach) +
-                   0.5 * R::relative * mag;
-  return {lo - d, hi + d, undef};
+  const double d = 2.0 * in.db * spread + 16.0 * R::scale * ulp32(k.mag * in.kappa + spread * in.reach) +
+                   0.5 * R::relative * k.mag;
+  return {lo - d, hi + d, k.undef};
+}
+template <typename R>
+Band<R> interpolate(const Band<R>& v0, const Band<R>& v1, const Band<R>& v2, const Interp& in) {
+  const Band<R>* const v[3] = {&v0, &v1, &v2};
+  return interpolate(v, corners_of(v), in);
 }
 template <typename R>
 Vec3<Band<R>> interpolate(const Vec3<Band<R>>& v0, const Vec3<Band<R>>& v1, const Vec3<Band<R>>& v2, const Interp& in) {
@@ -323,12 +338,17 @@ class Rasterizer {
     int threads = thread_count();
     threads = std::clamp(threads, 1, std::max(1, span / 8));
     rows_.resize(static_cast<std::size_t>(threads));
-    const std::vector<int> cut = row_cuts(row_lo, row_hi, threads);
+    const std::vector<double> spans = box_pixels(row_lo, row_hi);
+    const std::vector<int> cut = row_cuts(spans, row_lo, row_hi, threads);
     for (int k = 0; k < threads; ++k) {
       RowBand& rb = rows_[static_cast<std::size_t>(k)];
       rb.y0 = cut[static_cast<std::size_t>(k)];
       rb.y1 = cut[static_cast<std::size_t>(k) + 1];
-      rb.entries.reserve(static_cast<std::size_t>(rb.y1 - rb.y0) * static_cast<std::size_t>(s_.width));  // about one a pixel
+      // A triangle covers at most half its bounding box, and a margin's pixels more along its
+      // edges: room for that, one a pixel at least, so that the entries are not moved as they grow
+      const double boxes = spans[static_cast<std::size_t>(rb.y1 - row_lo)] - spans[static_cast<std::size_t>(rb.y0 - row_lo)];
+      rb.entries.reserve(std::max(static_cast<std::size_t>(rb.y1 - rb.y0) * static_cast<std::size_t>(s_.width),
+                                  static_cast<std::size_t>(0.6 * boxes)));
     }
     const auto walk = [this](RowBand& rb) {
       const auto& idx = s_.mesh.indices;
@@ -342,15 +362,11 @@ class Rasterizer {
   }
 
  private:
-  // Where the rasterizer's bands of rows begin and end (threads + 1 rows, ascending, from row_lo
-  // to row_hi, each band 8 rows at least): equal shares of the pixels the triangles' bounding
-  // boxes span, which is what walking them costs (the triangles inside every clip plane, less
-  // those culled; the rest, a few, are not counted). Equal heights where nothing is counted.
-  std::vector<int> row_cuts(int row_lo, int row_hi, int threads) const {
+  // Per row from row_lo to row_hi, the pixels the triangles' bounding boxes span, summed: the
+  // i-th element counts the rows below row_lo + i (the triangles inside every clip plane, less
+  // those culled; the rest, a few, are not counted)
+  std::vector<double> box_pixels(int row_lo, int row_hi) const {
     const int span = row_hi - row_lo;
-    std::vector<int> cut(static_cast<std::size_t>(threads) + 1);
-    for (int k = 0; k <= threads; ++k) cut[static_cast<std::size_t>(k)] = row_lo + span * k / threads;
-    if (threads < 2) return cut;
     std::vector<double> diff(static_cast<std::size_t>(span) + 1, 0.0);
     const auto& idx = s_.mesh.indices;
     for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
@@ -369,12 +385,23 @@ class Rasterizer {
       diff[static_cast<std::size_t>(y0 - row_lo)] += width;
       diff[static_cast<std::size_t>(y1 - row_lo) + 1] -= width;
     }
-    std::vector<double> cum(static_cast<std::size_t>(span) + 1, 0.0);  // cum[i]: rows below row_lo + i
+    std::vector<double> cum(static_cast<std::size_t>(span) + 1, 0.0);
     double level = 0.0;
     for (int i = 0; i < span; ++i) {
       level += diff[static_cast<std::size_t>(i)];
       cum[static_cast<std::size_t>(i) + 1] = cum[static_cast<std::size_t>(i)] + level;
     }
+    return cum;
+  }
+  // Where the rasterizer's bands of rows begin and end (threads + 1 rows, ascending, from row_lo
+  // to row_hi, each band 8 rows at least): equal shares of the pixels the triangles' bounding
+  // boxes span (`cum`: box_pixels), which is what walking them costs. Equal heights where
+  // nothing is counted.
+  static std::vector<int> row_cuts(const std::vector<double>& cum, int row_lo, int row_hi, int threads) {
+    const int span = row_hi - row_lo;
+    std::vector<int> cut(static_cast<std::size_t>(threads) + 1);
+    for (int k = 0; k <= threads; ++k) cut[static_cast<std::size_t>(k)] = row_lo + span * k / threads;
+    if (threads < 2) return cut;
     const double total = cum[static_cast<std::size_t>(span)];
     if (!(total > 0.0)) return cut;
     for (int k = 1; k < threads; ++k) {
@@ -639,9 +666,40 @@ class Rasterizer {
     const double wo = a.inv_w - wx * a.x - wy * a.y;  // 1/w at the window origin
     const auto info = static_cast<std::uint32_t>(rb.tris.size());
     rb.tris.push_back({db, altitude, wo, wx, wy, {e[0].key, e[1].key, e[2].key}, {e[0].side, e[1].side, e[2].side}});
+    // Whether the pixel centre (Px, Py) lies outside edge i by more than the margin: the test
+    // below, alone; E is linear in Px along a row and the test monotonic in E, so a row's pixels
+    // inside every edge are one run, found at its ends (span) and only they are walked
+    const auto outside = [&](int i, std::int64_t Px, std::int64_t Py) {
+      const double Ed = static_cast<double>(e[i].dx * (Py - e[i].y0) - e[i].dy * (Px - e[i].x0));
+      if (Ed > e[i].far) return false;
+      return Ed < -e[i].far || Ed / e[i].len < -margin;
+    };
+    const auto centre = [](int p) { return static_cast<std::int64_t>(p) * kSubpixel + kSubpixel / 2; };
     for (int py = y0; py <= y1; ++py) {
       const std::int64_t Py = py * kSubpixel + kSubpixel / 2;
-      for (int px = x0; px <= x1; ++px) {
+      int xa = x0, xb = x1;
+      for (int i = 0; i < 3 && xa <= xb && !opt_.whole_boxes; ++i) {
+        const Edge& E = e[i];
+        if (E.dy == 0) {  // the same E along the row
+          if (outside(i, centre(xa), Py)) xa = xb + 1;
+          continue;
+        }
+        // E(px) = E.dx (Py - y0) - E.dy (Px - x0): inside from where it reaches -margin len
+        const double at = (static_cast<double>(E.dx * (Py - E.y0)) + margin * E.len) / static_cast<double>(E.dy * kSubpixel) +
+                          static_cast<double>(E.x0) / kSubpixel - 0.5;
+        if (E.dy < 0) {  // E grows with px: outside left of the run
+          int x = static_cast<int>(std::clamp(std::floor(at), static_cast<double>(xa), static_cast<double>(xb) + 1.0));
+          while (x <= xb && outside(i, centre(x), Py)) ++x;
+          while (x > xa && !outside(i, centre(x - 1), Py)) --x;
+          xa = x;
+        } else {  // outside right of it
+          int x = static_cast<int>(std::clamp(std::ceil(at), static_cast<double>(xa) - 1.0, static_cast<double>(xb)));
+          while (x >= xa && outside(i, centre(x), Py)) --x;
+          while (x < xb && !outside(i, centre(x + 1), Py)) ++x;
+          xb = x;
+        }
+      }
+      for (int px = xa; px <= xb; ++px) {
         const std::int64_t Px = px * kSubpixel + kSubpixel / 2;
         std::array<std::int64_t, 3> E{};
         bool out = false, sure = true, exact = true;
@@ -656,7 +714,7 @@ class Rasterizer {
           if (dist <= margin) { sure = false; ++near_count; near_i = i; }
           if (E[i] < 0 || (E[i] == 0 && !e[i].top_left)) exact = false;
         }
-        if (out) continue;
+        if (out) continue;  // (never inside the run: the same test)
         // Screen-space barycentrics for depth, perspective-correct ones for attributes
         const double cx = px + 0.5, cy = py + 0.5;
         const double l0 = ((c.x - b.x) * (cy - b.y) - (c.y - b.y) * (cx - b.x)) * inv_area;
@@ -764,20 +822,41 @@ class Rasterizer {
     return f;
   }
 
+  // A per-vertex scene's surface at its corners: the lit RGB of one side and the alpha, each
+  // channel's three bands and their Corners; made once for the pixels of one triangle and side
+  // that follow each other, not at every pixel (per fragment, the alpha's alone: the lanes
+  // interpolate the rest)
+  template <typename R>
+  struct LitCorners {
+    std::uint32_t prim = std::numeric_limits<std::uint32_t>::max();
+    bool back = false;
+    const Band<R>* v[4][3] = {};
+    Corners k[4];
+  };
+
   // The band of one surface at one pixel, in rules R: RGBA.
   template <typename R>
   std::array<Band<R>, 4> evaluate_band(const Entry& en, const Where& w, const std::vector<VertexBand<R>>& vb,
-                                       const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, bool& undefined) const {
+                                       const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, bool& undefined,
+                                       LitCorners<R>& lit) const {
     using B = Band<R>;
     if (!fx_.has(kPerFragment)) {
-      const auto& idx = s_.mesh.indices;
-      const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
       const bool back = fx_.has(kTwoSided) && !en.front;
+      if (lit.prim != en.prim || lit.back != back) {
+        const auto& idx = s_.mesh.indices;
+        const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
+        lit.prim = en.prim, lit.back = back;
+        for (int i = 0; i < 3; ++i) {
+          const Vec3<B>& rgb = back ? v[i]->back : v[i]->front;
+          lit.v[0][i] = &rgb.x, lit.v[1][i] = &rgb.y, lit.v[2][i] = &rgb.z, lit.v[3][i] = &v[i]->alpha;
+        }
+        for (int c = 0; c < 4; ++c) lit.k[c] = corners_of<R>(lit.v[c]);
+      }
       const Interp ip{en.bary, w.db, w.kappa, w.reach};
-      const Vec3<B> rgb = back ? interpolate(v[0]->back, v[1]->back, v[2]->back, ip)
-                               : interpolate(v[0]->front, v[1]->front, v[2]->front, ip);
-      if (rgb.x.undef || rgb.y.undef || rgb.z.undef) undefined = true;
-      return {rgb.x, rgb.y, rgb.z, interpolate(v[0]->alpha, v[1]->alpha, v[2]->alpha, ip)};
+      const std::array<B, 4> rgba = {interpolate(lit.v[0], lit.k[0], ip), interpolate(lit.v[1], lit.k[1], ip),
+                                     interpolate(lit.v[2], lit.k[2], ip), interpolate(lit.v[3], lit.k[3], ip)};
+      if (rgba[0].undef || rgba[1].undef || rgba[2].undef) undefined = true;
+      return rgba;
     }
     const FragmentBands<R> f = fragment_bands(en, w, vb);
     const Shade<B> sh = kernel(L, material_for(s_, f.color, B::input), f.p, f.n);
@@ -877,9 +956,9 @@ class Rasterizer {
   template <typename R>
   void pixel_band(const std::vector<const Entry*>& cand, const std::vector<Where>& where, const std::vector<VertexBand<R>>& vb,
                   const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, std::size_t pix, Plane& lo,
-                  Plane& hi, bool& undefined) const {
+                  Plane& hi, bool& undefined, LitCorners<R>& lit) const {
     for (std::size_t k = 0; k < cand.size(); ++k) {
-      const std::array<Band<R>, 4> b = evaluate_band(*cand[k], where[k], vb, L, kernel, undefined);
+      const std::array<Band<R>, 4> b = evaluate_band(*cand[k], where[k], vb, L, kernel, undefined, lit);
       for (std::size_t c = 0; c < 4; ++c) {
         double& l = lo[4 * pix + c];
         double& h = hi[4 * pix + c];
@@ -970,14 +1049,19 @@ class Rasterizer {
   void pixel_band_lanes(const std::vector<const Entry*>& cand, const std::vector<Where>& where,
                         const std::vector<VertexBand<R>>& vb, LaneQueue<R>& q,
                         std::size_t pix, Plane& lo, Plane& hi,
-                        std::vector<std::uint8_t>& undef) const {
+                        std::vector<std::uint8_t>& undef, LitCorners<R>& corners) const {
     const auto& idx = s_.mesh.indices;
     for (std::size_t k = 0; k < cand.size(); ++k) {
       const Entry& en = *cand[k];
       push(q, pix, k == 0, false, en, where[k], kLaneAttrN, lo, hi, undef);
       if (raw_normals_differ_) push(q, pix, false, true, en, where[k], kLaneAttrNRaw, lo, hi, undef);
       const Interp ip{en.bary, where[k].db, where[k].kappa, where[k].reach};
-      const Band<R> alpha = interpolate(vb[idx[3 * en.prim]].alpha, vb[idx[3 * en.prim + 1]].alpha, vb[idx[3 * en.prim + 2]].alpha, ip);
+      if (corners.prim != en.prim) {  // (only the alpha's: the same on both sides)
+        corners.prim = en.prim;
+        for (std::uint32_t i = 0; i < 3; ++i) corners.v[3][i] = &vb[idx[3 * en.prim + i]].alpha;
+        corners.k[3] = corners_of<R>(corners.v[3]);
+      }
+      const Band<R> alpha = interpolate(corners.v[3], corners.k[3], ip);
       double& l = lo[4 * pix + 3];
       double& h = hi[4 * pix + 3];
       l = k == 0 ? alpha.lo : std::min(l, alpha.lo);
@@ -1036,6 +1120,8 @@ class Rasterizer {
       // The per-fragment bands go to the SIMD lanes in batches (band_lanes.h), where given
       std::unique_ptr<LaneQueue<TR>> lanes_t;
       std::unique_ptr<LaneQueue<LR>> lanes_l;
+      LitCorners<TR> lit_t;  // the last surface's corners (per-vertex bands; per fragment, the alpha's)
+      LitCorners<LR> lit_l;
     };
     const bool use_lanes = opt_.band_lanes && bands_ && fx_.has(kPerFragment);
     std::vector<double> lanes_vt, lanes_vl;
@@ -1144,12 +1230,14 @@ class Rasterizer {
           where.clear();
           for (const Entry* en : cand) where.push_back(where_of(*en, rb, px, py));
           if (lanes_t) {
-            pixel_band_lanes(cand, where, vt_, *lanes_t, out_pix, ex.lo, ex.hi, ex.undefined);
-            if (opt_.loose) pixel_band_lanes(cand, where, vl_, *lanes_l, out_pix, ex.loose_lo, ex.loose_hi, loose_undef);
+            pixel_band_lanes(cand, where, vt_, *lanes_t, out_pix, ex.lo, ex.hi, ex.undefined, wk.lit_t);
+            if (opt_.loose)
+              pixel_band_lanes(cand, where, vl_, *lanes_l, out_pix, ex.loose_lo, ex.loose_hi, loose_undef, wk.lit_l);
           } else {
             bool band_undefined = false, loose_undefined = false;
-            pixel_band(cand, where, vt_, Lt_, kernel_t_, out_pix, ex.lo, ex.hi, band_undefined);
-            if (opt_.loose) pixel_band(cand, where, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, loose_undefined);
+            pixel_band(cand, where, vt_, Lt_, kernel_t_, out_pix, ex.lo, ex.hi, band_undefined, wk.lit_t);
+            if (opt_.loose)
+              pixel_band(cand, where, vl_, Ll_, kernel_l_, out_pix, ex.loose_lo, ex.loose_hi, loose_undefined, wk.lit_l);
             if (band_undefined) ex.undefined[out_pix] = 1;
             if (loose_undefined) loose_undef[out_pix] = 1;
           }

@@ -91,6 +91,23 @@ TEST(RasterThreads, EveryLibraryCaseGetsTheSameImageOnAnyNumberOfThreads) {
   EXPECT_GE(off_centre, 5);
 }
 
+// The walk finds each row's run of pixels inside a triangle's edges from the run's ends
+// (raster.cpp: triangle), not by testing every pixel of the triangle's bounding box
+// (RasterOptions::whole_boxes): the same image, bit for bit, for every library case as the runner
+// computes it and with both bands everywhere
+TEST(RasterWalk, TheRowRunsGiveTheWholeBoxesImageOnEveryLibraryCase) {
+  const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases"});
+  ASSERT_GE(suite.cases.size(), 100u);
+  for (const CaseSpec& c : suite.cases) {
+    for (const bool lazy : {false, true}) {
+      ref::RasterOptions o = reference_options(c, false, false, 0.0, lazy);
+      const ref::Expected runs = ref::render(c.scene, o);
+      o.whole_boxes = true;
+      EXPECT_EQ(first_difference(runs, ref::render(c.scene, o)), "") << c.name << (lazy ? ", the runner's image" : "");
+    }
+  }
+}
+
 TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
   const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases"});
   ASSERT_GE(suite.cases.size(), 100u);

@@ -1,6 +1,10 @@
 // The rasterizer on scenes whose coverage and values are known exactly.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstring>
+#include <utility>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "shadecheck/reference/mesh.h"
@@ -175,6 +179,64 @@ TEST(Raster, BackFacesAreCulledOnlyWhenAsked) {
   EXPECT_GT(render(s).count(Coverage::full), 0u);
   s.cull = CullMode::back;
   EXPECT_EQ(render(s).count(Coverage::full), 0u);
+}
+
+// The walk finds each row's run of pixels inside a triangle's edges from the run's ends, not by
+// testing every pixel of its bounding box (RasterOptions::whole_boxes, kept for this test): the
+// same pixels, so the same image, on triangles that try the ends: slivers, edges a few
+// sub-pixels from horizontal or vertical, corners off the screen and clipped, tiny ones, shared
+// edges, every margin from none to three pixels, both windings, culled, and snapped vertices
+TEST(Raster, TheWalksRowRunsGiveTheImageOfEveryPixelOfTheBox) {
+  std::uint64_t seed = 0x9e3779b97f4a7c15ULL;
+  const auto next = [&] {
+    seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17;
+    return static_cast<double>(seed >> 11) * 0x1p-53;
+  };
+  const auto same = [](const Expected& a, const Expected& b) {
+    for (const auto& [x, y] : {std::pair<const Plane*, const Plane*>{&a.value, &b.value}, {&a.lo, &b.lo}, {&a.hi, &b.hi},
+                               {&a.loose_lo, &b.loose_lo}, {&a.loose_hi, &b.loose_hi}})
+      if (x->size() != y->size() || std::memcmp(x->data(), y->data(), x->size() * sizeof(double)) != 0) return false;
+    return a.coverage == b.coverage && a.undefined == b.undefined;
+  };
+  int tried = 0, covered = 0, partial = 0;
+  for (int t = 0; t < 400; ++t) {
+    const auto corner = [&] {
+      // mostly on the screen, some beyond it (clipped, or past the guard band)
+      const double reach = t % 5 == 0 ? 3.0 : 1.1;
+      return dvec3((2.0 * next() - 1.0) * reach, (2.0 * next() - 1.0) * reach, 2.0 * next() - 1.0);
+    };
+    dvec3 a = corner(), b = corner(), c = corner();
+    switch (t % 8) {
+      case 1: c = a + (b - a) * next() + dvec3(1e-3 * next(), 0, 0); break;     // a sliver
+      case 2: b.y = a.y + 1e-3 * (next() - 0.5); break;                           // nearly horizontal
+      case 3: b.x = a.x + 1e-3 * (next() - 0.5); break;                           // nearly vertical
+      case 4: b = a + dvec3(0.02, 0.01, 0) * next(), c = a + dvec3(-0.01, 0.02, 0) * next(); break;  // tiny
+      case 5: b.y = a.y, c.x = a.x; break;                                        // axis-aligned edges
+      default: break;
+    }
+    Scene s = triangle_scene(a, b, c, 40 + t % 7, 24 + t % 11);
+    if (t % 3 == 0) {  // a second triangle sharing the edge bc
+      s.mesh.positions.push_back(b + c - a);
+      s.mesh.normals.push_back({0, 0, 1});
+      s.mesh.indices = {0, 1, 2, 2, 1, 3};
+    }
+    s.cull = t % 7 == 0 ? CullMode::back : t % 7 == 1 ? CullMode::front : CullMode::none;
+    RasterOptions o;
+    o.edge_margin_px = std::array<double, 5>{0.0, 1.0 / 64.0, 1.0 / 64.0, 0.5, 3.0}[t % 5];
+    if (t % 9 == 0) o.vertex_snap_px = 1.0 / 16.0;
+    o.threads = 1 + t % 2;
+    const Expected runs = render(s, o);
+    o.whole_boxes = true;
+    const Expected boxes = render(s, o);
+    ASSERT_TRUE(same(runs, boxes)) << "triangle " << t << ": (" << a.x << "," << a.y << ") (" << b.x << "," << b.y << ") ("
+                                   << c.x << "," << c.y << "), margin " << o.edge_margin_px;
+    ++tried;
+    covered += boxes.count(Coverage::full) > 0;
+    partial += boxes.count(Coverage::partial) > 0;
+  }
+  EXPECT_EQ(tried, 400);
+  EXPECT_GE(covered, 150);  // (the triangles did reach pixels, inside and at their edges)
+  EXPECT_GE(partial, 200);
 }
 
 }  // namespace

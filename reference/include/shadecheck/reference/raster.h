@@ -76,6 +76,9 @@ struct RasterOptions {
   bool first_order = false;
   // Threads for the per-pixel resolve (values and bands); 0: one per hardware thread.
   int threads = 0;
+  // Tests only: walk every pixel of each triangle's bounding box, as the walk did before it
+  // found each row's run of pixels inside the edges (raster.cpp: triangle); the same image.
+  bool whole_boxes = false;
   // The catalogue of mistakes (mistakes.h) draws what a wrong shader would: another value
   // kernel, or a wrong vertex stage (VertexMistake). Off for everything else; the value only.
   KernelFn<double> value_kernel = nullptr;
