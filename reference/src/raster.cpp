@@ -345,10 +345,12 @@ class Rasterizer {
       rb.y0 = cut[static_cast<std::size_t>(k)];
       rb.y1 = cut[static_cast<std::size_t>(k) + 1];
       // A triangle covers at most half its bounding box, and a margin's pixels more along its
-      // edges: room for that, one a pixel at least, so that the entries are not moved as they grow
+      // edges: room for that, so that the entries are not moved as they grow; one a pixel at
+      // least, and four at most (slivers' boxes span far more pixels than they cover: beyond
+      // that the array grows as it fills)
       const double boxes = spans[static_cast<std::size_t>(rb.y1 - row_lo)] - spans[static_cast<std::size_t>(rb.y0 - row_lo)];
-      rb.entries.reserve(std::max(static_cast<std::size_t>(rb.y1 - rb.y0) * static_cast<std::size_t>(s_.width),
-                                  static_cast<std::size_t>(0.6 * boxes)));
+      const double pixels = static_cast<double>(rb.y1 - rb.y0) * static_cast<double>(s_.width);
+      rb.entries.reserve(static_cast<std::size_t>(std::clamp(0.6 * boxes, pixels, 4.0 * pixels)));
     }
     const auto walk = [this](RowBand& rb) {
       const auto& idx = s_.mesh.indices;
