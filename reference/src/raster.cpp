@@ -230,20 +230,31 @@ template <typename R> Corners corners_of(const Band<R>* const v[3]) {
   }
   return c;
 }
+// The bounds of that band from the three vertices' bounds (a per-vertex scene's pixels take them
+// from LitCorners' copies, without a Band between)
 template <typename R>
-Band<R> interpolate(const Band<R>* const v[3], const Corners& k, const Interp& in) {
+inline void interpolate_bounds(const double vlo[3], const double vhi[3], const Corners& k, const Interp& in,
+                               double& out_lo, double& out_hi) {
   const dvec3& b = in.b;
   double lo = 0.0, hi = 0.0;
   for (int i = 0; i < 3; ++i) {
-    lo += std::min(b[i] * v[i]->lo, b[i] * v[i]->hi);
-    hi += std::max(b[i] * v[i]->lo, b[i] * v[i]->hi);
+    lo += std::min(b[i] * vlo[i], b[i] * vhi[i]);
+    hi += std::max(b[i] * vlo[i], b[i] * vhi[i]);
   }
   const double spread = k.vmax - k.vmin;
   // Interpolators work in binary32 whatever the varying's precision; a mediump varying is then
   // converted to the lower precision (half a rounding of it).
   const double d = 2.0 * in.db * spread + 16.0 * R::scale * ulp32(k.mag * in.kappa + spread * in.reach) +
                    0.5 * R::relative * k.mag;
-  return {lo - d, hi + d, k.undef};
+  out_lo = lo - d;
+  out_hi = hi + d;
+}
+template <typename R>
+Band<R> interpolate(const Band<R>* const v[3], const Corners& k, const Interp& in) {
+  const double vlo[3] = {v[0]->lo, v[1]->lo, v[2]->lo}, vhi[3] = {v[0]->hi, v[1]->hi, v[2]->hi};
+  double lo = 0.0, hi = 0.0;
+  interpolate_bounds<R>(vlo, vhi, k, in, lo, hi);
+  return {lo, hi, k.undef};
 }
 template <typename R>
 Band<R> interpolate(const Band<R>& v0, const Band<R>& v1, const Band<R>& v2, const Interp& in) {
@@ -825,41 +836,54 @@ class Rasterizer {
   }
 
   // A per-vertex scene's surface at its corners: the lit RGB of one side and the alpha, each
-  // channel's three bands and their Corners; made once for the pixels of one triangle and side
-  // that follow each other, not at every pixel (per fragment, the alpha's alone: the lanes
+  // channel's three bands' bounds and their Corners; made once for the pixels of one triangle and
+  // side that follow each other, not at every pixel (per fragment, the alpha's alone: the lanes
   // interpolate the rest)
   template <typename R>
   struct LitCorners {
     std::uint32_t prim = std::numeric_limits<std::uint32_t>::max();
     bool back = false;
-    const Band<R>* v[4][3] = {};
+    double lo[4][3] = {}, hi[4][3] = {};
     Corners k[4];
+    // Channel c from the three bands v (their bounds and Corners)
+    void set(int c, const Band<R>* const v[3]) {
+      for (int i = 0; i < 3; ++i) lo[c][i] = v[i]->lo, hi[c][i] = v[i]->hi;
+      k[c] = corners_of<R>(v);
+    }
   };
 
-  // The band of one surface at one pixel, in rules R: RGBA.
+  // A per-vertex scene's band of one surface at one pixel, in rules R: RGBA, into [lo, hi] (first:
+  // the pixel's first surface, whose band it is; else hulled in)
+  template <typename R>
+  void vertex_band(const Entry& en, const Where& w, const std::vector<VertexBand<R>>& vb, bool first, double* lo,
+                   double* hi, bool& undefined, LitCorners<R>& lit) const {
+    const bool back = fx_.has(kTwoSided) && !en.front;
+    if (lit.prim != en.prim || lit.back != back) {
+      const auto& idx = s_.mesh.indices;
+      lit.prim = en.prim, lit.back = back;
+      const Band<R>* v[4][3];
+      for (int i = 0; i < 3; ++i) {
+        const VertexBand<R>& vi = vb[idx[3 * en.prim + static_cast<std::uint32_t>(i)]];
+        const Vec3<Band<R>>& rgb = back ? vi.back : vi.front;
+        v[0][i] = &rgb.x, v[1][i] = &rgb.y, v[2][i] = &rgb.z, v[3][i] = &vi.alpha;
+      }
+      for (int c = 0; c < 4; ++c) lit.set(c, v[c]);
+    }
+    const Interp ip{en.bary, w.db, w.kappa, w.reach};
+    for (int c = 0; c < 4; ++c) {
+      double l = 0.0, h = 0.0;
+      interpolate_bounds<R>(lit.lo[c], lit.hi[c], lit.k[c], ip, l, h);
+      lo[c] = first ? l : std::min(lo[c], l);
+      hi[c] = first ? h : std::max(hi[c], h);
+    }
+    if (lit.k[0].undef || lit.k[1].undef || lit.k[2].undef) undefined = true;
+  }
+
+  // A per-fragment scene's band of one surface at one pixel, in rules R: RGBA.
   template <typename R>
   std::array<Band<R>, 4> evaluate_band(const Entry& en, const Where& w, const std::vector<VertexBand<R>>& vb,
-                                       const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, bool& undefined,
-                                       LitCorners<R>& lit) const {
+                                       const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, bool& undefined) const {
     using B = Band<R>;
-    if (!fx_.has(kPerFragment)) {
-      const bool back = fx_.has(kTwoSided) && !en.front;
-      if (lit.prim != en.prim || lit.back != back) {
-        const auto& idx = s_.mesh.indices;
-        const VertexBand<R>* v[3] = {&vb[idx[3 * en.prim]], &vb[idx[3 * en.prim + 1]], &vb[idx[3 * en.prim + 2]]};
-        lit.prim = en.prim, lit.back = back;
-        for (int i = 0; i < 3; ++i) {
-          const Vec3<B>& rgb = back ? v[i]->back : v[i]->front;
-          lit.v[0][i] = &rgb.x, lit.v[1][i] = &rgb.y, lit.v[2][i] = &rgb.z, lit.v[3][i] = &v[i]->alpha;
-        }
-        for (int c = 0; c < 4; ++c) lit.k[c] = corners_of<R>(lit.v[c]);
-      }
-      const Interp ip{en.bary, w.db, w.kappa, w.reach};
-      const std::array<B, 4> rgba = {interpolate(lit.v[0], lit.k[0], ip), interpolate(lit.v[1], lit.k[1], ip),
-                                     interpolate(lit.v[2], lit.k[2], ip), interpolate(lit.v[3], lit.k[3], ip)};
-      if (rgba[0].undef || rgba[1].undef || rgba[2].undef) undefined = true;
-      return rgba;
-    }
     const FragmentBands<R> f = fragment_bands(en, w, vb);
     const Shade<B> sh = kernel(L, material_for(s_, f.color, B::input), f.p, f.n);
     undefined = undefined || sh.undefined;
@@ -960,7 +984,11 @@ class Rasterizer {
                   const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel, std::size_t pix, Plane& lo,
                   Plane& hi, bool& undefined, LitCorners<R>& lit) const {
     for (std::size_t k = 0; k < cand.size(); ++k) {
-      const std::array<Band<R>, 4> b = evaluate_band(*cand[k], where[k], vb, L, kernel, undefined, lit);
+      if (!fx_.has(kPerFragment)) {
+        vertex_band(*cand[k], where[k], vb, k == 0, &lo[4 * pix], &hi[4 * pix], undefined, lit);
+        continue;
+      }
+      const std::array<Band<R>, 4> b = evaluate_band(*cand[k], where[k], vb, L, kernel, undefined);
       for (std::size_t c = 0; c < 4; ++c) {
         double& l = lo[4 * pix + c];
         double& h = hi[4 * pix + c];
@@ -1060,14 +1088,16 @@ class Rasterizer {
       const Interp ip{en.bary, where[k].db, where[k].kappa, where[k].reach};
       if (corners.prim != en.prim) {  // (only the alpha's: the same on both sides)
         corners.prim = en.prim;
-        for (std::uint32_t i = 0; i < 3; ++i) corners.v[3][i] = &vb[idx[3 * en.prim + i]].alpha;
-        corners.k[3] = corners_of<R>(corners.v[3]);
+        const Band<R>* v[3];
+        for (std::uint32_t i = 0; i < 3; ++i) v[i] = &vb[idx[3 * en.prim + i]].alpha;
+        corners.set(3, v);
       }
-      const Band<R> alpha = interpolate(corners.v[3], corners.k[3], ip);
+      double al = 0.0, ah = 0.0;
+      interpolate_bounds<R>(corners.lo[3], corners.hi[3], corners.k[3], ip, al, ah);
       double& l = lo[4 * pix + 3];
       double& h = hi[4 * pix + 3];
-      l = k == 0 ? alpha.lo : std::min(l, alpha.lo);
-      h = k == 0 ? alpha.hi : std::max(h, alpha.hi);
+      l = k == 0 ? al : std::min(l, al);
+      h = k == 0 ? ah : std::max(h, ah);
     }
   }
 
