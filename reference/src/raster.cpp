@@ -780,11 +780,11 @@ class Rasterizer {
     const VertexOut* v[3] = {&verts_[idx[3 * en.prim]], &verts_[idx[3 * en.prim + 1]],
                              &verts_[idx[3 * en.prim + 2]]};
     const dvec3 b = en.bary;
-    const dvec4 color = v[0]->color * b[0] + v[1]->color * b[1] + v[2]->color * b[2];
     Value out;
     const bool back = fx_.has(kTwoSided) && !en.front;
     if (!fx_.has(kPerFragment)) {
-      // Gouraud: interpolate the lit colours of the vertices
+      // Gouraud: interpolate the lit colours of the vertices (of the colour, the alpha alone is
+      // read: base_alpha)
       for (int i = 0; i < 3; ++i) {
         const Shade<double>& sh = back ? v[i]->back : v[i]->front;
         out.ambient += to_glm(sh.ambient) * b[i];
@@ -792,17 +792,22 @@ class Rasterizer {
         out.specular += to_glm(sh.specular) * b[i];
         out.undefined = out.undefined || sh.undefined;
       }
-    } else {
-      // Phong shading: interpolate position and normal, light here
-      const dvec3 p = v[0]->world_pos * b[0] + v[1]->world_pos * b[1] + v[2]->world_pos * b[2];
-      dvec3 n = v[0]->world_normal * b[0] + v[1]->world_normal * b[1] + v[2]->world_normal * b[2];
-      if (back) n = -n;
-      const Shade<double> sh = light_vecs_.empty() ? shade(color, to_v3(p), to_v3(n)) : shade_per_vertex_l(en, color, p, n);
-      out.ambient = to_glm(sh.ambient);
-      out.diffuse = to_glm(sh.diffuse);
-      out.specular = to_glm(sh.specular);
-      out.undefined = sh.undefined || v[0]->normal_undefined || v[1]->normal_undefined || v[2]->normal_undefined;
+      const double alpha = s_.material.base_from_vertex
+                               ? v[0]->color.a * b[0] + v[1]->color.a * b[1] + v[2]->color.a * b[2]
+                               : s_.material.alpha;
+      out.rgba = dvec4(out.ambient + out.diffuse + out.specular, alpha);
+      return out;
     }
+    const dvec4 color = v[0]->color * b[0] + v[1]->color * b[1] + v[2]->color * b[2];
+    // Phong shading: interpolate position and normal, light here
+    const dvec3 p = v[0]->world_pos * b[0] + v[1]->world_pos * b[1] + v[2]->world_pos * b[2];
+    dvec3 n = v[0]->world_normal * b[0] + v[1]->world_normal * b[1] + v[2]->world_normal * b[2];
+    if (back) n = -n;
+    const Shade<double> sh = light_vecs_.empty() ? shade(color, to_v3(p), to_v3(n)) : shade_per_vertex_l(en, color, p, n);
+    out.ambient = to_glm(sh.ambient);
+    out.diffuse = to_glm(sh.diffuse);
+    out.specular = to_glm(sh.specular);
+    out.undefined = sh.undefined || v[0]->normal_undefined || v[1]->normal_undefined || v[2]->normal_undefined;
     out.rgba = dvec4(out.ambient + out.diffuse + out.specular, base_alpha(s_, color));
     return out;
   }
