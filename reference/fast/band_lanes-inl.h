@@ -25,6 +25,7 @@
 #include "shadecheck/reference/band_lanes.h"
 #include "lanes_targets.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -424,6 +425,96 @@ SC_INLINE VBand<R> interpolate_v(const double* tab, const hn::Vec<DI> at[3], con
   return VBand<R>(hn::Sub(lo, dd), hn::Add(hi, dd), undef);
 }
 
+// The double value on the lanes: model.h's operations on doubles, lane by lane (IEEE operations,
+// correctly rounded at any width; pow from the C library per lane), with the kernel's choices
+// per value made per lane as for the bands: "undefined" in g_flags, raised only in the lanes a
+// branch runs
+struct VDbl {
+  VD v;
+  VDbl() : v(S(0.0)) {}
+  VDbl(double x) : v(S(x)) {}  // NOLINT: implicit, as a double literal converts
+  explicit VDbl(VD x) : v(x) {}
+};
+SC_INLINE VDbl operator+(VDbl a, VDbl b) { return VDbl(hn::Add(a.v, b.v)); }
+SC_INLINE VDbl operator-(VDbl a, VDbl b) { return VDbl(hn::Sub(a.v, b.v)); }
+SC_INLINE VDbl operator-(VDbl a) { return VDbl(hn::Neg(a.v)); }
+SC_INLINE VDbl operator*(VDbl a, VDbl b) { return VDbl(hn::Mul(a.v, b.v)); }
+SC_INLINE VDbl operator/(VDbl a, VDbl b) { return VDbl(hn::Div(a.v, b.v)); }
+SC_INLINE VDbl sqrt(VDbl x) { return VDbl(hn::Sqrt(x.v)); }
+SC_INLINE VDbl choose(MD m, VDbl a, VDbl b) { return VDbl(hn::IfThenElse(m, a.v, b.v)); }
+// a > 0 ? a : 0
+SC_INLINE VDbl max0(VDbl a) { return choose(hn::Gt(a.v, S(0.0)), a, VDbl(0.0)); }
+// model.h's normalize_checked: zero and undefined where dot(v, v) is below binary32's normal range
+// (or NaN), else v * (1 / sqrt(dot(v, v)))
+bool normalize_checked(const Vec3<VDbl>& v, Vec3<VDbl>& out) {
+  const VDbl len2 = dot(v, v);
+  const MD ok = hn::Ge(len2.v, S(kMinNormalF32));
+  flag_undefined(hn::Not(ok));
+  const VDbl s = VDbl(1.0) / sqrt(len2);
+  out = {choose(ok, v.x * s, VDbl(0.0)), choose(ok, v.y * s, VDbl(0.0)), choose(ok, v.z * s, VDbl(0.0))};
+  return true;  // the lanes that failed are flagged
+}
+// The value where x > 0, zero elsewhere; the lanes where it is not are not the branch's
+template <typename F> Vec3<VDbl> where_positive(const VDbl& x, F&& value) {
+  const MD lit = hn::Gt(x.v, S(0.0));
+  if (hn::AllFalse(DD(), lit)) return Vec3<VDbl>(VDbl(0.0));
+  const MD outer = g_flags.active;
+  g_flags.active = hn::And(outer, lit);
+  const Vec3<VDbl> v = value();
+  g_flags.active = outer;
+  return {choose(lit, v.x, VDbl(0.0)), choose(lit, v.y, VDbl(0.0)), choose(lit, v.z, VDbl(0.0))};
+}
+// model.h's pow_checked: pow(x, y) where x > 0; else 0 where y > 0, else 1 and undefined
+VDbl pow_checked(VDbl x, VDbl y, bool& /*per lane: g_flags*/) {
+  const MD x_pos = hn::Gt(x.v, S(0.0)), y_pos = hn::Gt(y.v, S(0.0));
+  flag_undefined(hn::Not(hn::Or(x_pos, y_pos)));
+  const VD p = per_lane2(x.v, y.v, [](double a, double e) { return a > 0.0 ? std::pow(a, e) : 0.0; });
+  return VDbl(hn::IfThenElse(x_pos, p, hn::IfThenElse(y_pos, S(0.0), S(1.0))));
+}
+
+// The value of the lanes from i0 that ask for it (BandLaneBatch::value): evaluate's per-fragment
+// path, lane by lane: position, normal and colour interpolated ((v0 b0 + v1 b1) + v2 b2, as GLM
+// adds), the normal negated on a back face, then the double kernel
+template <typename R>
+void value_lanes(BandLaneBatch<R>& b, int i0, const LightingT<VDbl>& lighting, KernelFn<VDbl> kernel,
+                 const MaterialT<VDbl>& m, const VD bary[3], MD back) {
+  const DD d;
+  const DI di;
+  const std::size_t L = hn::Lanes(d);
+  hn::Vec<DI> vtx[3];
+  for (int k = 0; k < 3; ++k) vtx[k] = hn::LoadU(di, &b.value_vertex[k][i0]);
+  const auto at = [&](int offset) {
+    VDbl sum;
+    for (int k = 0; k < 3; ++k) {
+      const VDbl term(hn::Mul(hn::GatherIndex(d, b.value_vertices, hn::Add(vtx[k], hn::Set(di, offset))), bary[k]));
+      sum = k == 0 ? term : sum + term;
+    }
+    return sum;
+  };
+  const auto attribute = [&](int first) { return Vec3<VDbl>(at(first), at(first + 1), at(first + 2)); };
+  const Vec3<VDbl> p = attribute(kValueP);
+  Vec3<VDbl> n = attribute(kValueN);
+  n = {choose(back, -n.x, n.x), choose(back, -n.y, n.y), choose(back, -n.z, n.z)};
+  MaterialT<VDbl> mat = m;
+  if (b.base_from_vertex) mat.ka = mat.kd = attribute(kValueColor);
+  g_flags = LaneFlags{};
+  const Shade<VDbl> sh = kernel(lighting, mat, p, n);
+  const Vec3<VDbl> rgb = sh.total();
+  MD undefined = g_flags.undef;
+  for (int k = 0; k < 3; ++k)
+    undefined = hn::Or(undefined, hn::Gt(hn::GatherIndex(d, b.value_vertices, hn::Add(vtx[k], hn::Set(di, kValueNormalUndefined))),
+                                         S(0.0)));
+  alignas(64) double un[kMaxLanes];
+  const VDbl* c[3] = {&rgb.x, &rgb.y, &rgb.z};
+  for (int k = 0; k < 3; ++k) hn::StoreU(c[k]->v, d, &b.value_rgb[k][i0]);  // (padded, as the bands)
+  hn::Store(hn::VecFromMask(d, undefined), d, un);
+  for (std::size_t j = 0; j < L && i0 + static_cast<int>(j) < b.n; ++j) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &un[j], sizeof bits);
+    b.value_undefined[i0 + j] = bits != 0;
+  }
+}
+
 template <typename R>
 void band_lanes(BandLaneBatch<R>& b) {
   using B = VBand<R>;
@@ -437,14 +528,29 @@ void band_lanes(BandLaneBatch<R>& b) {
   m.kd = {B(b.material.kd.x), B(b.material.kd.y), B(b.material.kd.z)};
   m.ks = {B(b.material.ks.x), B(b.material.ks.y), B(b.material.ks.z)};
   m.shininess = B(b.material.shininess);
+  // The value's lighting, kernel and material, where the batch asks for values
+  LightingT<VDbl> v_lighting;
+  KernelFn<VDbl> v_kernel = nullptr;
+  MaterialT<VDbl> v_m;
+  if (b.value_lighting) {
+    v_lighting = convert_lighting<VDbl>(*b.value_lighting, [](double x) { return VDbl(x); });
+    v_kernel = kernel_for<VDbl>(b.value_mask);
+    const MaterialT<double>& vm = b.value_material;
+    v_m.ka = {VDbl(vm.ka.x), VDbl(vm.ka.y), VDbl(vm.ka.z)};
+    v_m.kd = {VDbl(vm.kd.x), VDbl(vm.kd.y), VDbl(vm.kd.z)};
+    v_m.ks = {VDbl(vm.ks.x), VDbl(vm.ks.y), VDbl(vm.ks.z)};
+    v_m.shininess = VDbl(vm.shininess);
+  }
   // The last vector's lanes past the batch repeat its last surface (their results are dropped)
   const int padded = static_cast<int>((static_cast<std::size_t>(b.n) + L - 1) / L * L);
   for (int j = b.n; j < padded && b.n > 0; ++j) {
     for (int k = 0; k < 3; ++k) b.vertex[k][j] = b.vertex[k][b.n - 1], b.bary[k][j] = b.bary[k][b.n - 1];
     b.db[j] = b.db[b.n - 1], b.kappa[j] = b.kappa[b.n - 1], b.reach[j] = b.reach[b.n - 1];
     b.normal[j] = b.normal[b.n - 1], b.side[j] = b.side[b.n - 1];
+    for (int k = 0; k < 3; ++k) b.value_vertex[k][j] = b.value_vertex[k][b.n - 1];
+    b.value[j] = false;
   }
-  alignas(64) double lo[kMaxLanes], hi[kMaxLanes], un[kMaxLanes], ud[kMaxLanes];
+  alignas(64) double un[kMaxLanes];
   for (int i0 = 0; i0 < b.n; i0 += static_cast<int>(L)) {
     hn::Vec<DI> vtx[3];
     VD bary[3];
@@ -460,6 +566,8 @@ void band_lanes(BandLaneBatch<R>& b) {
     const V3<R> p = attribute(hn::Set(di, 3 * kLaneAttrP));
     V3<R> n = attribute(hn::LoadU(di, &b.normal[i0]));
     const MD back = hn::Lt(hn::LoadU(d, &b.side[i0]), S(0.0));
+    if (v_kernel && std::find(b.value + i0, b.value + i0 + L, true) != b.value + i0 + L)
+      value_lanes<R>(b, i0, v_lighting, v_kernel, v_m, bary, back);
     n = {select(back, -n.x, n.x), select(back, -n.y, n.y), select(back, -n.z, n.z)};
     MaterialT<B> mat = m;
     if (b.base_from_vertex) mat.ka = mat.kd = attribute(hn::Set(di, 3 * kLaneAttrColor));
@@ -469,18 +577,9 @@ void band_lanes(BandLaneBatch<R>& b) {
     const MD undefined =
         hn::Or(g_flags.undef, hn::Or(hn::Or(any_undef(sh.ambient), any_undef(sh.diffuse)), any_undef(sh.specular)));
     hn::Store(hn::VecFromMask(d, undefined), d, un);
+    // (whole vectors: the arrays hold the padded lanes too)
     const B* out[3] = {&rgb.x, &rgb.y, &rgb.z};
-    for (int k = 0; k < 3; ++k) {
-      hn::Store(out[k]->lo, d, lo);
-      hn::Store(out[k]->hi, d, hi);
-      hn::Store(hn::VecFromMask(d, out[k]->undef), d, ud);
-      for (std::size_t j = 0; j < L && i0 + static_cast<int>(j) < b.n; ++j) {
-        Band<R>& o = k == 0 ? b.rgb[i0 + j].x : k == 1 ? b.rgb[i0 + j].y : b.rgb[i0 + j].z;
-        std::uint64_t bits = 0;
-        std::memcpy(&bits, &ud[j], sizeof bits);
-        o = Band<R>(lo[j], hi[j], bits != 0);
-      }
-    }
+    for (int k = 0; k < 3; ++k) hn::StoreU(out[k]->lo, d, &b.lo[k][i0]), hn::StoreU(out[k]->hi, d, &b.hi[k][i0]);
     for (std::size_t j = 0; j < L && i0 + static_cast<int>(j) < b.n; ++j) {
       std::uint64_t bits = 0;
       std::memcpy(&bits, &un[j], sizeof bits);

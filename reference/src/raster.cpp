@@ -775,6 +775,15 @@ class Rasterizer {
     bool undefined = false;
   };
 
+  // The alpha of a surface's value at a pixel (evaluate's, alone)
+  double value_alpha(const Entry& en) const {
+    if (!s_.material.base_from_vertex) return s_.material.alpha;
+    const auto& idx = s_.mesh.indices;
+    const dvec3 b = en.bary;
+    return verts_[idx[3 * en.prim]].color.a * b[0] + verts_[idx[3 * en.prim + 1]].color.a * b[1] +
+           verts_[idx[3 * en.prim + 2]].color.a * b[2];
+  }
+
   Value evaluate(const Entry& en) const {
     const auto& idx = s_.mesh.indices;
     const VertexOut* v[3] = {&verts_[idx[3 * en.prim]], &verts_[idx[3 * en.prim + 1]],
@@ -784,7 +793,7 @@ class Rasterizer {
     const bool back = fx_.has(kTwoSided) && !en.front;
     if (!fx_.has(kPerFragment)) {
       // Gouraud: interpolate the lit colours of the vertices (of the colour, the alpha alone is
-      // read: base_alpha)
+      // read)
       for (int i = 0; i < 3; ++i) {
         const Shade<double>& sh = back ? v[i]->back : v[i]->front;
         out.ambient += to_glm(sh.ambient) * b[i];
@@ -792,10 +801,7 @@ class Rasterizer {
         out.specular += to_glm(sh.specular) * b[i];
         out.undefined = out.undefined || sh.undefined;
       }
-      const double alpha = s_.material.base_from_vertex
-                               ? v[0]->color.a * b[0] + v[1]->color.a * b[1] + v[2]->color.a * b[2]
-                               : s_.material.alpha;
-      out.rgba = dvec4(out.ambient + out.diffuse + out.specular, alpha);
+      out.rgba = dvec4(out.ambient + out.diffuse + out.specular, value_alpha(en));
       return out;
     }
     const dvec4 color = v[0]->color * b[0] + v[1]->color * b[1] + v[2]->color * b[2];
@@ -1012,6 +1018,9 @@ class Rasterizer {
     std::size_t pix[kBandLanesMax] = {};
     bool first[kBandLanesMax] = {};  // the pixel's first candidate: its band starts here
     bool alt[kBandLanesMax] = {};    // the raw-normal variant: hulled in where defined
+    // Where the lanes compute values too (value_lanes: the pixels of one surface), the image they
+    // go to: whether such a pixel is full waits for its value (resolve)
+    Expected* ex = nullptr;
   };
   template <typename R>
   std::unique_ptr<LaneQueue<R>> lane_queue(const LightingT<Band<R>>& L, const std::vector<double>& vertices) const {
@@ -1031,25 +1040,47 @@ class Rasterizer {
     if (b.n == 0) return;
     q.fn(b);
     for (int j = 0; j < b.n; ++j) {
+      if (q.ex && b.value[j] && !lane_value(*q.ex, q.pix[j], b.value_rgb[0][j], b.value_rgb[1][j], b.value_rgb[2][j],
+                                            b.value_undefined[j]))
+        continue;
+      // A pixel whose value made it partial takes no band: nor its raw normal's, which may come in
+      // a later batch (a guard no test reaches: a value beyond double's range comes from inputs
+      // beyond binary32's, whose raw normal's band is undefined, and an undefined one is dropped)
+      if (q.ex && q.ex->coverage[q.pix[j]] != Coverage::full) continue;
       if (b.undefined[j]) {
         if (q.alt[j]) continue;  // an undefined alternative is not allowed, not a mark
         undef[q.pix[j]] = 1;
       }
-      const Band<R> rgb[3] = {b.rgb[j].x, b.rgb[j].y, b.rgb[j].z};
       for (std::size_t c = 0; c < 3; ++c) {
         double& l = lo[4 * q.pix[j] + c];
         double& h = hi[4 * q.pix[j] + c];
-        l = q.first[j] ? rgb[c].lo : std::min(l, rgb[c].lo);
-        h = q.first[j] ? rgb[c].hi : std::max(h, rgb[c].hi);
+        l = q.first[j] ? b.lo[c][j] : std::min(l, b.lo[c][j]);
+        h = q.first[j] ? b.hi[c][j] : std::max(h, b.hi[c][j]);
       }
     }
     b.n = 0;
+  }
+  // A value from the lanes (value_lanes) at `pix`, whose alpha is there already: written, with its
+  // undefined flag; and the pixel's class, as resolve decides it for one surface (its values agree
+  // with themselves unless one is not finite): false where that makes it partial, whose band is
+  // then the value
+  bool lane_value(Expected& ex, std::size_t pix, double r, double g, double b, bool undefined) const {
+    double* v = &ex.value[4 * pix];
+    v[0] = r, v[1] = g, v[2] = b;
+    ex.undefined[pix] = undefined ? 1 : 0;
+    const dvec4 value(v[0], v[1], v[2], v[3]);
+    const dvec4 spread = value - value;
+    if (std::max({spread.r, spread.g, spread.b, spread.a}) <= opt_.agree) return true;
+    ex.coverage[pix] = Coverage::partial;
+    ex.loose_known[pix] = 1;
+    for (std::size_t c = 0; c < 4; ++c) ex.lo[4 * pix + c] = ex.hi[4 * pix + c] = v[c];
+    return false;
   }
   // One surface at one pixel for the lanes, which interpolate its inputs as fragment_bands does
   // (the normal at `normal`: kLaneAttrN, or kLaneAttrNRaw)
   template <typename R>
   void push(LaneQueue<R>& q, std::size_t pix, bool first, bool alt, const Entry& en, const Where& w, int normal, Plane& lo,
-            Plane& hi, std::vector<std::uint8_t>& undef) const {
+            Plane& hi, std::vector<std::uint8_t>& undef, bool value = false) const {
     if (q.batch.n == kBandLanesMax) flush(q, lo, hi, undef);
     BandLaneBatch<R>& b = q.batch;
     const int j = b.n++;
@@ -1057,7 +1088,9 @@ class Rasterizer {
     for (std::size_t k = 0; k < 3; ++k) {
       b.vertex[k][j] = 3 * kLaneAttrs * static_cast<std::int64_t>(idx[3 * en.prim + k]);
       b.bary[k][j] = en.bary[static_cast<int>(k)];
+      b.value_vertex[k][j] = kValueStride * static_cast<std::int64_t>(idx[3 * en.prim + k]);
     }
+    b.value[j] = value;
     b.db[j] = w.db, b.kappa[j] = w.kappa, b.reach[j] = w.reach;
     b.normal[j] = 3 * normal;
     b.side[j] = fx_.has(kTwoSided) && !en.front ? -1.0 : 1.0;
@@ -1084,11 +1117,11 @@ class Rasterizer {
   void pixel_band_lanes(const std::vector<const Entry*>& cand, const std::vector<Where>& where,
                         const std::vector<VertexBand<R>>& vb, LaneQueue<R>& q,
                         std::size_t pix, Plane& lo, Plane& hi,
-                        std::vector<std::uint8_t>& undef, LitCorners<R>& corners) const {
+                        std::vector<std::uint8_t>& undef, LitCorners<R>& corners, bool value = false) const {
     const auto& idx = s_.mesh.indices;
     for (std::size_t k = 0; k < cand.size(); ++k) {
       const Entry& en = *cand[k];
-      push(q, pix, k == 0, false, en, where[k], kLaneAttrN, lo, hi, undef);
+      push(q, pix, k == 0, false, en, where[k], kLaneAttrN, lo, hi, undef, value && k == 0);
       if (raw_normals_differ_) push(q, pix, false, true, en, where[k], kLaneAttrNRaw, lo, hi, undef);
       const Interp ip{en.bary, where[k].db, where[k].kappa, where[k].reach};
       if (corners.prim != en.prim) {  // (only the alpha's: the same on both sides)
@@ -1161,10 +1194,25 @@ class Rasterizer {
       LitCorners<LR> lit_l;
     };
     const bool use_lanes = opt_.band_lanes && bands_ && fx_.has(kPerFragment);
-    std::vector<double> lanes_vt, lanes_vl;
+    // The value on the lanes too, beside the band, at a pixel of one surface (most pixels): in
+    // the runner's image (no loose band, no per-term images, no first-order bounds, where the
+    // pixel's class is all that waits for the value) of a conforming shader's kernel
+    const bool value_lanes = use_lanes && !opt_.loose && !opt_.terms && !opt_.first_order && !opt_.value_kernel &&
+                             light_vecs_.empty();
+    std::vector<double> lanes_vt, lanes_vl, lanes_vv;
     if (use_lanes) {
       lanes_vt = lane_vertices(vt_);
       if (opt_.loose) lanes_vl = lane_vertices(vl_);
+    }
+    if (value_lanes) {
+      lanes_vv.resize(static_cast<std::size_t>(kValueStride) * verts_.size());
+      for (std::size_t i = 0; i < verts_.size(); ++i) {
+        const VertexOut& v = verts_[i];
+        double* o = &lanes_vv[static_cast<std::size_t>(kValueStride) * i];
+        for (int c = 0; c < 3; ++c)
+          o[kValueP + c] = v.world_pos[c], o[kValueN + c] = v.world_normal[c], o[kValueColor + c] = v.color[c];
+        o[kValueNormalUndefined] = v.normal_undefined ? 1.0 : 0.0;
+      }
     }
     const auto rows = [&](const RowBand& rb, const int row0, const int row1, Worker& wk) {
     const std::vector<Entry>& entries = rb.entries;
@@ -1239,6 +1287,17 @@ class Rasterizer {
         if (!shade_) {
           ex.coverage[out_pix] = Coverage::full;
           if (cand.size() > 1) ex.coverage[out_pix] = Coverage::partial;  // no values to compare
+          continue;
+        }
+        if (value_lanes && covered && cand.size() == 1) {
+          // One surface: its value goes to the lanes with its band, and the pixel is full unless
+          // the value disagrees with itself (lane_value, in flush); the alpha's value here
+          ex.coverage[out_pix] = Coverage::full;
+          ex.value[4 * out_pix + 3] = value_alpha(*win);
+          ex.loose_known[out_pix] = 0;
+          where.clear();
+          where.push_back(where_of(*win, rb, px, py));
+          pixel_band_lanes(cand, where, vt_, *lanes_t, out_pix, ex.lo, ex.hi, ex.undefined, wk.lit_t, true);
           continue;
         }
         const Value wv = evaluate(*win);
@@ -1333,6 +1392,14 @@ class Rasterizer {
     const auto work = [&] {
       Worker wk;
       if (use_lanes) wk.lanes_t = lane_queue<TR>(Lt_, lanes_vt), wk.lanes_l = lane_queue<LR>(Ll_, lanes_vl);
+      if (value_lanes) {
+        wk.lanes_t->ex = &ex;
+        BandLaneBatch<TR>& b = wk.lanes_t->batch;
+        b.value_lighting = &L_;
+        b.value_mask = opt_.kernel_mask ? opt_.kernel_mask : fx_.mask;
+        b.value_material = material_for(s_, Vec3<double>(0.0), exact);
+        b.value_vertices = lanes_vv.data();
+      }
       for (std::size_t k; (k = next.fetch_add(1, std::memory_order_relaxed)) < chunks.size();)
         rows(*chunks[k].rb, chunks[k].y0, chunks[k].y1, wk);
     };

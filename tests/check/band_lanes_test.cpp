@@ -170,7 +170,8 @@ TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
 // The lanes are compiled for several targets (on x86-64: the baseline, AVX2, AVX-512) and the
 // widest the CPU supports is taken: every other one this CPU runs gives the same image bit for
 // bit, for every per-fragment case of the library (the lanes' only users), under highp and
-// mediump rules, with both bands everywhere (both rules' kernels)
+// mediump rules, with both bands everywhere (both rules' kernels), and as the runner computes
+// it (the tight band alone, the value on the lanes too)
 TEST(BandLanes, EveryTargetTheCpuRunsGivesTheSameImageOnEveryLibraryCase) {
   const std::vector<const ref::BandLanes*>& targets = ref::band_lane_targets();
   ASSERT_FALSE(targets.empty());
@@ -184,19 +185,57 @@ TEST(BandLanes, EveryTargetTheCpuRunsGivesTheSameImageOnEveryLibraryCase) {
   int compared = 0;
   for (const CaseSpec& c : suite.cases) {
     if (!ref::derive_effects(c.scene).has(ref::kPerFragment)) continue;
-    for (const bool mediump : {false, true}) {
-      ref::RasterOptions o = reference_options(c, mediump, false);
-      const ref::Expected widest = ref::render(c.scene, o);
-      for (std::size_t k = 1; k < targets.size(); ++k) {
-        o.band_lanes = targets[k];
-        EXPECT_EQ(first_difference(widest, ref::render(c.scene, o)), "")
-            << c.name << (mediump ? " (mediump)" : "") << ": " << targets[k]->target << " against " << targets[0]->target;
-        ++compared;
+    for (const bool mediump : {false, true})
+      for (const bool runners : {false, true}) {
+        ref::RasterOptions o = reference_options(c, mediump, false, 0.0, runners);
+        const ref::Expected widest = ref::render(c.scene, o);
+        for (std::size_t k = 1; k < targets.size(); ++k) {
+          o.band_lanes = targets[k];
+          EXPECT_EQ(first_difference(widest, ref::render(c.scene, o)), "")
+              << c.name << (mediump ? " (mediump)" : "") << (runners ? " (the runner's)" : "") << ": "
+              << targets[k]->target << " against " << targets[0]->target;
+          ++compared;
+        }
       }
+  }
+  EXPECT_GE(compared, 200);
+  std::printf("lanes: %d images compared over the targets %s\n", compared, names.c_str());
+}
+
+// The runner's image takes a one-surface pixel's value from the lanes, and whether the pixel is
+// full waits for it: a value that is not finite disagrees with itself, which makes the pixel
+// partial where the red channel's does (the spread's largest is taken from the red channel
+// first: a NaN there is the largest, later ones lose) and leaves it full elsewhere, and a partial
+// pixel has no band. A light that overflows double's range in one channel, then in another, at
+// every pixel it lights: the lanes' image is the scalar path's bit for bit, and the scene has
+// pixels of both kinds.
+TEST(BandLanes, ValuesBeyondDoublesRangeGiveTheScalarPathsImageAndClasses) {
+  // (the cube's scale gives its vertex normals lengths that differ: a second job per pixel, the
+  // raw normal's, which a partial pixel must not take either)
+  for (const char* name : {"sphere/phong_directional.toml", "cube/nonuniform_scale_per_fragment.toml"}) {
+    const Suite suite = load_suite({std::string(SHADECHECK_SOURCE_DIR "/cases/") + name});
+    ASSERT_EQ(suite.cases.size(), 1u);
+    const ref::Expected plain = expected_image(suite.cases[0], false, false, 0.0, true);
+    for (const int channel : {0, 2}) {
+      CaseSpec c = suite.cases[0];
+      ASSERT_FALSE(c.scene.lights.empty());
+      c.scene.material.base_from_vertex = false;  // (the cases' colour is the vertices')
+      c.scene.material.kd = ref::dvec3(0.5);
+      c.scene.material.kd[channel] = 1e308;
+      c.scene.lights[0].diffuse[channel] = 1e308;
+      const ref::Expected lanes = expected_image(c, false, false, 0.0, true),
+                          scalar = expected_image(c, false, true, 0.0, true);
+      EXPECT_EQ(first_difference(lanes, scalar, false), "") << name << ", overflow in channel " << channel;
+      EXPECT_EQ(lanes.loose_known, scalar.loose_known) << name << ", overflow in channel " << channel;
+      std::size_t overflowed = 0;
+      for (std::size_t i = 0; i < lanes.coverage.size(); ++i)
+        overflowed += lanes.coverage[i] != ref::Coverage::none && std::isinf(lanes.value[4 * i + static_cast<std::size_t>(channel)]);
+      EXPECT_GT(overflowed, 1000u) << name << ", channel " << channel;
+      // Red: those pixels partial (fewer full than the plain scene); blue: still full
+      if (channel == 0) EXPECT_LT(lanes.count(ref::Coverage::full) + overflowed / 2, plain.count(ref::Coverage::full)) << name;
+      else EXPECT_EQ(lanes.count(ref::Coverage::full), plain.count(ref::Coverage::full)) << name;
     }
   }
-  EXPECT_GE(compared, 100);
-  std::printf("lanes: %d images compared over the targets %s\n", compared, names.c_str());
 }
 
 TEST(BandLanes, TheComparisonSeesASingleBitOfDifference) {

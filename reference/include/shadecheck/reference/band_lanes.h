@@ -29,6 +29,11 @@ inline constexpr int kBandLanesMax = 64;
 // vertices[3 * (kLaneAttrs * vertex + attribute + component) + {0, 1, 2}]
 inline constexpr int kLaneAttrP = 0, kLaneAttrN = 3, kLaneAttrNRaw = 6, kLaneAttrColor = 9, kLaneAttrs = 12;
 
+// The vertices' double values the lanes interpolate for the value (the rasterizer's per-fragment
+// evaluate): per vertex, position, normal and colour (RGB), three each, then 1 where the
+// vertex's normal is undefined (else 0), at value_vertices[kValueStride * vertex + ...]
+inline constexpr int kValueP = 0, kValueN = 3, kValueColor = 6, kValueNormalUndefined = 9, kValueStride = 12;
+
 // One call's pixels: per lane, one surface at one pixel as the rasterizer found it (its
 // triangle's vertices, the barycentrics and how uncertain they and the interpolators are: the
 // rasterizer's Interp), which the lanes interpolate (its interpolate(), lane by lane) into the
@@ -46,9 +51,23 @@ struct BandLaneBatch {
   double db[kBandLanesMax], kappa[kBandLanesMax], reach[kBandLanesMax];
   std::int64_t normal[kBandLanesMax];  // the normal lit: 3 * kLaneAttrN, or 3 * kLaneAttrNRaw
   double side[kBandLanesMax];          // -1 where the normal is negated (the back of a two-sided surface), else 1
-  // Out: the lit colour (the kernel's total) and whether GLSL leaves it open (Shade::undefined)
-  Vec3<Band<R>> rgb[kBandLanesMax];
+  // Out: the lit colour's band (the kernel's total), per channel, and whether GLSL leaves it open
+  // (Shade::undefined, or any channel's band)
+  double lo[3][kBandLanesMax], hi[3][kBandLanesMax];
   bool undefined[kBandLanesMax] = {};
+  // The value too, where `value_lighting` is set, of the lanes that ask for it (value): the
+  // double kernel of `value_mask` lit with the same double operations in the same order as the
+  // rasterizer's scalar evaluate (and the same C library's pow per lane), so the same bits
+  const LightingT<double>* value_lighting = nullptr;
+  std::uint32_t value_mask = 0;
+  MaterialT<double> value_material;       // ka and kd are replaced by the colour where base_from_vertex
+  const double* value_vertices = nullptr;  // the table above
+  std::int64_t value_vertex[3][kBandLanesMax];  // the triangle's vertices' first elements in value_vertices
+  bool value[kBandLanesMax] = {};
+  // Out, where value: the RGB the double kernel gives, and whether it is undefined (the kernel's
+  // flag, or a vertex's normal)
+  double value_rgb[3][kBandLanesMax];
+  bool value_undefined[kBandLanesMax] = {};
 };
 
 template <typename R> using BandLaneFn = void (*)(BandLaneBatch<R>&);
