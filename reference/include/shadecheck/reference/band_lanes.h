@@ -22,7 +22,7 @@
 
 namespace shadecheck::ref {
 
-inline constexpr int kBandLanesMax = 64;
+inline constexpr int kBandLanesMax = 256;
 
 // The vertices' bands the lanes interpolate: per vertex, kLaneAttrs components (position,
 // normal, raw normal, colour: three each), each as lo, hi and undef (1 or 0), at
