@@ -326,6 +326,7 @@ class Rasterizer {
       Ll_.view_dir = unit_direction_input<LR>(view_direction(frame_.camera));
     }
     heads_.assign(static_cast<std::size_t>(s_.width) * static_cast<std::size_t>(s_.height), -1);
+    z_sure_.resize(heads_.size());  // (each thread fills its rows: run)
   }
 
   Expected run() {
@@ -364,6 +365,8 @@ class Rasterizer {
       rb.entries.reserve(static_cast<std::size_t>(std::clamp(0.6 * boxes, pixels, 4.0 * pixels)));
     }
     const auto walk = [this](RowBand& rb) {
+      const auto row = [&](int y) { return z_sure_.begin() + static_cast<std::ptrdiff_t>(y) * s_.width; };
+      std::fill(row(rb.y0), row(rb.y1), std::numeric_limits<double>::infinity());
       const auto& idx = s_.mesh.indices;
       for (std::size_t t = 0; t + 2 < idx.size(); t += 3) primitive(static_cast<std::uint32_t>(t / 3), rb);
     };
@@ -733,16 +736,23 @@ class Rasterizer {
         const double l0 = ((c.x - b.x) * (cy - b.y) - (c.y - b.y) * (cx - b.x)) * inv_area;
         const double l1 = ((a.x - c.x) * (cy - c.y) - (a.y - c.y) * (cx - c.x)) * inv_area;
         const double l2 = 1.0 - l0 - l1;
-        const double w0 = l0 * a.inv_w, w1 = l1 * b.inv_w, w2 = l2 * c.inv_w;
-        const double ws = w0 + w1 + w2;
         const std::size_t pix = static_cast<std::size_t>(py) * static_cast<std::size_t>(s_.width) +
                                 static_cast<std::size_t>(px);
+        // Behind a surface already sure to cover the centre by more than the depth margin: never
+        // a candidate (resolve keeps those within the margin of the nearest sure one, which is
+        // nearer still), so no entry
+        const double z = l0 * a.z + l1 * b.z + l2 * c.z;
+        double& z_sure = z_sure_[pix];
+        if (z > z_sure + opt_.depth_margin && !opt_.every_entry) continue;
+        if (sure) z_sure = std::min(z_sure, z);
+        const double w0 = l0 * a.inv_w, w1 = l1 * b.inv_w, w2 = l2 * c.inv_w;
+        const double ws = w0 + w1 + w2;
         // Written in place: an entry built on the stack and copied in was read back wider than it
         // was written (a stalled store forward per pixel, a tenth of the walk)
         Entry& en = rb.entries.emplace_back();
         en.tri = tri;
         en.prim = prim;
-        en.z = l0 * a.z + l1 * b.z + l2 * c.z;
+        en.z = z;
         en.bary = (a.bary * w0 + b.bary * w1 + c.bary * w2) / ws;
         en.sure = sure;
         en.exact = exact;
@@ -1428,6 +1438,7 @@ class Rasterizer {
   std::vector<VertexBand<LR>> vl_;
   std::vector<RowBand> rows_;       // per thread: its rows, and the entries of their pixels
   std::vector<std::int32_t> heads_;  // per pixel: its last entry in its rows' band, or -1
+  Plane z_sure_;                     // per pixel: the nearest depth of the entries sure to cover it so far
 };
 
 }  // namespace

@@ -104,6 +104,11 @@ TEST(RasterWalk, TheRowRunsGiveTheWholeBoxesImageOnEveryLibraryCase) {
       const ref::Expected runs = ref::render(c.scene, o);
       o.whole_boxes = true;
       EXPECT_EQ(first_difference(runs, ref::render(c.scene, o)), "") << c.name << (lazy ? ", the runner's image" : "");
+      // Nor do the entries the walk leaves out behind surfaces sure to cover a pixel
+      o.whole_boxes = false;
+      o.every_entry = true;
+      EXPECT_EQ(first_difference(runs, ref::render(c.scene, o)), "") << c.name << (lazy ? ", the runner's image" : "")
+                                                                      << ", every entry kept";
     }
   }
 }

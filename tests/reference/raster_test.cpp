@@ -181,23 +181,29 @@ TEST(Raster, BackFacesAreCulledOnlyWhenAsked) {
   EXPECT_EQ(render(s).count(Coverage::full), 0u);
 }
 
+// Uniform doubles in [0, 1) from a seed (xorshift64)
+struct Xorshift {
+  std::uint64_t seed;
+  double operator()() {
+    seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17;
+    return static_cast<double>(seed >> 11) * 0x1p-53;
+  }
+};
+// Two images the same bit for bit: every plane, the coverage and the undefined flags
+bool same_image(const Expected& a, const Expected& b) {
+  for (const auto& [x, y] : {std::pair<const Plane*, const Plane*>{&a.value, &b.value}, {&a.lo, &b.lo}, {&a.hi, &b.hi},
+                             {&a.loose_lo, &b.loose_lo}, {&a.loose_hi, &b.loose_hi}})
+    if (x->size() != y->size() || std::memcmp(x->data(), y->data(), x->size() * sizeof(double)) != 0) return false;
+  return a.coverage == b.coverage && a.undefined == b.undefined;
+}
+
 // The walk finds each row's run of pixels inside a triangle's edges from the run's ends, not by
 // testing every pixel of its bounding box (RasterOptions::whole_boxes, kept for this test): the
 // same pixels, so the same image, on triangles that try the ends: slivers, edges a few
 // sub-pixels from horizontal or vertical, corners off the screen and clipped, tiny ones, shared
 // edges, every margin from none to three pixels, both windings, culled, and snapped vertices
 TEST(Raster, TheWalksRowRunsGiveTheImageOfEveryPixelOfTheBox) {
-  std::uint64_t seed = 0x9e3779b97f4a7c15ULL;
-  const auto next = [&] {
-    seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17;
-    return static_cast<double>(seed >> 11) * 0x1p-53;
-  };
-  const auto same = [](const Expected& a, const Expected& b) {
-    for (const auto& [x, y] : {std::pair<const Plane*, const Plane*>{&a.value, &b.value}, {&a.lo, &b.lo}, {&a.hi, &b.hi},
-                               {&a.loose_lo, &b.loose_lo}, {&a.loose_hi, &b.loose_hi}})
-      if (x->size() != y->size() || std::memcmp(x->data(), y->data(), x->size() * sizeof(double)) != 0) return false;
-    return a.coverage == b.coverage && a.undefined == b.undefined;
-  };
+  Xorshift next{0x9e3779b97f4a7c15ULL};
   int tried = 0, covered = 0, partial = 0;
   for (int t = 0; t < 400; ++t) {
     const auto corner = [&] {
@@ -228,7 +234,7 @@ TEST(Raster, TheWalksRowRunsGiveTheImageOfEveryPixelOfTheBox) {
     const Expected runs = render(s, o);
     o.whole_boxes = true;
     const Expected boxes = render(s, o);
-    ASSERT_TRUE(same(runs, boxes)) << "triangle " << t << ": (" << a.x << "," << a.y << ") (" << b.x << "," << b.y << ") ("
+    ASSERT_TRUE(same_image(runs, boxes)) << "triangle " << t << ": (" << a.x << "," << a.y << ") (" << b.x << "," << b.y << ") ("
                                    << c.x << "," << c.y << "), margin " << o.edge_margin_px;
     ++tried;
     covered += boxes.count(Coverage::full) > 0;
@@ -237,6 +243,54 @@ TEST(Raster, TheWalksRowRunsGiveTheImageOfEveryPixelOfTheBox) {
   EXPECT_EQ(tried, 400);
   EXPECT_GE(covered, 150);  // (the triangles did reach pixels, inside and at their edges)
   EXPECT_GE(partial, 200);
+}
+
+// The walk keeps no entry for a fragment behind a surface already sure to cover its pixel by more
+// than the depth margin (RasterOptions::every_entry keeps them, for this test): the same image,
+// on stacks of two to five triangles drawn in either order, at depths apart by nothing, by half
+// the margin, by the margin itself and a hair either side of it, and by much more, some sharing
+// edges or corners, with every edge margin and culling, on one and two threads
+TEST(Raster, FragmentsLeftOutBehindSureSurfacesChangeNoPixel) {
+  Xorshift next{0x2545f4914f6cdd1dULL};
+  const RasterOptions defaults;
+  // Window depth is half the normalised one: these are multiples of the margin in window depth
+  const double m = 2.0 * defaults.depth_margin;
+  const std::array<double, 7> gaps = {0.0, 0.5 * m, m, m * (1.0 - 1e-9), m * (1.0 + 1e-9), 3.0 * m, 0.2};
+  std::size_t partial = 0, full = 0;
+  for (int t = 0; t < 300; ++t) {
+    const auto corner = [&] { return dvec3(2.2 * next() - 1.1, 2.2 * next() - 1.1, 0.0); };
+    Scene s = triangle_scene(corner(), corner(), corner(), 24 + t % 9, 20 + t % 7);
+    const int layers = 2 + t % 4;
+    double z = 0.6 * next() - 0.3;
+    for (int k = 0; k < layers; ++k) {
+      dvec3 a = corner(), b = corner(), c = corner();
+      if (k > 0 && t % 3 == 0) a = s.mesh.positions[0], b = s.mesh.positions[1];  // an edge shared with the first
+      if (k > 0 && t % 5 == 1) a = s.mesh.positions[0], b = s.mesh.positions[1], c = s.mesh.positions[2];  // the same triangle
+      const double gap = gaps[static_cast<std::size_t>(t + k) % gaps.size()];
+      z += (t % 2 ? 1.0 : -1.0) * gap;  // nearer or farther in turn: drawn front to back or back to front
+      for (dvec3* v : {&a, &b, &c}) v->z = z;
+      if (k == 0) {
+        s.mesh.positions = {a, b, c};
+        continue;
+      }
+      const auto base = static_cast<std::uint32_t>(s.mesh.positions.size());
+      for (const dvec3& v : {a, b, c}) s.mesh.positions.push_back(v), s.mesh.normals.push_back({0, 0, 1});
+      s.mesh.indices.insert(s.mesh.indices.end(), {base, base + 1, base + 2});
+    }
+    s.cull = t % 7 == 0 ? CullMode::back : CullMode::none;
+    RasterOptions o;
+    o.edge_margin_px = std::array<double, 4>{0.0, 1.0 / 64.0, 0.5, 2.0}[t % 4];
+    o.threads = 1 + t % 2;
+    const Expected kept_out = render(s, o);
+    o.every_entry = true;
+    const Expected every = render(s, o);
+    ASSERT_TRUE(same_image(kept_out, every)) << "stack " << t << " of " << layers;
+    partial += every.count(Coverage::partial);
+    full += every.count(Coverage::full);
+  }
+  // (the stacks did cover pixels, and depths within the margin made some partial)
+  EXPECT_GT(full, 20000u);
+  EXPECT_GT(partial, 5000u);
 }
 
 }  // namespace

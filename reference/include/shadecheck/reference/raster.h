@@ -79,6 +79,10 @@ struct RasterOptions {
   // Tests only: walk every pixel of each triangle's bounding box, as the walk did before it
   // found each row's run of pixels inside the edges (raster.cpp: triangle); the same image.
   bool whole_boxes = false;
+  // Tests only: an entry for every fragment, those behind a surface already sure to cover the
+  // pixel by more than depth_margin too, which the walk leaves out (none of them is ever a
+  // candidate); the same image.
+  bool every_entry = false;
   // The catalogue of mistakes (mistakes.h) draws what a wrong shader would: another value
   // kernel, or a wrong vertex stage (VertexMistake). Off for everything else; the value only.
   KernelFn<double> value_kernel = nullptr;
