@@ -400,15 +400,22 @@ template <typename R> MD any_undef(const V3<R>& v) { return hn::Or(hn::Or(v.x.un
 // The rasterizer's interpolate() of one component, lane by lane: the three vertices' bands of
 // it gathered from the table at `at` (per lane), weighted by the barycentrics, then widened by
 // the barycentrics' uncertainty and the interpolators' binary32 arithmetic
+// tab[at + offset] per lane; where every lane's `at` is the same (`same`: one triangle across the
+// vector, as on a large triangle's run of pixels), a broadcast of that element instead of a gather
+SC_INLINE VD gather(const double* tab, hn::Vec<DI> at, std::int64_t offset, bool same) {
+  if (same) return S(tab[hn::GetLane(at) + offset]);
+  return hn::GatherIndex(DD(), tab, hn::Add(at, hn::Set(DI(), offset)));
+}
+// Whether every lane of v holds the same
+SC_INLINE bool uniform(hn::Vec<DI> v) { return hn::AllTrue(DI(), hn::Eq(v, hn::Set(DI(), hn::GetLane(v)))); }
+
 template <typename R>
-SC_INLINE VBand<R> interpolate_v(const double* tab, const hn::Vec<DI> at[3], const VD bary[3], VD db, VD kappa, VD reach) {
-  const DD d;
-  const DI di;
+SC_INLINE VBand<R> interpolate_v(const double* tab, const hn::Vec<DI> at[3], const VD bary[3], VD db, VD kappa, VD reach,
+                                 bool same) {
   VD lo = S(0.0), hi = S(0.0), vmin = S(0.0), vmax = S(0.0), mag = S(0.0);
   MD undef = none();
   for (int i = 0; i < 3; ++i) {
-    const VD l = hn::GatherIndex(d, tab, at[i]), h = hn::GatherIndex(d, tab, hn::Add(at[i], hn::Set(di, 1)));
-    const VD u = hn::GatherIndex(d, tab, hn::Add(at[i], hn::Set(di, 2)));
+    const VD l = gather(tab, at[i], 0, same), h = gather(tab, at[i], 1, same), u = gather(tab, at[i], 2, same);
     if (i == 0) vmin = l, vmax = h;
     const VD bl = hn::Mul(bary[i], l), bh = hn::Mul(bary[i], h);
     lo = hn::Add(lo, smin(bl, bh));
@@ -477,7 +484,7 @@ VDbl pow_checked(VDbl x, VDbl y, bool& /*per lane: g_flags*/) {
 // adds), the normal negated on a back face, then the double kernel
 template <typename R>
 void value_lanes(BandLaneBatch<R>& b, int i0, const LightingT<VDbl>& lighting, KernelFn<VDbl> kernel,
-                 const MaterialT<VDbl>& m, const VD bary[3], MD back) {
+                 const MaterialT<VDbl>& m, const VD bary[3], MD back, bool same) {
   const DD d;
   const DI di;
   const std::size_t L = hn::Lanes(d);
@@ -486,7 +493,7 @@ void value_lanes(BandLaneBatch<R>& b, int i0, const LightingT<VDbl>& lighting, K
   const auto at = [&](int offset) {
     VDbl sum;
     for (int k = 0; k < 3; ++k) {
-      const VDbl term(hn::Mul(hn::GatherIndex(d, b.value_vertices, hn::Add(vtx[k], hn::Set(di, offset))), bary[k]));
+      const VDbl term(hn::Mul(gather(b.value_vertices, vtx[k], offset, same), bary[k]));
       sum = k == 0 ? term : sum + term;
     }
     return sum;
@@ -502,8 +509,7 @@ void value_lanes(BandLaneBatch<R>& b, int i0, const LightingT<VDbl>& lighting, K
   const Vec3<VDbl> rgb = sh.total();
   MD undefined = g_flags.undef;
   for (int k = 0; k < 3; ++k)
-    undefined = hn::Or(undefined, hn::Gt(hn::GatherIndex(d, b.value_vertices, hn::Add(vtx[k], hn::Set(di, kValueNormalUndefined))),
-                                         S(0.0)));
+    undefined = hn::Or(undefined, hn::Gt(gather(b.value_vertices, vtx[k], kValueNormalUndefined, same), S(0.0)));
   alignas(64) double un[kMaxLanes];
   const VDbl* c[3] = {&rgb.x, &rgb.y, &rgb.z};
   for (int k = 0; k < 3; ++k) hn::StoreU(c[k]->v, d, &b.value_rgb[k][i0]);  // (padded, as the bands)
@@ -556,18 +562,20 @@ void band_lanes(BandLaneBatch<R>& b) {
     VD bary[3];
     for (int k = 0; k < 3; ++k) vtx[k] = hn::LoadU(di, &b.vertex[k][i0]), bary[k] = hn::LoadU(d, &b.bary[k][i0]);
     const VD db = hn::LoadU(d, &b.db[i0]), kappa = hn::LoadU(d, &b.kappa[i0]), reach = hn::LoadU(d, &b.reach[i0]);
+    // One triangle across the vector (and one normal attribute): its vertices' elements broadcast, not gathered
+    const bool same = uniform(vtx[0]) && uniform(vtx[1]) && uniform(vtx[2]) && uniform(hn::LoadU(di, &b.normal[i0]));
     // Component c of the attribute whose first element is `first` (per lane)
     const auto component = [&](hn::Vec<DI> first, int c) {
       hn::Vec<DI> at[3];
       for (int k = 0; k < 3; ++k) at[k] = hn::Add(vtx[k], hn::Add(first, hn::Set(di, 3 * c)));
-      return interpolate_v<R>(b.vertices, at, bary, db, kappa, reach);
+      return interpolate_v<R>(b.vertices, at, bary, db, kappa, reach, same);
     };
     const auto attribute = [&](hn::Vec<DI> first) { return V3<R>(component(first, 0), component(first, 1), component(first, 2)); };
     const V3<R> p = attribute(hn::Set(di, 3 * kLaneAttrP));
     V3<R> n = attribute(hn::LoadU(di, &b.normal[i0]));
     const MD back = hn::Lt(hn::LoadU(d, &b.side[i0]), S(0.0));
     if (v_kernel && std::find(b.value + i0, b.value + i0 + L, true) != b.value + i0 + L)
-      value_lanes<R>(b, i0, v_lighting, v_kernel, v_m, bary, back);
+      value_lanes<R>(b, i0, v_lighting, v_kernel, v_m, bary, back, same);
     n = {select(back, -n.x, n.x), select(back, -n.y, n.y), select(back, -n.z, n.z)};
     MaterialT<B> mat = m;
     if (b.base_from_vertex) mat.ka = mat.kd = attribute(hn::Set(di, 3 * kLaneAttrColor));
