@@ -562,23 +562,27 @@ void band_lanes(BandLaneBatch<R>& b) {
     VD bary[3];
     for (int k = 0; k < 3; ++k) vtx[k] = hn::LoadU(di, &b.vertex[k][i0]), bary[k] = hn::LoadU(d, &b.bary[k][i0]);
     const VD db = hn::LoadU(d, &b.db[i0]), kappa = hn::LoadU(d, &b.kappa[i0]), reach = hn::LoadU(d, &b.reach[i0]);
-    // One triangle across the vector (and one normal attribute): its vertices' elements broadcast, not gathered
-    const bool same = uniform(vtx[0]) && uniform(vtx[1]) && uniform(vtx[2]) && uniform(hn::LoadU(di, &b.normal[i0]));
+    // One triangle across the vector: its vertices' elements broadcast, not gathered (the normal's
+    // where every lane lights the same one too: a raw normal's jobs alternate with the others)
+    const bool same = uniform(vtx[0]) && uniform(vtx[1]) && uniform(vtx[2]);
+    const hn::Vec<DI> normal = hn::LoadU(di, &b.normal[i0]);
     // Component c of the attribute whose first element is `first` (per lane)
-    const auto component = [&](hn::Vec<DI> first, int c) {
+    const auto component = [&](hn::Vec<DI> first, int c, bool one) {
       hn::Vec<DI> at[3];
       for (int k = 0; k < 3; ++k) at[k] = hn::Add(vtx[k], hn::Add(first, hn::Set(di, 3 * c)));
-      return interpolate_v<R>(b.vertices, at, bary, db, kappa, reach, same);
+      return interpolate_v<R>(b.vertices, at, bary, db, kappa, reach, one);
     };
-    const auto attribute = [&](hn::Vec<DI> first) { return V3<R>(component(first, 0), component(first, 1), component(first, 2)); };
-    const V3<R> p = attribute(hn::Set(di, 3 * kLaneAttrP));
-    V3<R> n = attribute(hn::LoadU(di, &b.normal[i0]));
+    const auto attribute = [&](hn::Vec<DI> first, bool one) {
+      return V3<R>(component(first, 0, one), component(first, 1, one), component(first, 2, one));
+    };
+    const V3<R> p = attribute(hn::Set(di, 3 * kLaneAttrP), same);
+    V3<R> n = attribute(normal, same && uniform(normal));
     const MD back = hn::Lt(hn::LoadU(d, &b.side[i0]), S(0.0));
     if (v_kernel && std::find(b.value + i0, b.value + i0 + L, true) != b.value + i0 + L)
       value_lanes<R>(b, i0, v_lighting, v_kernel, v_m, bary, back, same);
     n = {select(back, -n.x, n.x), select(back, -n.y, n.y), select(back, -n.z, n.z)};
     MaterialT<B> mat = m;
-    if (b.base_from_vertex) mat.ka = mat.kd = attribute(hn::Set(di, 3 * kLaneAttrColor));
+    if (b.base_from_vertex) mat.ka = mat.kd = attribute(hn::Set(di, 3 * kLaneAttrColor), same);
     g_flags = LaneFlags{};
     const Shade<B> sh = kernel(lighting, mat, p, n);
     const V3<R> rgb = sh.total();
