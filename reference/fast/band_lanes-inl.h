@@ -397,9 +397,6 @@ template <typename R> bool is_undefined(const V3<R>&) { return false; }
 
 template <typename R> MD any_undef(const V3<R>& v) { return hn::Or(hn::Or(v.x.undef, v.y.undef), v.z.undef); }
 
-// The rasterizer's interpolate() of one component, lane by lane: the three vertices' bands of
-// it gathered from the table at `at` (per lane), weighted by the barycentrics, then widened by
-// the barycentrics' uncertainty and the interpolators' binary32 arithmetic
 // tab[at + offset] per lane; where every lane's `at` is the same (`same`: one triangle across the
 // vector, as on a large triangle's run of pixels), a broadcast of that element instead of a gather
 SC_INLINE VD gather(const double* tab, hn::Vec<DI> at, std::int64_t offset, bool same) {
@@ -408,7 +405,20 @@ SC_INLINE VD gather(const double* tab, hn::Vec<DI> at, std::int64_t offset, bool
 }
 // Whether every lane of v holds the same
 SC_INLINE bool uniform(hn::Vec<DI> v) { return hn::AllTrue(DI(), hn::Eq(v, hn::Set(DI(), hn::GetLane(v)))); }
+// A mask's lanes from i0 as bools, those of the batch's n jobs (the padded lanes are dropped)
+SC_INLINE void store_flags(MD m, bool* out, int i0, int n) {
+  alignas(64) double bits[kMaxLanes];
+  hn::Store(hn::VecFromMask(DD(), m), DD(), bits);
+  for (std::size_t j = 0; j < hn::Lanes(DD()) && i0 + static_cast<int>(j) < n; ++j) {
+    std::uint64_t u = 0;
+    std::memcpy(&u, &bits[j], sizeof u);
+    out[i0 + j] = u != 0;
+  }
+}
 
+// The rasterizer's interpolate() of one component, lane by lane: the three vertices' bands of
+// it gathered from the table at `at` (per lane), weighted by the barycentrics, then widened by
+// the barycentrics' uncertainty and the interpolators' binary32 arithmetic
 template <typename R>
 SC_INLINE VBand<R> interpolate_v(const double* tab, const hn::Vec<DI> at[3], const VD bary[3], VD db, VD kappa, VD reach,
                                  bool same) {
@@ -487,7 +497,6 @@ void value_lanes(BandLaneBatch<R>& b, int i0, const LightingT<VDbl>& lighting, K
                  const MaterialT<VDbl>& m, const VD bary[3], MD back, bool same) {
   const DD d;
   const DI di;
-  const std::size_t L = hn::Lanes(d);
   hn::Vec<DI> vtx[3];
   for (int k = 0; k < 3; ++k) vtx[k] = hn::LoadU(di, &b.value_vertex[k][i0]);
   const auto at = [&](int offset) {
@@ -510,15 +519,9 @@ void value_lanes(BandLaneBatch<R>& b, int i0, const LightingT<VDbl>& lighting, K
   MD undefined = g_flags.undef;
   for (int k = 0; k < 3; ++k)
     undefined = hn::Or(undefined, hn::Gt(gather(b.value_vertices, vtx[k], kValueNormalUndefined, same), S(0.0)));
-  alignas(64) double un[kMaxLanes];
   const VDbl* c[3] = {&rgb.x, &rgb.y, &rgb.z};
   for (int k = 0; k < 3; ++k) hn::StoreU(c[k]->v, d, &b.value_rgb[k][i0]);  // (padded, as the bands)
-  hn::Store(hn::VecFromMask(d, undefined), d, un);
-  for (std::size_t j = 0; j < L && i0 + static_cast<int>(j) < b.n; ++j) {
-    std::uint64_t bits = 0;
-    std::memcpy(&bits, &un[j], sizeof bits);
-    b.value_undefined[i0 + j] = bits != 0;
-  }
+  store_flags(undefined, b.value_undefined, i0, b.n);
 }
 
 template <typename R>
@@ -556,7 +559,6 @@ void band_lanes(BandLaneBatch<R>& b) {
     for (int k = 0; k < 3; ++k) b.value_vertex[k][j] = b.value_vertex[k][b.n - 1];
     b.value[j] = false;
   }
-  alignas(64) double un[kMaxLanes];
   for (int i0 = 0; i0 < b.n; i0 += static_cast<int>(L)) {
     hn::Vec<DI> vtx[3];
     VD bary[3];
@@ -588,15 +590,10 @@ void band_lanes(BandLaneBatch<R>& b) {
     const V3<R> rgb = sh.total();
     const MD undefined =
         hn::Or(g_flags.undef, hn::Or(hn::Or(any_undef(sh.ambient), any_undef(sh.diffuse)), any_undef(sh.specular)));
-    hn::Store(hn::VecFromMask(d, undefined), d, un);
     // (whole vectors: the arrays hold the padded lanes too)
     const B* out[3] = {&rgb.x, &rgb.y, &rgb.z};
     for (int k = 0; k < 3; ++k) hn::StoreU(out[k]->lo, d, &b.lo[k][i0]), hn::StoreU(out[k]->hi, d, &b.hi[k][i0]);
-    for (std::size_t j = 0; j < L && i0 + static_cast<int>(j) < b.n; ++j) {
-      std::uint64_t bits = 0;
-      std::memcpy(&bits, &un[j], sizeof bits);
-      b.undefined[i0 + j] = bits != 0;
-    }
+    store_flags(undefined, b.undefined, i0, b.n);
   }
 }
 

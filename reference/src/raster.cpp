@@ -250,16 +250,13 @@ inline void interpolate_bounds(const double vlo[3], const double vhi[3], const C
   out_hi = hi + d;
 }
 template <typename R>
-Band<R> interpolate(const Band<R>* const v[3], const Corners& k, const Interp& in) {
-  const double vlo[3] = {v[0]->lo, v[1]->lo, v[2]->lo}, vhi[3] = {v[0]->hi, v[1]->hi, v[2]->hi};
+Band<R> interpolate(const Band<R>& v0, const Band<R>& v1, const Band<R>& v2, const Interp& in) {
+  const Band<R>* const v[3] = {&v0, &v1, &v2};
+  const Corners k = corners_of(v);
+  const double vlo[3] = {v0.lo, v1.lo, v2.lo}, vhi[3] = {v0.hi, v1.hi, v2.hi};
   double lo = 0.0, hi = 0.0;
   interpolate_bounds<R>(vlo, vhi, k, in, lo, hi);
   return {lo, hi, k.undef};
-}
-template <typename R>
-Band<R> interpolate(const Band<R>& v0, const Band<R>& v1, const Band<R>& v2, const Interp& in) {
-  const Band<R>* const v[3] = {&v0, &v1, &v2};
-  return interpolate(v, corners_of(v), in);
 }
 template <typename R>
 Vec3<Band<R>> interpolate(const Vec3<Band<R>>& v0, const Vec3<Band<R>>& v1, const Vec3<Band<R>>& v2, const Interp& in) {
