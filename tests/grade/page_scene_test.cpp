@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -75,6 +77,24 @@ TEST(PageScene, AReportThatCannotBeTheScriptsIsRefused) {
   PageCapture cap;
   EXPECT_THROW(shadecheck::parse_capture_report(r.dump(), cap), std::exception);
   EXPECT_THROW(shadecheck::parse_capture_report("{\"status\": \"drawn\"", cap), std::exception);
+  // The page chooses every number: one no integer of its field holds is refused by name, never
+  // converted (51e21 as an index type was undefined behaviour, found by fuzz_page_capture)
+  for (const auto& [key, value] : std::vector<std::pair<std::string, json>>{
+           {"indexType", 51e21}, {"mode", -1}, {"count", 1e300}, {"first", 0.5}, {"elementBuffer", 4294967296.0}}) {
+    r = seed("elements");
+    r["draws"][0][key] = value;
+    try {
+      shadecheck::parse_capture_report(r.dump(), cap);
+      ADD_FAILURE() << key << " = " << value.dump() << " was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  // and an integral double in range is its integer
+  r = seed("elements");
+  r["draws"][0]["count"] = 3.0;
+  EXPECT_NO_THROW(shadecheck::parse_capture_report(r.dump(), cap));
+  EXPECT_EQ(cap.draws.at(0).count, 3);
 }
 
 TEST(PageScene, AnElementOfAPerLightArrayIsHeldToThatLightOfTheCase) {

@@ -11,6 +11,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <limits>
+#include <utility>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -87,6 +90,27 @@ std::string find_chromium(const std::string& given) {
 }
 
 namespace {
+
+// An integer the page's browser sent under `key`: `fallback` where the key is absent; the number
+// where it is an integer T holds (an integral double too); anything else is refused (a page
+// chooses these numbers, and 51e21 is no index type: converting it would be undefined)
+template <typename T> T integer_of(const json& j, const char* key, T fallback) {
+  const auto it = j.find(key);
+  if (it == j.end()) return fallback;
+  if (it->is_number_unsigned()) {
+    const auto u = it->get<std::uint64_t>();
+    if (std::in_range<T>(u)) return static_cast<T>(u);
+  } else if (it->is_number_integer()) {
+    const auto i = it->get<std::int64_t>();
+    if (std::in_range<T>(i)) return static_cast<T>(i);
+  } else if (it->is_number_float()) {
+    const double d = it->get<double>();
+    const double top = std::ldexp(1.0, std::numeric_limits<T>::digits);  // T holds [-top, top) or [0, top)
+    if (d == std::floor(d) && d < top && d >= (std::numeric_limits<T>::is_signed ? -top : 0.0)) return static_cast<T>(d);
+  }
+  throw std::runtime_error(fmt::format("the capture report's {} is not an integer in range", key));
+}
+
 
 using detail::base64_decode;
 using detail::base64_encode;
@@ -201,7 +225,7 @@ class Session {
         if (!desc.empty()) l.text = desc.substr(0, desc.find('\n'));
       }
       l.file = relative(d.value("url", std::string()));
-      l.line = d.value("lineNumber", -1) + 1;
+      l.line = static_cast<int>(std::clamp<std::int64_t>(integer_of<std::int64_t>(d, "lineNumber", -1), -1, 1 << 30) + 1);
       cap_.console.push_back(l);
     } else if (method == "Runtime.consoleAPICalled") {
       ConsoleLine l;
@@ -215,7 +239,7 @@ class Session {
       if (p.contains("stackTrace") && p["stackTrace"].contains("callFrames") && !p["stackTrace"]["callFrames"].empty()) {
         const json& f = p["stackTrace"]["callFrames"][0];
         l.file = relative(f.value("url", std::string()));
-        l.line = f.value("lineNumber", -1) + 1;
+        l.line = static_cast<int>(std::clamp<std::int64_t>(integer_of<std::int64_t>(f, "lineNumber", -1), -1, 1 << 30) + 1);
       }
       if (cap_.console.size() < 200) cap_.console.push_back(l);
     }
@@ -286,7 +310,7 @@ void parse_capture_report(const std::string& text, PageCapture& out) {
   if (!r.is_object()) throw std::runtime_error("the capture report is not an object");
   const std::string status = r.value("status", std::string());
   out.context_type = r.value("contextType", std::string());
-  out.frames = r.value("frames", 0);
+  out.frames = integer_of<int>(r, "frames", 0);
   if (r.contains("forced"))
     for (const json& f : r["forced"]) out.forced.push_back(f.is_string() ? f.get<std::string>() : f.dump());
   if (r.contains("unsupported"))
@@ -303,7 +327,7 @@ void parse_capture_report(const std::string& text, PageCapture& out) {
   }
   if (status != "drawn") return;
   out.version = r.value("version", std::string());
-  const int w = r.value("width", 0), h = r.value("height", 0);
+  const int w = integer_of<int>(r, "width", 0), h = integer_of<int>(r, "height", 0);
   if (w <= 0 || h <= 0 || w > 16384 || h > 16384) throw std::runtime_error("the canvas has no size");
   const std::vector<std::uint8_t> px = base64_decode(r.value("pixels", std::string()));
   if (px.size() != static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4)
@@ -327,45 +351,46 @@ void parse_capture_report(const std::string& text, PageCapture& out) {
   for (const json& d : r["draws"]) {
     CapturedDraw cd;
     cd.kind = d.value("kind", std::string());
-    cd.mode = d.value("mode", 0u);
-    cd.first = d.value("first", std::int64_t{0});
-    cd.count = d.value("count", std::int64_t{0});
-    cd.offset = d.value("offset", std::int64_t{0});
-    cd.index_type = d.value("indexType", 0u);
+    cd.mode = integer_of<unsigned>(d, "mode", 0u);
+    cd.first = integer_of<std::int64_t>(d, "first", std::int64_t{0});
+    cd.count = integer_of<std::int64_t>(d, "count", std::int64_t{0});
+    cd.offset = integer_of<std::int64_t>(d, "offset", std::int64_t{0});
+    cd.index_type = integer_of<unsigned>(d, "indexType", 0u);
     cd.no_program = d.value("noProgram", false);
     if (d.contains("shaders"))
       for (const json& s : d["shaders"])
-        (s.value("type", 0u) == 0x8B31u ? cd.vertex_source : cd.fragment_source) = s.value("source", std::string());
+        (integer_of<unsigned>(s, "type", 0u) == 0x8B31u ? cd.vertex_source : cd.fragment_source) = s.value("source", std::string());
     if (d.contains("uniforms"))
       for (const json& u : d["uniforms"])
-        cd.uniforms.push_back({u.value("name", std::string()), u.value("type", 0u), numbers_of(u.value("value", json()))});
+        cd.uniforms.push_back({u.value("name", std::string()), integer_of<unsigned>(u, "type", 0u), numbers_of(u.value("value", json()))});
     if (d.contains("attributes"))
       for (const json& a : d["attributes"]) {
         CapturedAttribute ca;
         ca.name = a.value("name", std::string());
-        ca.type = a.value("type", 0u);
-        ca.location = a.value("location", -1);
+        ca.type = integer_of<unsigned>(a, "type", 0u);
+        ca.location = integer_of<int>(a, "location", -1);
         ca.enabled = a.value("enabled", false);
-        ca.buffer = a.value("buffer", 0);
-        ca.size = a.value("size", 4);
-        ca.component_type = a.value("componentType", 0u);
+        ca.buffer = integer_of<int>(a, "buffer", 0);
+        ca.size = integer_of<int>(a, "size", 4);
+        ca.component_type = integer_of<unsigned>(a, "componentType", 0u);
         ca.normalized = a.value("normalized", false);
-        ca.stride = a.value("stride", 0);
-        ca.offset = a.value("offset", std::int64_t{0});
+        ca.stride = integer_of<int>(a, "stride", 0);
+        ca.offset = integer_of<std::int64_t>(a, "offset", std::int64_t{0});
         ca.current = numbers_of(a.value("current", json()));
         cd.attributes.push_back(std::move(ca));
       }
-    cd.element_buffer = d.value("elementBuffer", 0);
+    cd.element_buffer = integer_of<int>(d, "elementBuffer", 0);
     cd.framebuffer = d.value("framebuffer", false);
     const std::vector<double> vp = numbers_of(d.value("viewport", json()));
-    for (std::size_t i = 0; i < 4 && i < vp.size(); ++i) cd.viewport[i] = static_cast<int>(vp[i]);
+    for (std::size_t i = 0; i < 4 && i < vp.size(); ++i)  // (a page's numbers: NaN, or beyond an int)
+      cd.viewport[i] = std::isfinite(vp[i]) ? static_cast<int>(std::clamp(vp[i], -1e9, 1e9)) : 0;
     const std::vector<double> cc = numbers_of(d.value("clearColor", json()));
     for (std::size_t i = 0; i < 4 && i < cc.size(); ++i) cd.clear_color[i] = cc[i];
     cd.depth_test = d.value("depthTest", false);
-    cd.depth_func = d.value("depthFunc", 0u);
+    cd.depth_func = integer_of<unsigned>(d, "depthFunc", 0u);
     cd.cull_face = d.value("cullFace", false);
-    cd.cull_mode = d.value("cullMode", 0u);
-    cd.front_face = d.value("frontFace", 0u);
+    cd.cull_mode = integer_of<unsigned>(d, "cullMode", 0u);
+    cd.front_face = integer_of<unsigned>(d, "frontFace", 0u);
     cd.blend = d.value("blend", false);
     cd.scissor = d.value("scissor", false);
     out.draws.push_back(std::move(cd));
