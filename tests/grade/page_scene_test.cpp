@@ -69,6 +69,14 @@ TEST(PageScene, AnAttributeThatReadsPastItsBufferIsNotJudgedAndSaysWhy) {
   r = seed("elements");
   r["draws"][0]["count"] = 300;  // more indices than the index buffer holds
   EXPECT_NE(read(r).not_judged.find("past the index buffer"), std::string::npos);
+  // drawArrays' count and first are the page's alone: a trillion vertices, or indices past 2^32,
+  // are not walked one by one
+  for (const auto& [first, count] : {std::pair<double, double>{0, 1e12}, {4294967290.0, 10}, {-1, 3}}) {
+    r = seed("arrays");
+    r["draws"][0]["first"] = first;
+    r["draws"][0]["count"] = count;
+    EXPECT_NE(read(r).not_judged.find("gl.drawArrays draws"), std::string::npos) << first << " " << count;
+  }
 }
 
 TEST(PageScene, AReportThatCannotBeTheScriptsIsRefused) {

@@ -106,6 +106,14 @@ std::optional<dvec4> fetch(const PageCapture& cap, const CapturedAttribute& a, s
 std::optional<std::vector<std::uint32_t>> triangles(const PageCapture& cap, const CapturedDraw& d, std::string& why) {
   std::vector<std::uint32_t> seq;
   if (d.kind == "arrays") {
+    // (the page's numbers: a first or count past what a vertex index holds, or more vertices than
+    // any scene here has, is no drawing to read)
+    constexpr std::int64_t kMaxVertices = std::int64_t{1} << 24;
+    if (d.first < 0 || d.count < 0 || d.count > kMaxVertices || d.first > std::int64_t{0xffffffff} - d.count) {
+      why = fmt::format("gl.drawArrays draws {} vertices from {}: more than shadecheck reads ({} at most, indices below 2^32)",
+                        d.count, d.first, kMaxVertices);
+      return std::nullopt;
+    }
     for (std::int64_t i = 0; i < d.count; ++i) seq.push_back(static_cast<std::uint32_t>(d.first + i));
   } else {
     const auto it = cap.buffers.find(d.element_buffer);
