@@ -38,6 +38,15 @@ find_package(SQLite3 REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+# The reference cache's checksums: xxHash's XXH3, through the x86 build's dispatch to the widest
+# vectors the CPU has where the library has it (the same hashes either way)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+include(CheckSymbolExists)
+set(CMAKE_REQUIRED_INCLUDES ${XXHASH_INCLUDE_DIRS})
+set(CMAKE_REQUIRED_LIBRARIES ${XXHASH_LINK_LIBRARIES})
+check_symbol_exists(XXH3_64bits_dispatch "xxh_x86dispatch.h" SHADECHECK_XXH_DISPATCH)
+unset(CMAKE_REQUIRED_INCLUDES)
+unset(CMAKE_REQUIRED_LIBRARIES)
 
 # The GL libraries are opened at run time (dlopen), so that a machine without one of them still
 # runs the other backend and says clearly what is missing. Only their headers and sonames are

@@ -85,7 +85,7 @@ shadecheck_layer(check
   SOURCES check/src/case_file.cpp check/src/case_reader.cpp check/src/compare.cpp check/src/precision.cpp check/src/runner.cpp
           check/src/worker.cpp check/src/sensitivity.cpp check/src/reference_cache.cpp
   PUBLIC shadecheck::browser nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader shadecheck::fast)
+  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader shadecheck::fast PkgConfig::XXHASH)
 # The reference cache's entries are keyed by the reference's build: a hash of the sources of
 # reference/ (and of the profiles' and the runner's sources, which choose its options), taken
 # when CMake configures, which
@@ -104,7 +104,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_reference_sour
 string(SHA256 _reference_hash "${_reference_hash_input}")
 string(SUBSTRING "${_reference_hash}" 0 16 _reference_hash)
 set_source_files_properties(check/src/reference_cache.cpp PROPERTIES
-  COMPILE_DEFINITIONS SHADECHECK_REFERENCE_HASH="${_reference_hash}")
+  COMPILE_DEFINITIONS "SHADECHECK_REFERENCE_HASH=\"${_reference_hash}\";SHADECHECK_XXH_DISPATCH=$<BOOL:${SHADECHECK_XXH_DISPATCH}>")
 
 shadecheck_layer(report
   SOURCES report/src/report.cpp

@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "shadecheck/case_file.h"
 #include "shadecheck/compare.h"
@@ -80,7 +84,7 @@ TEST(ReferenceCache, EveryLibraryCaseReadsBackExactlyAsComputed) {
   std::ofstream(path, std::ios::binary) << "not an entry";
   EXPECT_FALSE(load_expected(cache, k0, back, note));
   EXPECT_NE(note.find("not a shadecheck reference cache entry"), std::string::npos) << note;
-  std::ofstream(path, std::ios::binary) << "SC";  // shorter than the magic: read, not mapped
+  std::ofstream(path, std::ios::binary) << "SC";  // shorter than the magic
   EXPECT_FALSE(load_expected(cache, k0, back, note));
   EXPECT_NE(note.find("not a shadecheck reference cache entry"), std::string::npos) << note;
   EXPECT_FALSE(load_expected(cache, "0123", back, note));  // none: no note
@@ -241,6 +245,133 @@ TEST(ReferenceCache, AnImageWhoseLooseBandIsMadeOnDemandReadsBackAndCompletes) {
   ref::Expected out;
   EXPECT_FALSE(expected_from_payload(expected_payload(bad, c.scene.clear_color), out));
   EXPECT_TRUE(expected_from_payload(expected_payload(first, c.scene.clear_color), out));
+}
+
+// The arrays a read fills, byte for byte (a damaged value may be a NaN, which == would call
+// unequal); the background is compared only where both wrote it
+bool same_bytes(const ref::Expected& a, const ref::Expected& b) {
+  const auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof x[0]) == 0);
+  };
+  return a.width == b.width && a.height == b.height && same(a.value, b.value) && same(a.lo, b.lo) && same(a.hi, b.hi) &&
+         same(a.loose_lo, b.loose_lo) && same(a.loose_hi, b.loose_hi) && same(a.coverage, b.coverage) &&
+         same(a.undefined, b.undefined) && same(a.loose_known, b.loose_known) &&
+         a.effects.describe() == b.effects.describe();
+}
+
+// An open file holding `bytes`, closed and removed when it goes
+struct FileOf {
+  std::string path;
+  int fd;
+  FileOf(const std::string& p, const std::string& bytes) : path(p) {
+    std::ofstream(path, std::ios::binary) << bytes;
+    fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  }
+  FileOf(const FileOf&) = delete;
+  FileOf& operator=(const FileOf&) = delete;
+  ~FileOf() {
+    ::close(fd);
+    std::remove(path.c_str());
+  }
+};
+
+// load_expected reads an entry's first bytes at once and the rest as the parser wants them, the
+// values straight into the planes: whatever it holds at once (none of the payload, part of the
+// sizes, all of them, part of the values, all), the image is the one the payload gives from
+// memory, bit for bit, the background left or written; a file shorter than it says, or one that
+// cannot be read, gives no image. And a byte damaged anywhere in an entry is refused with a note,
+// the image it was to go into untouched; in the pixels' values, by the checksum.
+TEST(ReferenceCache, AnEntryReadFromItsFileIsItsPayloadAndNoDamagedByteOfItIsTrusted) {
+  testing::TempDir dir;
+  Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases/sphere/phong_directional.toml"});
+  ASSERT_EQ(suite.cases.size(), 1u);
+  CaseSpec other = suite.cases.front();
+  other.scene.width = other.scene.height = 100;
+  const ref::Expected stale = expected_image(other);  // arrays of another size, per-term images
+  for (const int size : {256, 20}) {  // the library's size, and one whose entry is read whole at once
+    CaseSpec c = suite.cases.front();
+    c.scene.width = c.scene.height = size;
+    // The runner's image with the loose band made at every third pixel: runs of background,
+    // of five planes and of three
+    ref::Expected ex = expected_image(c, false, false, 0.0, true);
+    std::vector<std::uint8_t> want(ex.coverage.size(), 0);
+    for (std::size_t i = 0; i < want.size(); i += 3) want[i] = 1;
+    ASSERT_GT(ref::complete_loose(c.scene, ex, want), 0u);
+    const std::string payload = expected_payload(ex, c.scene.clear_color);
+    for (const bool leave : {false, true}) {
+      ref::Expected from_memory;
+      ASSERT_TRUE(expected_from_payload(payload, from_memory, nullptr, leave));
+      EXPECT_EQ(from_memory.unwritten_background.empty(), !leave);
+      const auto unwritten = from_memory.unwritten_background;
+      ref::write_background(from_memory);
+      ref::Expected lent = stale;  // each read into the arrays of the one before, as the runner reads
+      for (const std::size_t pad : {0u, 29u}) {
+        const FileOf file(dir.str() + "/payload", std::string(pad, 'x') + payload);
+        ASSERT_GE(file.fd, 0);
+        for (const std::size_t in_memory : {std::size_t{0}, std::size_t{1}, std::size_t{60}, std::size_t{3000},
+                                            payload.size() / 2, payload.size() - 5, payload.size(), payload.size() + 9}) {
+          ref::Expected from_file;
+          ASSERT_TRUE(expected_from_file(file.fd, pad, payload.size(), in_memory, from_file, &lent, leave))
+              << size << " " << in_memory;
+          EXPECT_TRUE(from_file.unwritten_background == unwritten) << size << " " << pad << " " << in_memory;
+          ref::write_background(from_file);
+          EXPECT_TRUE(same_bytes(from_file, from_memory)) << size << " " << pad << " " << in_memory << " " << leave;
+          lent = std::move(from_file);
+        }
+        // Told it is longer than it is, or shorter: no image
+        ref::Expected none;
+        EXPECT_FALSE(expected_from_file(file.fd, pad, payload.size() + 8, 100, none));
+        EXPECT_FALSE(expected_from_file(file.fd, pad, payload.size() - 8, 100, none));
+        EXPECT_TRUE(none.value.empty() && none.width == 0);
+      }
+    }
+    // A file cut short under the read (the values past the first bytes are not there), and one
+    // that cannot be read at all
+    {
+      const FileOf file(dir.str() + "/cut", payload.substr(0, payload.size() * 3 / 4));
+      ref::Expected none;
+      EXPECT_FALSE(expected_from_file(file.fd, 0, payload.size(), 100, none));
+      EXPECT_TRUE(none.value.empty() && none.width == 0);
+      const int write_only = ::open(file.path.c_str(), O_WRONLY | O_CLOEXEC);
+      ASSERT_GE(write_only, 0);
+      EXPECT_FALSE(expected_from_file(write_only, 0, payload.size(), 100, none));
+      ::close(write_only);
+    }
+    // Damage, one byte at a time, all over a stored entry
+    const ReferenceCache cache{dir.str() + "/cache"};
+    const std::string key = expected_image_key(c, false, 0.0, true);
+    ASSERT_EQ(store_expected(cache, key, ex, c.scene.clear_color), "");
+    const std::string path = dir.str() + "/cache/" + key + ".ref";
+    std::string entry(fs::file_size(path), '\0');
+    std::ifstream(path, std::ios::binary).read(entry.data(), static_cast<std::streamsize>(entry.size()));
+    ASSERT_EQ(entry.size(), payload.size() + 8 + 4 + key.size() + 16);
+    std::size_t by_checksum = 0;
+    for (std::size_t k = 0; k <= 60; ++k) {
+      const std::size_t at = k == 60 ? entry.size() - 1 : k * entry.size() / 60;
+      std::string damaged = entry;
+      damaged[at] = static_cast<char>(damaged[at] ^ 0x10);
+      std::ofstream(path, std::ios::binary) << damaged;
+      ref::Expected out;
+      out.width = 7;
+      std::string note;
+      EXPECT_FALSE(load_expected(cache, key, out, note, nullptr, k % 2 == 0)) << size << " byte " << at;
+      EXPECT_NE(note.find("ignored ("), std::string::npos) << note;
+      EXPECT_TRUE(out.width == 7 && out.value.empty()) << size << " byte " << at;
+      by_checksum += note.find("its checksum does not match") != std::string::npos;
+      // The second half of a large entry is pixels' values, which only the checksum can judge
+      if (size == 256 && at > entry.size() / 2 && at < entry.size() - 11) {
+        EXPECT_NE(note.find("its checksum does not match"), std::string::npos) << "byte " << at << ": " << note;
+      }
+    }
+    EXPECT_GT(by_checksum, 0u);
+    std::ofstream(path, std::ios::binary) << entry;  // sound again: read
+    ref::Expected back;
+    std::string note;
+    ASSERT_TRUE(load_expected(cache, key, back, note)) << note;
+    ref::Expected from_memory;
+    ASSERT_TRUE(expected_from_payload(payload, from_memory));
+    EXPECT_TRUE(same_bytes(back, from_memory));
+  }
 }
 
 // Past its cap the folder loses its oldest entries

@@ -8,12 +8,19 @@
 // background left unwritten: the first byte's second bit) the runs left in order, inside the
 // image and of pixels no surface covers, which a comparison never reads. Each is read into the
 // arrays of the image accepted before it, as the runner reads one case's image into the
-// previous one's.
+// previous one's. The same payload is also written into a file, after some bytes of another
+// entry's head, and read as load_expected reads entries (its first bytes at once, the rest as the
+// parser wants them, the values straight into the planes; how many at once: the second byte):
+// that read must accept exactly what the one from memory accepts, into the same image, bit for bit.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <string>
 #include <utility>
+
+#include <unistd.h>
 
 #include "shadecheck/case_file.h"
 #include "shadecheck/reference_cache.h"
@@ -50,10 +57,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     payload[off] = static_cast<char>(data[at + 2]);
   }
   // Read, as the runner does, into the arrays of the image read before (another size, stale values)
-  static shadecheck::ref::Expected recycled;
-  shadecheck::ref::Expected ex;
+  static shadecheck::ref::Expected recycled, recycled_file;
+  shadecheck::ref::Expected ex, from_file;
   const bool leave_background = size > 0 && (data[0] & 2) != 0;
-  if (shadecheck::expected_from_payload(payload, ex, &recycled, leave_background)) {
+  const bool accepted = shadecheck::expected_from_payload(payload, ex, &recycled, leave_background);
+  // The same bytes from a file, behind a head of `pad` bytes
+  static const int fd = [] {
+    char name[] = "/tmp/fuzz_reference_cache_XXXXXX";
+    const int f = mkstemp(name);
+    if (f < 0) __builtin_trap();
+    unlink(name);
+    return f;
+  }();
+  const std::size_t pad = size > 4 ? data[4] % 61 : 13;
+  const std::string file = std::string(pad, 'h') + payload;
+  if (ftruncate(fd, 0) != 0 || pwrite(fd, file.data(), file.size(), 0) != static_cast<ssize_t>(file.size())) __builtin_trap();
+  const std::size_t in_memory = size > 1 ? static_cast<std::size_t>(data[1]) * 211 : 0;
+  if (shadecheck::expected_from_file(fd, pad, payload.size(), in_memory, from_file, &recycled_file, leave_background) != accepted)
+    __builtin_trap();
+  if (accepted) {
     const std::size_t px = static_cast<std::size_t>(ex.width) * static_cast<std::size_t>(ex.height);
     const bool loose_arrays = ex.loose_lo.size() == 4 * px && ex.loose_hi.size() == 4 * px;
     const bool loose_left = ex.loose_lo.empty() && ex.loose_hi.empty() && ex.loose_known.size() == px;
@@ -72,7 +94,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       end = to;
     }
     shadecheck::ref::write_background(ex);
+    shadecheck::ref::write_background(from_file);
+    const auto same = [](const auto& a, const auto& b) {
+      return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof a[0]) == 0);
+    };
+    if (from_file.width != ex.width || from_file.height != ex.height || !same(from_file.value, ex.value) ||
+        !same(from_file.lo, ex.lo) || !same(from_file.hi, ex.hi) || !same(from_file.loose_lo, ex.loose_lo) ||
+        !same(from_file.loose_hi, ex.loose_hi) || !same(from_file.coverage, ex.coverage) ||
+        !same(from_file.undefined, ex.undefined) || !same(from_file.loose_known, ex.loose_known) ||
+        from_file.unwritten_background != ex.unwritten_background || from_file.effects.describe() != ex.effects.describe())
+      __builtin_trap();
     recycled = std::move(ex);
+    recycled_file = std::move(from_file);
   }
   return 0;
 }

@@ -8,16 +8,18 @@
 #include <functional>
 #include <stdexcept>
 #include <string_view>
-#include <system_error>
-#include <thread>
 #include <vector>
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <xxhash.h>
+#if SHADECHECK_XXH_DISPATCH
+#include <xxh_x86dispatch.h>  // XXH3_64bits_withSeed and XXH3_128bits: the dispatching ones
+#endif
 
 #include "shadecheck/profile.h"
 #include "shadecheck/runner.h"
@@ -30,7 +32,9 @@ const char* reference_build_hash() { return SHADECHECK_REFERENCE_HASH; }
 
 namespace {
 
-constexpr char kMagic[8] = {'S', 'C', 'R', 'E', 'F', '0', '0', '5'};
+constexpr char kMagic[8] = {'S', 'C', 'R', 'E', 'F', '0', '0', '6'};
+// An entry's first read: its head and, for most images, the payload's sizes and flags
+constexpr std::size_t kFirstRead = std::size_t{64} << 10;
 
 // Bytes appended field by field (never a struct's padding)
 struct Bytes {
@@ -50,24 +54,89 @@ struct Bytes {
   }
 };
 
-// Reads back what Bytes wrote; every read is bounds-checked
+// Reads n bytes at `offset` of an open file into the buffers of `v` (which it uses up), short
+// reads and interruptions resumed; false where the file has fewer or cannot be read
+bool read_at(int fd, std::uint64_t offset, iovec* v, int n) {
+  for (; n > 0 && v->iov_len == 0; ++v) --n;  // (a read of nothing reads nothing, not an end of file)
+  while (n > 0) {
+    const ssize_t got = ::preadv(fd, v, n, static_cast<off_t>(offset));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    offset += static_cast<std::uint64_t>(got);
+    auto left = static_cast<std::size_t>(got);
+    for (; n > 0 && left >= v->iov_len; ++v, --n) left -= v->iov_len;  // (and the empty ones after them)
+    if (n > 0) v->iov_base = static_cast<char*>(v->iov_base) + left, v->iov_len -= left;
+  }
+  return true;
+}
+
+// An entry's payload as its parser reads it: all of it in memory (`memory`; `fd` -1), or its
+// first bytes in memory and the rest in the entry's file, from `offset` on, read as the parser
+// wants them: the sizes and flags into `buffer`, the pixels' values straight into the image's
+// planes, never through a buffer or a mapping (mapping an entry's pages cost five times the
+// copy on a virtual machine, whose page tables are the hypervisor's)
+struct Payload {
+  std::string_view memory;
+  std::size_t size = 0;
+  int fd = -1;
+  std::uint64_t offset = 0;
+  std::string* buffer = nullptr;  // the file's first bytes; memory views it from `offset` on
+  bool failed = false;            // the file could not be read (not: its contents are wrong)
+
+  // The payload's first `end` bytes in memory (or as many as it has), read on from the file
+  // with some to spare: the parser asks field by field
+  std::string_view extend(std::size_t end) {
+    if (fd < 0 || end <= memory.size() || memory.size() >= size) return memory;
+    const std::size_t want = std::min(size, std::max(end, memory.size() + (std::size_t{64} << 10)));
+    const std::size_t from = buffer->size();
+    buffer->resize(static_cast<std::size_t>(offset) + want);
+    iovec v{buffer->data() + from, buffer->size() - from};
+    if (!read_at(fd, from, &v, 1)) {
+      failed = true;
+      buffer->resize(from);
+    }
+    return memory = std::string_view(*buffer).substr(static_cast<std::size_t>(offset));
+  }
+  // Into the buffers of v, the payload's bytes from `at` on: false where it has not as many
+  bool read(std::size_t at, iovec* v, int n) {
+    std::size_t bytes = 0;
+    for (int i = 0; i < n; ++i) bytes += v[i].iov_len;
+    if (at > size || bytes > size - at) return false;
+    if (at <= memory.size() && bytes <= memory.size() - at) {
+      for (int i = 0; i < n; ++i) {
+        std::memcpy(v[i].iov_base, memory.data() + at, v[i].iov_len);
+        at += v[i].iov_len;
+      }
+      return true;
+    }
+    if (fd < 0) return false;
+    failed = !read_at(fd, offset + at, v, n);
+    return !failed;
+  }
+};
+
+// Reads back what Bytes wrote; every read is bounds-checked, and where `src` is set, bytes past
+// the end of `b` are asked of it
 struct Reader {
   std::string_view b;
   std::size_t at = 0;
   bool ok = true;
+  Payload* src = nullptr;
+  bool has(std::size_t n) {
+    const auto held = [&] { return at <= b.size() && n <= b.size() - at; };
+    if (ok && !held() && src && n <= SIZE_MAX - at) b = src->extend(at + n);
+    return ok = ok && held();
+  }
   template <typename T> T get() {
     T x{};
-    if (at + sizeof x > b.size()) {
-      ok = false;
-      return x;
-    }
+    if (!has(sizeof x)) return x;
     std::memcpy(&x, b.data() + at, sizeof x);
     at += sizeof x;
     return x;
   }
   template <typename T> void vec(std::vector<T>& v, std::uint64_t limit) {
     const auto n = get<std::uint64_t>();
-    if (!ok || n > limit || at + n * sizeof(T) > b.size()) {
+    if (!ok || n > limit || !has(static_cast<std::size_t>(n) * sizeof(T))) {
       ok = false;
       return;
     }
@@ -79,24 +148,10 @@ struct Reader {
 
 constexpr std::uint64_t kBasis = 1469598103934665603ull, kPrime = 1099511628211ull;
 
-// A checksum of bytes: FNV-1a over 64-bit words in four interleaved lanes (one multiply's latency
-// per four words, not per word: a warm run reads some 300 MB of entries), then the tail, then the
-// lanes folded into one
-std::uint64_t checksum(const char* p, std::size_t n, std::uint64_t seed = 0) {
-  std::uint64_t h[4] = {kBasis ^ seed, kBasis ^ 1, kBasis ^ 2, kBasis ^ 3};
-  std::size_t i = 0;
-  for (; i + 32 <= n; i += 32) {
-    for (std::size_t k = 0; k < 4; ++k) {
-      std::uint64_t w;
-      std::memcpy(&w, p + i + 8 * k, 8);
-      h[k] = (h[k] ^ w) * kPrime;
-    }
-  }
-  for (; i < n; ++i) h[0] = (h[0] ^ static_cast<unsigned char>(p[i])) * kPrime;
-  std::uint64_t r = kBasis;
-  for (const std::uint64_t x : h) r = (r ^ x) * kPrime;
-  return r;
-}
+// A checksum of bytes: xxHash's XXH3 (on the x86 build of the library, through its dispatch to
+// the widest vectors the CPU has: 2.5 times the word-wise FNV-1a this was, which made two fifths
+// of a warm read; the same value on every CPU)
+std::uint64_t checksum(const char* p, std::size_t n, std::uint64_t seed = 0) { return XXH3_64bits_withSeed(p, n, seed); }
 
 // An entry's checksum: the checksums of its payload's pieces, in order, folded into one. The
 // pieces: what comes before the pixels' values, each run's values in each plane, what follows
@@ -107,28 +162,6 @@ struct Fold {
   void add(std::uint64_t h) { r = (r ^ h) * kPrime; }
 };
 
-// Runs f on a thread of its own while g runs on this one, and returns when both have (both on
-// this one where no thread can be had); what g throws is thrown once f is done
-template <typename F, typename G> void beside(F&& f, G&& g) {
-  std::thread t;
-  try {
-    t = std::thread(std::ref(f));
-  } catch (const std::system_error&) {
-    f();
-    g();
-    return;
-  }
-  try {
-    g();
-  } catch (...) {
-    t.join();
-    throw;
-  }
-  t.join();
-}
-
-// Images from this many pixels up are read from an entry on two threads
-constexpr std::size_t kSplitPixels = 16384;
 ref::Plane ref::Expected::*const kPlanes[5] = {&ref::Expected::value, &ref::Expected::lo, &ref::Expected::hi,
                                                &ref::Expected::loose_lo, &ref::Expected::loose_hi};
 // The planes stored for a pixel: all five, or where the image has no loose arrays yet or its
@@ -209,12 +242,17 @@ bool any_above(const std::uint8_t* p, std::size_t n, std::uint8_t most) {
   return above != 0;
 }
 
+// Bytes of one plane's values read at once (and then hashed, while the cache holds them), and
+// runs read by one call at most
+constexpr std::size_t kBatchBytes = std::size_t{256} << 10;
+constexpr int kBatchRuns = 512;
+
 // Into `ex`, a fresh image, or one whose arrays came from a recycled one: every element of every
 // array kept is written below (the background's, with `leave_background`, recorded as unwritten
 // instead), and the arrays the payload does not hold are emptied. `sum`: the entry's checksum of
 // the payload, where it parses.
-bool expected_of(std::string_view payload, ref::Expected& ex, bool leave_background, std::uint64_t& sum) {
-  Reader r{payload};
+bool expected_of(Payload& src, ref::Expected& ex, bool leave_background, std::uint64_t& sum) {
+  Reader r{src.memory, 0, true, &src};
   ex.width = r.get<std::int32_t>(), ex.height = r.get<std::int32_t>();
   ref::dvec4 clear;
   clear.x = r.get<double>(), clear.y = r.get<double>(), clear.z = r.get<double>(), clear.w = r.get<double>();
@@ -258,10 +296,12 @@ bool expected_of(std::string_view payload, ref::Expected& ex, bool leave_backgro
     n_explicit += kind != kBackground ? n : 0;
     n_five += kind == kFive ? n : 0;
   }
+  // The values, then the effects (11 bytes): the payload's end
+  constexpr std::size_t kTail = 4 + 4 + 3;
   const std::size_t doubles = 4 * (3 * n_explicit + 2 * n_five);
-  if (at != px || r.at + doubles * sizeof(double) > payload.size()) return false;
+  if (at != px || r.at > src.size || doubles * sizeof(double) + kTail != src.size - r.at) return false;
   Fold fold;
-  fold.add(checksum(payload.data(), r.at));
+  fold.add(checksum(r.b.data(), r.at));
   // Without loose arrays (every loose band still to be computed), three planes
   const std::size_t n_planes = loose_arrays ? 5 : 3;
   double* planes[5] = {};
@@ -273,10 +313,9 @@ bool expected_of(std::string_view payload, ref::Expected& ex, bool leave_backgro
   ex.coverage.resize(px);
   std::memcpy(ex.coverage.data(), cov.data(), px);
   // Where each plane's values begin in the payload
-  const char* values = payload.data() + r.at;
-  const char* section[5];
-  for (std::size_t p = 0; p < 5; ++p)
-    section[p] = values + 4 * sizeof(double) * (p < 3 ? p * n_explicit : 3 * n_explicit + (p - 3) * n_five);
+  constexpr std::size_t kPixel = 4 * sizeof(double);
+  std::size_t section[5];
+  for (std::size_t p = 0; p < 5; ++p) section[p] = r.at + kPixel * (p < 3 ? p * n_explicit : 3 * n_explicit + (p - 3) * n_five);
   const double background[4] = {clear.x, clear.y, clear.z, clear.w};
   ex.unwritten_background.clear();
   if (leave_background) {
@@ -284,60 +323,62 @@ bool expected_of(std::string_view payload, ref::Expected& ex, bool leave_backgro
     for (const Run& run : runs)
       if (run.kind == kBackground) ex.unwritten_background.emplace_back(run.from, run.to);
   }
-  // Runs [first, last) of every plane, one plane after another: a plane's run is a copy of its
-  // values (hashed as they are copied) or the clear colour (or nothing, where the background is
-  // left); a loose band still to be computed is the tight
-  std::vector<std::uint64_t> hashes(n_planes * runs.size());
-  const auto fill = [&](std::size_t first, std::size_t last) {
-    for (std::size_t p = 0; p < n_planes; ++p) {
-      for (std::size_t k = first; k < last; ++k) {
-        const Run& run = runs[k];
-        double* to = planes[p] + 4 * run.from;
-        const std::size_t n = run.to - run.from;
-        if (run.kind == kBackground) {
-          if (!leave_background)
-            for (std::size_t j = 0; j < n; ++j) std::memcpy(to + 4 * j, background, sizeof background);
-        } else {
-          const std::size_t p_from = run.kind == kThree && p >= 3 ? p - 2 : p;
-          const std::size_t before = p_from < 3 ? run.explicit_before : run.five_before;
-          const char* from = section[p_from] + 4 * sizeof(double) * before;
-          std::memcpy(to, from, 4 * sizeof(double) * n);
-          if (p_from == p) hashes[p * runs.size() + k] = checksum(from, 4 * sizeof(double) * n);
-        }
+  // Every plane, one after another, run by run: a run's values read from the payload
+  // (consecutive runs at once, straight into the plane, then hashed while the cache holds them),
+  // or the clear colour (or nothing, where the background is left); a loose band still to be
+  // computed is the tight, copied from the plane it is in. One thread: the copy is the kernel's,
+  // as fast on one core as memory lets it be (two threads, one started per read, cost a suite's
+  // warm run more than they gained).
+  std::vector<iovec> batch;
+  std::vector<std::size_t> batch_runs;
+  std::size_t batch_at = 0, batch_bytes = 0;
+  const auto flush = [&](std::size_t p) {
+    if (batch.empty()) return true;
+    if (!src.read(batch_at, batch.data(), static_cast<int>(batch.size()))) return false;
+    for (const std::size_t k : batch_runs)
+      fold.add(checksum(reinterpret_cast<const char*>(planes[p] + 4 * runs[k].from), kPixel * (runs[k].to - runs[k].from)));
+    batch.clear(), batch_runs.clear();
+    batch_bytes = 0;
+    return true;
+  };
+  for (std::size_t p = 0; p < n_planes; ++p) {
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const Run& run = runs[k];
+      double* to = planes[p] + 4 * run.from;
+      const std::size_t n = run.to - run.from;
+      if (run.kind == kBackground) {
+        if (!leave_background)
+          for (std::size_t j = 0; j < n; ++j) std::memcpy(to + 4 * j, background, sizeof background);
+      } else if (run.kind == kThree && p >= 3) {
+        std::memcpy(to, planes[p - 2] + 4 * run.from, kPixel * n);
+      } else {
+        // A plane's runs lie one after another in its section
+        if (batch.empty()) batch_at = section[p] + kPixel * (p < 3 ? run.explicit_before : run.five_before);
+        batch.push_back({to, kPixel * n});
+        batch_runs.push_back(k);
+        batch_bytes += kPixel * n;
+        if ((batch_bytes >= kBatchBytes || batch.size() == kBatchRuns) && !flush(p)) return false;
       }
     }
-  };
-  // Writing the planes is most of a warm run's reference time (10 MiB for a 256x256 image): on
-  // two threads, each about half of the pixels written, in whole runs
-  const auto written = [&](const Run& run) { return run.kind == kBackground && leave_background ? 0 : run.to - run.from; };
-  std::size_t total = 0;
-  for (const Run& run : runs) total += written(run);
-  if (px >= kSplitPixels && total > 0) {
-    std::size_t k = 0, before = 0;
-    while (k < runs.size() && before + written(runs[k]) / 2 < total / 2) before += written(runs[k++]);
-    beside([&] { fill(0, k); }, [&] { fill(k, runs.size()); });
-  } else {
-    fill(0, runs.size());
+    if (!flush(p)) return false;
   }
-  for (std::size_t p = 0; p < n_planes; ++p)
-    for (std::size_t k = 0; k < runs.size(); ++k)
-      if (runs[k].kind == kFive || (runs[k].kind == kThree && p < 3)) fold.add(hashes[p * runs.size() + k]);
-  r.at += doubles * sizeof(double);
-  const std::size_t tail = r.at;
-  ex.effects.mask = r.get<std::uint32_t>();
-  ex.effects.light_count = r.get<std::int32_t>();
-  ex.effects.infinite_viewer = r.get<std::uint8_t>() != 0;
-  ex.effects.specular_ungated = r.get<std::uint8_t>() != 0;
-  ex.effects.per_light_attenuation = r.get<std::uint8_t>() != 0;
-  if (!r.ok || r.at != payload.size() || (!ex.undefined.empty() && ex.undefined.size() != px)) return false;
-  fold.add(checksum(payload.data() + tail, r.at - tail));
+  char tail_bytes[kTail];
+  iovec tail_v{tail_bytes, kTail};
+  if (!src.read(src.size - kTail, &tail_v, 1)) return false;
+  Reader tail{std::string_view(tail_bytes, kTail)};
+  ex.effects.mask = tail.get<std::uint32_t>();
+  ex.effects.light_count = tail.get<std::int32_t>();
+  ex.effects.infinite_viewer = tail.get<std::uint8_t>() != 0;
+  ex.effects.specular_ungated = tail.get<std::uint8_t>() != 0;
+  ex.effects.per_light_attenuation = tail.get<std::uint8_t>() != 0;
+  if (!tail.ok || (!ex.undefined.empty() && ex.undefined.size() != px)) return false;
+  fold.add(checksum(tail_bytes, kTail));
   sum = fold.r;
   return true;
 }
 
 // The payload parsed into `out` (as expected_from_payload), and its checksum
-bool parse_payload(std::string_view payload, ref::Expected& out, ref::Expected* recycle, bool leave_background,
-                   std::uint64_t& sum) {
+bool parse_payload(Payload& payload, ref::Expected& out, ref::Expected* recycle, bool leave_background, std::uint64_t& sum) {
   ref::Expected ex;
   if (recycle) {
     // The arrays the payload fills, with their memory; the rest of the image stays fresh
@@ -352,12 +393,33 @@ bool parse_payload(std::string_view payload, ref::Expected& out, ref::Expected* 
   return true;
 }
 
+// The payload of `size` bytes at `offset` of an open file parsed into `out` (as parse_payload),
+// `head` holding the file's bytes up to some point past `offset`: the rest is read as the parser
+// wants it. `failed`: the file could not be read.
+bool parse_file_payload(int fd, std::string& head, std::uint64_t offset, std::size_t size, ref::Expected& out,
+                        ref::Expected* recycle, bool leave_background, std::uint64_t& sum, bool& failed) {
+  Payload in{std::string_view(head).substr(static_cast<std::size_t>(offset)), size, fd, offset, &head};
+  in.memory = in.memory.substr(0, size);
+  const bool ok = parse_payload(in, out, recycle, leave_background, sum);
+  failed = in.failed;
+  return ok;
+}
+
 }  // namespace
 
 std::string expected_payload(const ref::Expected& ex, const ref::dvec4& clear) { return payload_of(ex, clear); }
 bool expected_from_payload(std::string_view payload, ref::Expected& out, ref::Expected* recycle, bool leave_background) {
   std::uint64_t sum = 0;
-  return parse_payload(payload, out, recycle, leave_background, sum);
+  Payload in{payload, payload.size()};
+  return parse_payload(in, out, recycle, leave_background, sum);
+}
+bool expected_from_file(int fd, std::uint64_t offset, std::size_t size, std::size_t in_memory, ref::Expected& out,
+                        ref::Expected* recycle, bool leave_background) {
+  std::string head(static_cast<std::size_t>(offset) + std::min(in_memory, size), '\0');
+  iovec v{head.data(), head.size()};
+  std::uint64_t sum = 0;
+  bool failed = false;
+  return read_at(fd, 0, &v, 1) && parse_file_payload(fd, head, offset, size, out, recycle, leave_background, sum, failed);
 }
 
 namespace {
@@ -372,22 +434,6 @@ struct OpenFile {
   OpenFile& operator=(const OpenFile&) = delete;
   ~OpenFile() {
     if (fd >= 0) ::close(fd);
-  }
-};
-
-// The first `n` bytes of an open file mapped read-only, their pages mapped at once; unmapped
-// when it goes. `data` is null where the system cannot map them (or n is 0).
-struct Mapping {
-  const char* data = nullptr;
-  std::size_t n;
-  Mapping(int fd, std::size_t bytes) : n(bytes) {
-    void* p = n ? ::mmap(nullptr, n, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0) : MAP_FAILED;
-    if (p != MAP_FAILED) data = static_cast<const char*>(p);
-  }
-  Mapping(const Mapping&) = delete;
-  Mapping& operator=(const Mapping&) = delete;
-  ~Mapping() {
-    if (data) ::munmap(const_cast<char*>(data), n);
   }
 };
 
@@ -428,9 +474,9 @@ std::string expected_image_key(const CaseSpec& c, bool mediump_shader, double ve
   k.put(static_cast<std::uint8_t>(s.specular_model)), k.put(static_cast<std::uint8_t>(s.specular_gated));
   k.put(static_cast<std::uint8_t>(s.frequency)), k.put(static_cast<std::uint8_t>(s.two_sided)), k.put(static_cast<std::uint8_t>(s.cull));
   k.put(static_cast<std::int32_t>(s.width)), k.put(static_cast<std::int32_t>(s.height)), k.put4(s.clear_color);
-  // 128 bits: the word-wise hash with two seeds (the key holds the whole mesh: megabytes)
-  return fmt::format("{:016x}{:016x}", checksum(k.b.data(), k.b.size()),
-                     checksum(k.b.data(), k.b.size(), 0x9e3779b97f4a7c15ull));
+  // 128 bits of XXH3 (the key holds the whole mesh: megabytes)
+  const XXH128_hash_t h = XXH3_128bits(k.b.data(), k.b.size());
+  return fmt::format("{:016x}{:016x}", h.high64, h.low64);
 }
 
 bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Expected& out, std::string& note,
@@ -449,40 +495,30 @@ bool load_expected(const ReferenceCache& cache, const std::string& key, ref::Exp
   if (in.fd < 0 || ::fstat(in.fd, &st) != 0 || st.st_size < 0 || st.st_size > (off_t{1} << 34))
     return ignored("it cannot be read");
   const auto length = static_cast<std::size_t>(st.st_size);
-  // Mapped, not copied: the page cache's own pages, mapped at once, cost a fraction of a copy
-  // into memory of ours. Entries are replaced by a rename and trimmed by unlinking, never cut in
-  // place, so a mapped entry does not shrink under the read.
-  const Mapping mapped(in.fd, length >= sizeof kMagic ? length : 0);
-  std::string_view file(mapped.data, mapped.data ? length : 0);
-  std::vector<char> buffer;
-  if (!mapped.data) {
-    // Where the system cannot map it (or it is shorter than the magic): read
-    buffer.resize(length);
-    std::size_t got = 0;
-    while (got < length) {
-      const ssize_t n = ::pread(in.fd, buffer.data() + got, length - got, static_cast<off_t>(got));
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) return ignored("it cannot be read");
-      got += static_cast<std::size_t>(n);
-    }
-    file = std::string_view(buffer.data(), length);
-  }
-  if (file.size() < sizeof kMagic || std::memcmp(file.data(), kMagic, sizeof kMagic) != 0)
+  // Read, not mapped: the head and what the payload holds before the pixels' values into memory,
+  // the values straight into the image's planes (Payload). Entries are replaced by a rename and
+  // trimmed by unlinking, never cut in place, so the open entry does not change under the read.
+  std::string head(std::min(length, kFirstRead), '\0');
+  iovec v{head.data(), head.size()};
+  if (!read_at(in.fd, 0, &v, 1)) return ignored("it cannot be read");
+  if (head.size() < sizeof kMagic || std::memcmp(head.data(), kMagic, sizeof kMagic) != 0)
     return ignored("not a shadecheck reference cache entry");
-  Reader r{file};
+  Reader r{head};
   r.at = sizeof kMagic;
   const auto key_len = r.get<std::uint32_t>();
-  if (!r.ok || key_len != key.size() || r.at + key_len > file.size() || file.compare(r.at, key_len, key) != 0)
+  if (!r.ok || key_len != key.size() || r.at + key_len > head.size() || head.compare(r.at, key_len, key) != 0)
     return ignored("its key is another's");
   r.at += key_len;
   const auto size = r.get<std::uint64_t>(), sum = r.get<std::uint64_t>();
-  if (!r.ok || size != file.size() - r.at) return ignored("truncated");
+  if (!r.ok || size != length - r.at) return ignored("truncated");
   // Parsed (which checks every size and bound itself, so a corrupt payload parses into nothing
-  // worse than a wrong image) and hashed as it is copied; the image is kept only if the checksum
+  // worse than a wrong image) and hashed as it is read; the image is kept only if the checksum
   // matches
   std::uint64_t got = 0;
+  bool failed = false;
   ref::Expected parsed;
-  if (!parse_payload(file.substr(r.at), parsed, recycle, leave_background, got)) return ignored("its contents are malformed");
+  if (!parse_file_payload(in.fd, head, r.at, static_cast<std::size_t>(size), parsed, recycle, leave_background, got, failed))
+    return ignored(failed ? "it cannot be read" : "its contents are malformed");
   if (got != sum) return ignored("its checksum does not match");
   out = std::move(parsed);
   return true;

@@ -6,8 +6,8 @@
 // read (magic, key, sizes, checksum); a corrupt or foreign entry is ignored with a note and the
 // image recomputed, never trusted. The image is held as runs of background pixels (the clear
 // colour, bands collapsed onto it) and of the others, whose doubles follow plane by plane,
-// uncompressed: a read maps the file and copies each plane's runs whole. The folder is kept
-// under a size cap, oldest entries first out.
+// uncompressed: a read takes each plane's runs from the file straight into the image's planes,
+// and checks them with xxHash's XXH3. The folder is kept under a size cap, oldest entries first out.
 #pragma once
 
 #include <cstdint>
@@ -52,6 +52,13 @@ std::string store_expected(const ReferenceCache& cache, const std::string& key, 
 std::string expected_payload(const ref::Expected& ex, const ref::dvec4& clear);
 bool expected_from_payload(std::string_view payload, ref::Expected& out, ref::Expected* recycle = nullptr,
                            bool leave_background = false);
+// The same parser on a payload that lies in an open file, `size` bytes from byte `offset` on, of
+// which the first `in_memory` are read at once and the rest as the parser wants them, the
+// pixels' values straight into the image's planes: how load_expected reads an entry. It accepts
+// what expected_from_payload accepts, into the same image (the fuzz target compares the two); it
+// is false, `out` untouched, also where the file cannot be read.
+bool expected_from_file(int fd, std::uint64_t offset, std::size_t size, std::size_t in_memory, ref::Expected& out,
+                        ref::Expected* recycle = nullptr, bool leave_background = false);
 
 // The expected image through the cache: loaded where a sound entry exists, else computed and
 // stored. `hit` says which; `note` carries what a user should hear (an entry ignored).
