@@ -5,6 +5,7 @@
 #include "shadecheck/reference/raster.h"
 
 #include <algorithm>
+#include <utility>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -138,12 +139,14 @@ struct VertexBand {
   Vec3<B> front, back;  // lit colour, total of the terms (per-vertex frequency only)
 };
 
+using EdgeKey = std::array<std::int64_t, 4>;  // an edge's canonical endpoints (snapped)
+
 // What a rasterized triangle shares among its pixels (one per triangle per thread's rows)
 struct TriangleInfo {
   double db = 0.0;          // uncertainty of each barycentric coordinate in a binary32 pipeline
   double altitude = 0.0;    // the triangle's least altitude, pixels
   double wo = 0.0, wx = 0.0, wy = 0.0;  // 1/w's plane: wo + wx x + wy y
-  std::array<std::array<std::int64_t, 4>, 3> key{};  // each edge's canonical endpoints
+  std::array<EdgeKey, 3> key{};  // each edge's canonical endpoints
   std::array<int, 3> side{};  // which side of each edge the triangle lies on
 };
 
@@ -549,6 +552,33 @@ class Rasterizer {
     std::vector<TriangleInfo> tris;
     std::uint32_t next_tri = 0;
   };
+
+  // Whether two of a pixel's candidates lie on the two sides of one edge, each with that edge
+  // its only one near the pixel: GL's rules leave no gap between them, so one of them covers it.
+  // Pairwise for the few candidates a pixel has; beyond that by edge, sorted: thousands of
+  // slivers that share one edge put thousands of candidates at each of its pixels, where the
+  // pairs were a quadratic cost
+  static bool both_sides_of_an_edge(const std::vector<const Entry*>& cand, const RowBand& rb,
+                                    std::vector<std::pair<EdgeKey, int>>& edges) {
+    constexpr std::size_t kPairwise = 16;
+    const auto key = [&](const Entry* en) -> const EdgeKey& { return rb.tris[en->info].key[en->near_i]; };
+    const auto side = [&](const Entry* en) { return rb.tris[en->info].side[en->near_i]; };
+    if (cand.size() <= kPairwise) {
+      for (std::size_t i = 0; i < cand.size(); ++i)
+        for (std::size_t j = i + 1; j < cand.size(); ++j)
+          if (cand[i]->near_count == 1 && cand[j]->near_count == 1 && key(cand[i]) == key(cand[j]) &&
+              side(cand[i]) != side(cand[j]))
+            return true;
+      return false;
+    }
+    edges.clear();
+    for (const Entry* en : cand)
+      if (en->near_count == 1) edges.emplace_back(key(en), side(en));
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t i = 1; i < edges.size(); ++i)
+      if (edges[i].first == edges[i - 1].first && edges[i].second != edges[i - 1].second) return true;
+    return false;
+  }
 
   void primitive(std::uint32_t prim, RowBand& rb) {
     const auto& idx = s_.mesh.indices;
@@ -1192,6 +1222,7 @@ class Rasterizer {
     // resolved as it would be by any thread.
     struct Worker {
       std::vector<const Entry*> cand;
+      std::vector<std::pair<EdgeKey, int>> edges;  // both_sides_of_an_edge's
       std::vector<Where> where;  // per candidate, where a band is
       Tape tape;
       // The per-fragment bands go to the SIMD lanes in batches (band_lanes.h), where given
@@ -1272,13 +1303,7 @@ class Rasterizer {
           if (en.z <= z_sure + opt_.depth_margin) cand.push_back(&en);
         }
         bool covered = z_sure < std::numeric_limits<double>::infinity();
-        // Both sides of a shared edge: GL's rules leave no gap, so one of them covers it.
-        const auto key = [&](const Entry* en) { return rb.tris[en->info].key[en->near_i]; };
-        const auto side = [&](const Entry* en) { return rb.tris[en->info].side[en->near_i]; };
-        for (std::size_t i = 0; !covered && i < cand.size(); ++i)
-          for (std::size_t j = i + 1; !covered && j < cand.size(); ++j)
-            covered = cand[i]->near_count == 1 && cand[j]->near_count == 1 && key(cand[i]) == key(cand[j]) &&
-                      side(cand[i]) != side(cand[j]);
+        if (!covered) covered = both_sides_of_an_edge(cand, rb, wk.edges);
         // The nominal winner: the nearest exactly-covering candidate, earlier on ties
         const Entry* win = nullptr;
         for (const Entry* en : cand)

@@ -87,6 +87,32 @@ TEST(Raster, SharedEdgeOfTwoTrianglesIsFullOnAFlatQuad) {
   EXPECT_EQ(ex.count(Coverage::full), 256u);  // the diagonal is no edge of the surface
 }
 
+// More candidates at a pixel than are compared pairwise (a quad's two triangles each drawn a
+// dozen times over, as a mesh of slivers sharing one edge does) decide the shared edge as one
+// copy of each does: full where both sides of it are there, partial where one side is
+TEST(Raster, ManyCopiesOfASharedEdgeDecideItsPixelsAsOneCopyOfEachDoes) {
+  Scene s = triangle_scene({-1, -1, 0}, {1, -1, 0}, {1, 1, 0});
+  s.mesh.positions.push_back({-1, 1, 0});
+  s.mesh.normals.push_back({0, 0, 1});
+  const auto drawn = [&](int below, int above) {
+    s.mesh.indices.clear();
+    for (int k = 0; k < below; ++k) s.mesh.indices.insert(s.mesh.indices.end(), {0, 1, 2});
+    for (int k = 0; k < above; ++k) s.mesh.indices.insert(s.mesh.indices.end(), {0, 2, 3});
+    return render(s);
+  };
+  const Expected one = drawn(1, 0);
+  ASSERT_EQ(one.count(Coverage::partial), 16u);  // the diagonal
+  for (const auto& [below, above] : {std::pair{12, 12}, std::pair{19, 1}, std::pair{1, 19}, std::pair{9, 9}}) {
+    const Expected both = drawn(below, above);
+    EXPECT_EQ(both.count(Coverage::full), 256u) << below << " + " << above;
+  }
+  for (const int copies : {17, 30}) {
+    const Expected half = drawn(copies, 0);
+    EXPECT_TRUE(half.coverage == one.coverage) << copies;
+    EXPECT_TRUE(half.value == one.value && half.lo == one.lo && half.hi == one.hi) << copies;
+  }
+}
+
 TEST(Raster, SilhouetteEdgeWithinTheMarginIsPartial) {
   // A vertical edge at x = 8.5 pixels runs through the centres of column 8
   const double x = 8.5 / 8.0 - 1.0;
