@@ -33,7 +33,8 @@ const char* reference_build_hash() { return SHADECHECK_REFERENCE_HASH; }
 namespace {
 
 constexpr char kMagic[8] = {'S', 'C', 'R', 'E', 'F', '0', '0', '6'};
-// An entry's first read: its head and, for most images, the payload's sizes and flags
+// An entry's first read (its head and, for most images, the payload's sizes and flags), and each
+// further read of what precedes the values
 constexpr std::size_t kFirstRead = std::size_t{64} << 10;
 
 // Bytes appended field by field (never a struct's padding)
@@ -87,7 +88,7 @@ struct Payload {
   // with some to spare: the parser asks field by field
   std::string_view extend(std::size_t end) {
     if (fd < 0 || end <= memory.size() || memory.size() >= size) return memory;
-    const std::size_t want = std::min(size, std::max(end, memory.size() + (std::size_t{64} << 10)));
+    const std::size_t want = std::min(size, std::max(end, memory.size() + kFirstRead));
     const std::size_t from = buffer->size();
     buffer->resize(static_cast<std::size_t>(offset) + want);
     iovec v{buffer->data() + from, buffer->size() - from};
