@@ -1273,6 +1273,15 @@ class Rasterizer {
       for (std::size_t p = 0; p < n_valued; ++p)
         for (std::size_t c = 0; c < 4; ++c) (*planes[p])[4 * out_pix + c] = s_.clear_color[static_cast<int>(c)];
     };
+    // The same over `count` pixels from `first` along a row, plane by plane: a tenth to a fifth of
+    // a simple scene's image was writing the clear colour a pixel at a time through the planes' list
+    const double clear[4] = {s_.clear_color[0], s_.clear_color[1], s_.clear_color[2], s_.clear_color[3]};
+    const auto background_run = [&](const std::size_t first, const std::size_t count) {
+      for (std::size_t p = 0; p < n_valued; ++p) {
+        double* const o = planes[p]->data() + 4 * first;
+        for (std::size_t i = 0; i < 4 * count; i += 4) o[i] = clear[0], o[i + 1] = clear[1], o[i + 2] = clear[2], o[i + 3] = clear[3];
+      }
+    };
     // A pixel's entries were written when its triangles were walked, far apart in memory from
     // its neighbours' on a fine mesh: the first entry of the pixel kPrefetchAhead along is
     // asked for ahead (waiting for it was a third of this loop on a torus)
@@ -1287,6 +1296,13 @@ class Rasterizer {
         const std::size_t out_pix = static_cast<std::size_t>(s_.height - 1 - py) *
                                         static_cast<std::size_t>(s_.width) +
                                     static_cast<std::size_t>(px);
+        if (heads_[pix] < 0 && !opt_.only) {  // a run of pixels nothing covers, to the row's end at most
+          std::size_t run = 1;
+          while (px + static_cast<int>(run) < s_.width && heads_[pix + run] < 0) ++run;
+          background_run(out_pix, run);
+          px += static_cast<int>(run) - 1;
+          continue;
+        }
         if (heads_[pix] < 0 || (opt_.only && !(*opt_.only)[out_pix])) {
           background(out_pix);
           continue;
