@@ -9,6 +9,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -51,6 +52,74 @@ constexpr double kGuard = 8.0;           // guard band, in NDC units, for x and 
 // The clip planes (dot(plane, clip) >= 0 inside): near, far, and the guard band's four sides
 const std::array<dvec4, 6> kClipPlanes = {dvec4(0, 0, 1, 1),       dvec4(0, 0, -1, 1),     dvec4(1, 0, 0, kGuard),
                                           dvec4(-1, 0, 0, kGuard), dvec4(0, 1, 0, kGuard), dvec4(0, -1, 0, kGuard)};
+
+// The threads of one render besides the caller's: started at its first step that takes more
+// than one (the vertex stage's, the walk's, the resolve's), handed each such step in turn, and
+// joined when the render ends. A thread started and joined per step cost about 42 us on a
+// virtual machine, twice or more per image: a twentieth of a simple scene's. Nothing outlives
+// the render (threads kept from one render to the next made llvmpipe's draws in the same
+// process faster as well: docs/benchmarks.md).
+class Crew {
+ public:
+  explicit Crew(std::size_t size) : size_(std::max<std::size_t>(1, size)) {}
+  Crew(const Crew&) = delete;
+  Crew& operator=(const Crew&) = delete;
+  ~Crew() {
+    if (threads_.empty()) return;
+    stopping_ = true;
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+  std::size_t size() const { return size_; }
+  // f(k) for every k in [0, n) at once (n at most size()), k = 0 on the caller's thread; returns
+  // when every f(k) has
+  void run(std::size_t n, const std::function<void(std::size_t)>& f) {
+    n = std::min(n, size_);
+    if (n <= 1) {
+      if (n == 1) f(0);
+      return;
+    }
+    if (threads_.empty()) {
+      const std::uint32_t seen = generation_.load(std::memory_order_relaxed);
+      for (std::size_t k = 1; k < size_; ++k) threads_.emplace_back([this, k, seen] { serve(k, seen); });
+    }
+    job_ = &f;
+    width_ = n;
+    pending_.store(static_cast<int>(threads_.size()), std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    std::exception_ptr thrown;  // (the others still run f: it must outlive them)
+    try {
+      f(0);
+    } catch (...) {
+      thrown = std::current_exception();
+    }
+    for (int left; (left = pending_.load(std::memory_order_acquire)) != 0;) pending_.wait(left, std::memory_order_acquire);
+    if (thrown) std::rethrow_exception(thrown);
+  }
+
+ private:
+  void serve(std::size_t k, std::uint32_t seen) {
+    for (;;) {
+      generation_.wait(seen, std::memory_order_acquire);
+      seen = generation_.load(std::memory_order_acquire);
+      if (stopping_) return;
+      if (k < width_) (*job_)(k);
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();
+    }
+  }
+
+  const std::size_t size_;
+  std::vector<std::thread> threads_;
+  // Written by the caller before each step's generation is published (release), read by the
+  // threads after they see it (acquire)
+  const std::function<void(std::size_t)>* job_ = nullptr;
+  std::size_t width_ = 0;
+  bool stopping_ = false;
+  std::atomic<std::uint32_t> generation_{0};
+  std::atomic<int> pending_{0};
+};
 
 // A vertex of the clipped polygon: its clip position and its barycentric coordinates with
 // respect to the original triangle, through which every attribute is interpolated.
@@ -370,10 +439,7 @@ class Rasterizer {
       const auto& idx = s_.mesh.indices;
       for (std::size_t t = 0; t + 2 < idx.size(); t += 3) primitive(static_cast<std::uint32_t>(t / 3), rb);
     };
-    std::vector<std::thread> pool;
-    for (std::size_t k = 1; k < rows_.size(); ++k) pool.emplace_back(walk, std::ref(rows_[k]));
-    walk(rows_[0]);
-    for (std::thread& t : pool) t.join();
+    crew_.run(rows_.size(), [&](std::size_t k) { walk(rows_[k]); });
     return resolve();
   }
 
@@ -438,10 +504,7 @@ class Rasterizer {
     const auto chunk = [&](std::size_t k) {
       for (std::size_t i = n * k / threads; i < n * (k + 1) / threads; ++i) f(i);
     };
-    std::vector<std::thread> pool;
-    for (std::size_t k = 1; k < threads; ++k) pool.emplace_back(chunk, k);
-    chunk(0);
-    for (std::thread& t : pool) t.join();
+    crew_.run(threads, chunk);
   }
 
   // 1. Vertex stage
@@ -1451,10 +1514,7 @@ class Rasterizer {
       for (std::size_t k; (k = next.fetch_add(1, std::memory_order_relaxed)) < chunks.size();)
         rows(*chunks[k].rb, chunks[k].y0, chunks[k].y1, wk);
     };
-    std::vector<std::thread> pool;
-    for (std::size_t k = 1; k < rows_.size(); ++k) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    crew_.run(rows_.size(), [&](std::size_t) { work(); });
     return ex;
   }
 
@@ -1477,6 +1537,7 @@ class Rasterizer {
   std::vector<RowBand> rows_;       // per thread: its rows, and the entries of their pixels
   std::vector<std::int32_t> heads_;  // per pixel: its last entry in its rows' band, or -1
   Plane z_sure_;                     // per pixel: the nearest depth of the entries sure to cover it so far
+  mutable Crew crew_{static_cast<std::size_t>(thread_count())};  // last: its threads are joined first
 };
 
 }  // namespace
