@@ -50,8 +50,16 @@ constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
 #define SC_INLINE inline __attribute__((always_inline))
 
 SC_INLINE VD S(double x) { return hn::Set(DD(), x); }
-SC_INLINE VD smin(VD a, VD b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }  // std::min(a, b)
-SC_INLINE VD smax(VD a, VD b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }  // std::max(a, b)
+// std::min(a, b) and std::max(a, b): (b < a ? b : a) and (a < b ? b : a), NaNs and signed zeros
+// included. x86's MINPD (x, y) is exactly (x < y ? x : y) and MAXPD (x, y) is (x > y ? x : y), so
+// there one instruction with the operands swapped is each (a compare and a blend elsewhere)
+#if HWY_ARCH_X86
+SC_INLINE VD smin(VD a, VD b) { return hn::Min(b, a); }
+SC_INLINE VD smax(VD a, VD b) { return hn::Max(b, a); }
+#else
+SC_INLINE VD smin(VD a, VD b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }
+SC_INLINE VD smax(VD a, VD b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }
+#endif
 SC_INLINE MD none() { return hn::Lt(S(0.0), S(0.0)); }
 SC_INLINE MD all() { return hn::Eq(S(0.0), S(0.0)); }
 
@@ -597,6 +605,20 @@ void band_lanes(BandLaneBatch<R>& b) {
   }
 }
 
+void min_max(const double* a, const double* b, double* lo, double* hi, std::size_t n) {
+  const DD d;
+  const std::size_t L = hn::Lanes(d);
+  alignas(64) double x[kMaxLanes], y[kMaxLanes], mn[kMaxLanes], mx[kMaxLanes];
+  for (std::size_t i0 = 0; i0 < n; i0 += L) {
+    const std::size_t m = std::min(L, n - i0);
+    std::fill(x, x + L, 0.0), std::fill(y, y + L, 0.0);
+    std::copy(a + i0, a + i0 + m, x), std::copy(b + i0, b + i0 + m, y);
+    hn::Store(smin(hn::Load(d, x), hn::Load(d, y)), d, mn);
+    hn::Store(smax(hn::Load(d, x), hn::Load(d, y)), d, mx);
+    std::copy(mn, mn + m, lo + i0), std::copy(mx, mx + m, hi + i0);
+  }
+}
+
 }  // namespace
 
 const BandLanes& SHADECHECK_LANES_ENTRY() {
@@ -605,7 +627,8 @@ const BandLanes& SHADECHECK_LANES_ENTRY() {
                                &band_lanes<MediumpRules>,
                                &band_lanes<MediumpLooseRules>,
                                hwy::TargetName(HWY_TARGET),
-                               static_cast<int>(hn::Lanes(DD()))};
+                               static_cast<int>(hn::Lanes(DD())),
+                               &min_max};
   return lanes;
 }
 

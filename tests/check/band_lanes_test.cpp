@@ -12,7 +12,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <tuple>
+#include <vector>
 
 #include "shadecheck/backend.h"
 #include "shadecheck/case_file.h"
@@ -239,6 +241,37 @@ TEST(BandLanes, ValuesBeyondDoublesRangeGiveTheScalarPathsImageAndClasses) {
       // Red: those pixels partial (fewer full than the plain scene); blue: still full
       if (channel == 0) EXPECT_LT(lanes.count(ref::Coverage::full) + overflowed / 2, plain.count(ref::Coverage::full)) << name;
       else EXPECT_EQ(lanes.count(ref::Coverage::full), plain.count(ref::Coverage::full)) << name;
+    }
+  }
+}
+
+// The lanes' minimum and maximum are std::min's and std::max's to the last bit, where the
+// operands are NaNs, zeros of both signs or infinities too (on x86 each is one MINPD or MAXPD with
+// the operands swapped: band_lanes-inl.h), on every target the CPU runs: every ordered pair of
+// those values and some ordinary ones, in every lane position. (Fails with the operands in the
+// other order: MINPD gives its second operand where either is NaN, or both are zeros.)
+TEST(BandLanes, MinimaAndMaximaAreStdMinAndMaxBitForBit) {
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<double> values = {0.0, -0.0, nan, -nan, inf, -inf, 1.0, -1.0, 0x1p-1074, 2.5, 1e308};
+  std::vector<double> a, b;
+  for (const double x : values)
+    for (const double y : values) a.push_back(x), b.push_back(y);
+  const auto bits = [](double v) {
+    std::uint64_t u = 0;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+  };
+  for (const ref::BandLanes* t : ref::band_lane_targets()) {
+    ASSERT_NE(t->min_max, nullptr) << t->target;
+    for (std::size_t shift = 0; shift < 8; ++shift) {  // (each pair in every lane: the arrays rotated)
+      std::vector<double> lo(a.size()), hi(a.size());
+      t->min_max(a.data(), b.data(), lo.data(), hi.data(), a.size());
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(bits(lo[i]), bits(std::min(a[i], b[i]))) << t->target << ": min(" << a[i] << ", " << b[i] << ")";
+        EXPECT_EQ(bits(hi[i]), bits(std::max(a[i], b[i]))) << t->target << ": max(" << a[i] << ", " << b[i] << ")";
+      }
+      std::rotate(a.begin(), a.begin() + 1, a.end());
+      std::rotate(b.begin(), b.begin() + 1, b.end());
     }
   }
 }

@@ -14,6 +14,7 @@
 // a table of function pointers the harness hands it.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -79,6 +80,9 @@ struct BandLanes {
   BandLaneFn<MediumpLooseRules> mediump_loose = nullptr;
   const char* target = "";  // Highway's target ("SSE4", "AVX2", ...)
   int lanes = 0;            // doubles per vector
+  // The kernel's minimum and maximum of a[i] and b[i], for i < n (std::min(a, b) and std::max(a,
+  // b) bit for bit, NaNs and signed zeros included), for the tests
+  void (*min_max)(const double* a, const double* b, double* lo, double* hi, std::size_t n) = nullptr;
 };
 
 template <typename R> BandLaneFn<R> band_lane_fn(const BandLanes& t) {
