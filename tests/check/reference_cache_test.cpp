@@ -3,11 +3,14 @@
 // undefined flags, effects); keys differ where the image does; damage is refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
+
+#include <fmt/format.h>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -375,6 +378,58 @@ TEST(ReferenceCache, AnEntryReadFromItsFileIsItsPayloadAndNoDamagedByteOfItIsTru
 }
 
 // Past its cap the folder loses its oldest entries
+// A run reads the next case's entry on a thread of its own while the current case's runs draw
+// (run_jobs): a second run of the sphere's and the cube's cases and mutants, in this process
+// (each case's entry read ahead of it), and then with one entry in the middle damaged and
+// another missing, gets every verdict, worst pixel, band use and drawn image of the first; the
+// second run takes every case's image from the cache, the third all but those two, which are
+// computed again (and the damaged one's read ahead of its case refused).
+TEST(ReferenceCache, ReadsAheadOfTheirCaseGiveTheImagesTheRunsWouldHaveRead) {
+  testing::TempDir dir;
+  RunOptions opt;
+  opt.paths = {SHADECHECK_SOURCE_DIR "/cases/sphere", SHADECHECK_SOURCE_DIR "/cases/cube", SHADECHECK_SOURCE_DIR "/cases/mutants"};
+  opt.case_timeout = 0.0;  // in this process: one run_jobs over every job
+  opt.reference_cache.dir = dir.str() + "/cache";
+  const RunReport first = run_suite(opt);
+  ASSERT_GE(first.results.size(), 60u);
+  const auto outcome = [](const CaseResult& r) {
+    return fmt::format("{} {} {:.17g} {},{},{} {:.17g} {}", r.id, verdict_name(r.verdict), r.cmp.max_error, r.cmp.worst.x,
+                       r.cmp.worst.y, r.cmp.worst.channel, r.cmp.max_band_use, r.image_hash);
+  };
+  const auto cached = [](const RunReport& rep) {
+    std::set<std::string> cases, from_cache;
+    for (const CaseResult& r : rep.results) {
+      cases.insert(r.case_name);
+      if (r.reference_cached) from_cache.insert(r.case_name);
+    }
+    return std::make_pair(cases.size(), from_cache.size());
+  };
+  EXPECT_EQ(cached(first).second, 0u);
+  const RunReport second = run_suite(opt);
+  ASSERT_EQ(second.results.size(), first.results.size());
+  for (std::size_t i = 0; i < first.results.size(); ++i) EXPECT_EQ(outcome(second.results[i]), outcome(first.results[i]));
+  const auto [cases, from_cache] = cached(second);
+  EXPECT_GE(cases, 25u);
+  EXPECT_EQ(from_cache, cases);
+  // One entry damaged (a byte of its values flipped), another gone
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(dir.str() + "/cache")) entries.push_back(e.path());
+  std::sort(entries.begin(), entries.end());
+  ASSERT_GE(entries.size(), 10u);
+  std::string bytes;
+  {
+    std::ifstream in(entries[3], std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5a);
+  std::ofstream(entries[3], std::ios::binary | std::ios::trunc) << bytes;
+  fs::remove(entries[7]);
+  const RunReport third = run_suite(opt);
+  ASSERT_EQ(third.results.size(), first.results.size());
+  for (std::size_t i = 0; i < first.results.size(); ++i) EXPECT_EQ(outcome(third.results[i]), outcome(first.results[i]));
+  EXPECT_EQ(cached(third).second, cases - 2);
+}
+
 TEST(ReferenceCache, TheFolderKeepsToItsCap) {
   const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases/seed"});
   testing::TempDir dir;

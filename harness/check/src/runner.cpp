@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <cmath>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <map>
 
@@ -431,6 +432,41 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
     if (!why.empty()) std::cerr << "shadecheck: note: " + terminal_safe(why) + "\n";
     slot.stored_made = slot.ex.loose_made;
   };
+  const auto mediump_of = [&](const Job& job) {
+    const CaseSpec& c = suite.cases[job.c];
+    const MutantSpec* m = job.mutant < 0 ? nullptr : &suite.mutants[static_cast<std::size_t>(job.mutant)];
+    return renderer.reduces_mediump() && (declared_precision(m ? m->vertex : c.vertex, false).mediump ||
+                                          declared_precision(m ? m->fragment : c.fragment, true).mediump);
+  };
+  // The next case's entry, read from the cache on a thread of its own while this case's runs
+  // draw and compare: a warm run's reads are memory-bound (0.5-1 ms an entry once a draw has
+  // left the CPU's caches cold) and the GL leaves a core idle part of the time. Only a read: an
+  // entry that is missing or unsound is computed (and its note given) on this thread, as before.
+  struct Ahead {
+    std::size_t c = SIZE_MAX;
+    bool mediump = false;
+    ref::Expected ex, spare;  // the entry; the arrays it is read into (the last image given up)
+    std::string note;
+    std::future<bool> read;   // last: waited for before the rest is destroyed
+  } ahead;
+  const auto read_ahead = [&](std::size_t k) {
+    std::size_t j = k + 1;
+    while (j < jobs.size() && jobs[j].c == jobs[k].c) ++j;
+    if (opt.reference_cache.dir.empty() || j >= jobs.size()) return;
+    bool mediump = false;
+    try {
+      mediump = mediump_of(jobs[j]);
+    } catch (const std::exception&) {
+      return;  // (that job's own turn reports it)
+    }
+    if (slots[mediump ? 1 : 0].c == jobs[j].c) return;
+    ahead.c = jobs[j].c;
+    ahead.mediump = mediump;
+    const std::string key = expected_image_key(suite.cases[jobs[j].c], mediump, renderer.vertex_snap_px(), true);
+    ahead.read = std::async(std::launch::async, [&ahead, &cache = opt.reference_cache, key] {
+      return load_expected(cache, key, ahead.ex, ahead.note, &ahead.spare, true);
+    });
+  };
   double ref_seconds = 0.0;
   bool from_cache = false;
   for (std::size_t k = first; k < jobs.size(); ++k) {
@@ -440,8 +476,7 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
     const MutantSpec* m = job.mutant < 0 ? nullptr : &suite.mutants[static_cast<std::size_t>(job.mutant)];
     CaseResult r;
     try {
-      const bool mediump = renderer.reduces_mediump() && (declared_precision(m ? m->vertex : c.vertex, false).mediump ||
-                                                          declared_precision(m ? m->fragment : c.fragment, true).mediump);
+      const bool mediump = mediump_of(job);
       Slot& slot = slots[mediump ? 1 : 0];
       if (slot.c != job.c) {
         keep(slot);
@@ -450,13 +485,29 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
         // The previous case's image lends its arrays to this one's read from the cache, which
         // leaves the background to be written only where a run writes images (run_case)
         ref::Expected previous = std::move(slot.ex);
-        slot.ex = cached_expected_image(opt.reference_cache, c, from_cache, note, renderer.vertex_snap_px(), mediump, true,
-                                        &previous, true);
-        if (!note.empty()) std::cerr << "shadecheck: note: " + terminal_safe(note) + "\n";
+        from_cache = false;
+        if (ahead.read.valid()) {
+          const bool wanted = ahead.c == job.c && ahead.mediump == mediump;
+          if (ahead.read.get() && wanted) {
+            from_cache = true;
+            slot.ex = std::move(ahead.ex);
+            // What complete_loose renders the rest with (the payload holds pixels, not options)
+            slot.ex.options = reference_options(c, mediump, false, renderer.vertex_snap_px(), true);
+          }
+          ahead.spare = std::move(from_cache ? previous : ahead.ex);
+          ahead.ex = ref::Expected{};
+          ahead.note.clear();  // (an unsound entry is read again below, and its note given then)
+        }
+        if (!from_cache) {
+          slot.ex = cached_expected_image(opt.reference_cache, c, from_cache, note, renderer.vertex_snap_px(), mediump,
+                                          true, &previous, true);
+          if (!note.empty()) std::cerr << "shadecheck: note: " + terminal_safe(note) + "\n";
+        }
         ref_seconds = since(tr);
         slot.c = job.c;
         slot.mediump = mediump;
         slot.stored_made = slot.ex.loose_made;
+        read_ahead(k);
       } else {
         ref_seconds = 0.0;  // one reference image serves every run of the case: its time goes to the first
         from_cache = false;
@@ -465,6 +516,8 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
       r.time.reference += ref_seconds;
       r.reference_cached = from_cache;
     } catch (const std::bad_alloc&) {
+      if (ahead.read.valid()) ahead.read.wait();
+      ahead.ex = ref::Expected{}, ahead.spare = ref::Expected{};
       slots[0] = Slot{};
       slots[1] = Slot{};
       r = CaseResult{};
