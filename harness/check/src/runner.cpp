@@ -460,6 +460,11 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
       return;  // (that job's own turn reports it)
     }
     if (slots[mediump ? 1 : 0].c == jobs[j].c) return;
+    // An image read ahead lives beside the current one (and the arrays it is read into): only
+    // where the three fit a quarter of the memory budget each (memory_problem allows one a half)
+    const ref::Scene& next = suite.cases[jobs[j].c].scene;
+    if (double(kReferenceBytesPerPixel) * double(next.width) * double(next.height) > 0.25 * double(memory_budget_bytes()))
+      return;
     ahead.c = jobs[j].c;
     ahead.mediump = mediump;
     const std::string key = expected_image_key(suite.cases[jobs[j].c], mediump, renderer.vertex_snap_px(), true);
