@@ -508,11 +508,11 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
                                           true, &previous, true);
           if (!note.empty()) std::cerr << "shadecheck: note: " + terminal_safe(note) + "\n";
         }
-        ref_seconds = since(tr);
         slot.c = job.c;
         slot.mediump = mediump;
         slot.stored_made = slot.ex.loose_made;
-        read_ahead(k);
+        read_ahead(k);  // (its thread's start counted here too)
+        ref_seconds = since(tr);
       } else {
         ref_seconds = 0.0;  // one reference image serves every run of the case: its time goes to the first
         from_cache = false;
