@@ -416,11 +416,8 @@ TEST(ReferenceCache, ReadsAheadOfTheirCaseGiveTheImagesTheRunsWouldHaveRead) {
   for (const auto& e : fs::directory_iterator(dir.str() + "/cache")) entries.push_back(e.path());
   std::sort(entries.begin(), entries.end());
   ASSERT_GE(entries.size(), 10u);
-  std::string bytes;
-  {
-    std::ifstream in(entries[3], std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+  std::string bytes(fs::file_size(entries[3]), '\0');
+  std::ifstream(entries[3], std::ios::binary).read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5a);
   std::ofstream(entries[3], std::ios::binary | std::ios::trunc) << bytes;
   fs::remove(entries[7]);
