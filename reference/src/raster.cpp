@@ -71,7 +71,6 @@ class Crew {
     generation_.notify_all();
     for (std::thread& t : threads_) t.join();
   }
-  std::size_t size() const { return size_; }
   // f(k) for every k in [0, n) at once (n at most size()), k = 0 on the caller's thread; returns
   // when every f(k) has
   void run(std::size_t n, const std::function<void(std::size_t)>& f) {
@@ -1332,12 +1331,9 @@ class Rasterizer {
         for (std::size_t i = first; i < last; ++i)
           for (std::size_t c = 0; c < 4; ++c) (*planes[p])[4 * i + c] = s_.clear_color[static_cast<int>(c)];
     }
-    const auto background = [&](const std::size_t out_pix) {
-      for (std::size_t p = 0; p < n_valued; ++p)
-        for (std::size_t c = 0; c < 4; ++c) (*planes[p])[4 * out_pix + c] = s_.clear_color[static_cast<int>(c)];
-    };
-    // The same over `count` pixels from `first` along a row, plane by plane: a tenth to a fifth of
-    // a simple scene's image was writing the clear colour a pixel at a time through the planes' list
+    // The clear colour in the valued planes of `count` pixels from `first` along a row, plane by
+    // plane (a tenth to a fifth of a simple scene's image was writing it a pixel at a time
+    // through the planes' list)
     const double clear[4] = {s_.clear_color[0], s_.clear_color[1], s_.clear_color[2], s_.clear_color[3]};
     const auto background_run = [&](const std::size_t first, const std::size_t count) {
       for (std::size_t p = 0; p < n_valued; ++p) {
@@ -1367,7 +1363,7 @@ class Rasterizer {
           continue;
         }
         if (heads_[pix] < 0 || (opt_.only && !(*opt_.only)[out_pix])) {
-          background(out_pix);
+          background_run(out_pix, 1);
           continue;
         }
         // The nearest surface sure to cover the centre hides whatever lies behind it.
@@ -1391,7 +1387,7 @@ class Rasterizer {
         if (!covered || !win) {
           ex.coverage[out_pix] = Coverage::partial;
           if (!shade_ || !win) {
-            background(out_pix);
+            background_run(out_pix, 1);
             continue;
           }
         }

@@ -446,7 +446,6 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
     std::size_t c = SIZE_MAX;
     bool mediump = false;
     ref::Expected ex, spare;  // the entry; the arrays it is read into (the last image given up)
-    std::string note;
     std::future<bool> read;   // last: waited for before the rest is destroyed
   } ahead;
   const auto read_ahead = [&](std::size_t k) {
@@ -469,7 +468,8 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
     ahead.mediump = mediump;
     const std::string key = expected_image_key(suite.cases[jobs[j].c], mediump, renderer.vertex_snap_px(), true);
     ahead.read = std::async(std::launch::async, [&ahead, &cache = opt.reference_cache, key] {
-      return load_expected(cache, key, ahead.ex, ahead.note, &ahead.spare, true);
+      std::string note;  // (an unsound entry is read again in its case's turn, and its note given then)
+      return load_expected(cache, key, ahead.ex, note, &ahead.spare, true);
     });
   };
   double ref_seconds = 0.0;
@@ -501,7 +501,6 @@ void detail::run_jobs(const Suite& suite, const std::vector<Job>& jobs, std::siz
           }
           ahead.spare = std::move(from_cache ? previous : ahead.ex);
           ahead.ex = ref::Expected{};
-          ahead.note.clear();  // (an unsound entry is read again below, and its note given then)
         }
         if (!from_cache) {
           slot.ex = cached_expected_image(opt.reference_cache, c, from_cache, note, renderer.vertex_snap_px(), mediump,
