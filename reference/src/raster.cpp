@@ -1292,6 +1292,8 @@ class Rasterizer {
       std::unique_ptr<LaneQueue<LR>> lanes_l;
       LitCorners<TR> lit_t;  // the last surface's corners (per-vertex bands; per fragment, the alpha's)
       LitCorners<LR> lit_l;
+      // The runs of background left unwritten (RasterOptions::leave_background), in the order found
+      std::vector<std::pair<std::size_t, std::size_t>> unwritten;
     };
     const bool use_lanes = opt_.band_lanes && bands_ && fx_.has(kPerFragment);
     // The value on the lanes too, beside the band, at a pixel of one surface (most pixels): in
@@ -1341,6 +1343,14 @@ class Rasterizer {
         for (std::size_t i = 0; i < 4 * count; i += 4) o[i] = clear[0], o[i + 1] = clear[1], o[i + 2] = clear[2], o[i + 3] = clear[3];
       }
     };
+    // Pixels of coverage none: the clear colour, or left unwritten and listed (the runs of one row
+    // that follow each other in image order joined)
+    const auto none_run = [&](const std::size_t first, const std::size_t count,
+                              std::vector<std::pair<std::size_t, std::size_t>>& unwritten) {
+      if (!opt_.leave_background) return background_run(first, count);
+      if (!unwritten.empty() && unwritten.back().second == first) unwritten.back().second += count;
+      else unwritten.emplace_back(first, first + count);
+    };
     // A pixel's entries were written when its triangles were walked, far apart in memory from
     // its neighbours' on a fine mesh: the first entry of the pixel kPrefetchAhead along is
     // asked for ahead (waiting for it was a third of this loop on a torus)
@@ -1358,12 +1368,12 @@ class Rasterizer {
         if (heads_[pix] < 0 && !opt_.only) {  // a run of pixels nothing covers, to the row's end at most
           std::size_t run = 1;
           while (px + static_cast<int>(run) < s_.width && heads_[pix + run] < 0) ++run;
-          background_run(out_pix, run);
+          none_run(out_pix, run, wk.unwritten);
           px += static_cast<int>(run) - 1;
           continue;
         }
-        if (heads_[pix] < 0 || (opt_.only && !(*opt_.only)[out_pix])) {
-          background_run(out_pix, 1);
+        if (heads_[pix] < 0 || (opt_.only && !(*opt_.only)[out_pix])) {  // (of coverage none too)
+          none_run(out_pix, 1, wk.unwritten);
           continue;
         }
         // The nearest surface sure to cover the centre hides whatever lies behind it.
@@ -1496,7 +1506,8 @@ class Rasterizer {
     for (const RowBand& rb : rows_)
       for (int y = rb.y0; y < rb.y1; y += kResolveChunkRows) chunks.push_back({&rb, y, std::min(rb.y1, y + kResolveChunkRows)});
     std::atomic<std::size_t> next{0};
-    const auto work = [&] {
+    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> unwritten(rows_.size());
+    const auto work = [&](std::size_t slot) {
       Worker wk;
       if (use_lanes) wk.lanes_t = lane_queue<TR>(Lt_, lanes_vt), wk.lanes_l = lane_queue<LR>(Ll_, lanes_vl);
       if (value_lanes) {
@@ -1509,8 +1520,21 @@ class Rasterizer {
       }
       for (std::size_t k; (k = next.fetch_add(1, std::memory_order_relaxed)) < chunks.size();)
         rows(*chunks[k].rb, chunks[k].y0, chunks[k].y1, wk);
+      unwritten[slot] = std::move(wk.unwritten);
     };
-    crew_.run(rows_.size(), [&](std::size_t) { work(); });
+    crew_.run(rows_.size(), work);
+    if (opt_.leave_background && shade_) {  // every thread's runs, in image order, those that touch joined
+      ex.background = s_.clear_color;
+      std::vector<std::pair<std::size_t, std::size_t>> all;
+      for (const auto& u : unwritten) all.insert(all.end(), u.begin(), u.end());
+      std::sort(all.begin(), all.end());
+      for (const auto& r : all) {
+        if (!ex.unwritten_background.empty() && ex.unwritten_background.back().second == r.first)
+          ex.unwritten_background.back().second = r.second;
+        else
+          ex.unwritten_background.push_back(r);
+      }
+    }
     return ex;
   }
 

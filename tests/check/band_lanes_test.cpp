@@ -25,8 +25,11 @@
 namespace shadecheck {
 namespace {
 
-// The first array and element where two images differ, or empty; `terms`: the per-term images too
-std::string first_difference(const ref::Expected& a, const ref::Expected& b, bool terms = true) {
+// The first array and element where two images differ, or empty; `terms`: the per-term images
+// too. A background left unwritten (the runner's image) is written first, in copies.
+std::string first_difference(ref::Expected a, ref::Expected b, bool terms = true) {
+  ref::write_background(a);
+  ref::write_background(b);
   const auto doubles = [](const char* name, const auto& x, const auto& y) -> std::string {
     if (x.size() != y.size()) return std::string(name) + ": sizes differ";
     for (std::size_t i = 0; i < x.size(); ++i)

@@ -214,6 +214,9 @@ TEST(ReferenceCache, AnImageWhoseLooseBandIsMadeOnDemandReadsBackAndCompletes) {
   std::string note;
   ref::Expected first = cached_expected_image(cache, c, hit, note, 0.0, false, true);
   EXPECT_FALSE(hit);
+  // (computed, it leaves its background unwritten, as the runner's image does; compared whole below)
+  EXPECT_FALSE(first.unwritten_background.empty());
+  ref::write_background(first);
   const std::size_t n = first.coverage.size();
   ASSERT_EQ(first.loose_known.size(), n);
   // Stored before any of its loose band is computed: no loose arrays, and none read back

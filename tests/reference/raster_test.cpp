@@ -3,6 +3,8 @@
 
 #include <array>
 #include <cstring>
+#include <string>
+#include <vector>
 #include <utility>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -76,6 +78,69 @@ TEST(Raster, UncoveredPixelsHoldTheClearColourInEveryPlane) {
     EXPECT_GT(none, 4000u);
     EXPECT_GT(ex.count(Coverage::full), 500u);
   }
+}
+
+// The runner's image leaves the background unwritten (RasterOptions::leave_background): the
+// pixels it lists are exactly those of coverage none, in image order as disjoint runs that do not
+// touch (those that did are joined), and once write_background has run it is the image that
+// writes every pixel, bit for bit; on one to three threads, with the loose band everywhere and on
+// demand (completed everywhere), and for some pixels only (as complete_loose renders)
+TEST(Raster, ABackgroundLeftUnwrittenIsItsPixelsOfCoverageNoneAndWrittenIsTheWholeImage) {
+  Scene s = triangle_scene({-0.5, -0.7, 0}, {0.6, -0.4, 0}, {-0.1, 0.55, 0}, 96, 80);
+  s.mesh.positions.insert(s.mesh.positions.end(), {{-0.9, 0.2, 0.1}, {0.2, 0.9, 0.1}, {0.8, 0.3, 0.1}});
+  s.mesh.normals.insert(s.mesh.normals.end(), 3, dvec3(0.0, 0.6, 0.8));
+  s.mesh.indices.insert(s.mesh.indices.end(), {3, 4, 5});
+  s.clear_color = dvec4(0.125, -2.0, 3.5, 0.0);
+  const auto bits = [](const Plane& a, const Plane& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  };
+  std::vector<std::uint8_t> some(static_cast<std::size_t>(s.width * s.height), 0);
+  for (std::size_t i = 0; i < some.size(); i += 3) some[i] = 1;
+  for (const bool loose : {true, false})
+    for (const bool only : {false, true})
+      for (const int threads : {1, 2, 3}) {
+        const std::string what = std::string(loose ? "loose" : "no loose") + (only ? ", some pixels" : "") + ", " +
+                                 std::to_string(threads) + " threads";
+        RasterOptions o;
+        o.loose = loose;
+        o.threads = threads;
+        o.edge_margin_px = 0.3;  // partial pixels along every edge, some of them with no winner
+        if (only) o.only = &some;
+        const Expected whole = render(s, o);
+        o.leave_background = true;
+        Expected left = render(s, o);
+        EXPECT_EQ(left.background, s.clear_color) << what;
+        std::size_t listed = 0, end = 0;
+        for (const auto& [from, to] : left.unwritten_background) {
+          EXPECT_TRUE(from < to && to <= left.coverage.size()) << what;
+          EXPECT_TRUE(listed == 0 || from > end) << what << ": runs out of order, overlapping or touching";
+          for (std::size_t i = from; i < to && i < left.coverage.size(); ++i)
+            EXPECT_EQ(left.coverage[i], Coverage::none) << what << ", pixel " << i;
+          listed += to - from, end = to;
+        }
+        EXPECT_EQ(listed, left.count(Coverage::none)) << what;
+        EXPECT_GT(listed, only ? 6000u : 4000u) << what;
+        EXPECT_GT(left.count(Coverage::full), only ? 300u : 1000u) << what;
+        EXPECT_GT(left.count(Coverage::partial), only ? 50u : 150u) << what;
+        if (!loose && !only) {  // on demand: completed everywhere, the image with the loose band everywhere
+          complete_loose(s, left, std::vector<std::uint8_t>(left.coverage.size(), 1));
+          RasterOptions full = o;
+          full.loose = true;
+          full.leave_background = false;
+          const Expected everywhere = render(s, full);
+          write_background(left);
+          EXPECT_TRUE(bits(left.loose_lo, everywhere.loose_lo) && bits(left.loose_hi, everywhere.loose_hi)) << what;
+        } else {
+          write_background(left);
+        }
+        EXPECT_TRUE(left.unwritten_background.empty()) << what;
+        EXPECT_TRUE(bits(left.value, whole.value) && bits(left.lo, whole.lo) && bits(left.hi, whole.hi)) << what;
+        if (loose) {
+          EXPECT_TRUE(bits(left.loose_lo, whole.loose_lo) && bits(left.loose_hi, whole.loose_hi)) << what;
+        }
+        EXPECT_EQ(left.coverage, whole.coverage) << what;
+        EXPECT_EQ(left.undefined, whole.undefined) << what;
+      }
 }
 
 TEST(Raster, SharedEdgeOfTwoTrianglesIsFullOnAFlatQuad) {

@@ -543,6 +543,7 @@ ref::RasterOptions reference_options(const CaseSpec& c, bool mediump_shader, boo
   ref::RasterOptions ropt;
   ropt.loose = !loose_on_demand;
   ropt.terms = !loose_on_demand;  // the runner's image: what a verdict reads
+  ropt.leave_background = loose_on_demand;  // (run_case writes it where images are written)
   if (vertex_snap_px > 0.0) {  // the GL's snap: coverage decided that much further either way, attributes moved
     ropt.edge_margin_px += vertex_snap_px;
     ropt.vertex_snap_px = vertex_snap_px;

@@ -103,6 +103,11 @@ struct RasterOptions {
   // The per-term images (Expected::ambient, diffuse, specular), which grading reads; a verdict
   // does not
   bool terms = true;
+  // Leave the planes of the pixels nothing covers unwritten, and list them in
+  // Expected::unwritten_background (write_background fills them in), as a read from the reference
+  // cache does: the runner's image, whose comparator reads no pixel of coverage none. Writing the
+  // clear colour into 96 bytes a pixel was the larger part of a small object's image.
+  bool leave_background = false;
   // Resolve only the pixels marked 1 here (image order, top row first; complete_loose); others
   // keep the background. Null: every pixel.
   const std::vector<std::uint8_t>* only = nullptr;
@@ -150,9 +155,9 @@ struct Expected {
   std::vector<double> ambient, diffuse, specular;
   Effects effects;
   // A read from the reference cache may leave the background unwritten (harness:
-  // reference_cache.h): runs [from, to) of pixels in image order, each of coverage none, whose
-  // planes hold the clear colour `background` once write_background has run and are unwritten
-  // until then. The comparator reads no pixel of coverage none; anything else that reads the
+  // reference_cache.h), and so does the rasterizer under RasterOptions::leave_background: runs
+  // [from, to) of pixels in image order, each of coverage none, whose planes hold the clear
+  // colour `background` once write_background has run and are unwritten until then. The comparator reads no pixel of coverage none; anything else that reads the
   // planes calls write_background first. Empty: every pixel written.
   std::vector<std::pair<std::size_t, std::size_t>> unwritten_background;
   dvec4 background{0.0};
