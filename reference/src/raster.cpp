@@ -497,9 +497,9 @@ class Rasterizer {
     return opt_.threads > 0 ? opt_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   }
   // f(i) for i in [0, n), in contiguous chunks over the threads where n is large enough to pay
-  // for them; each i is independent (its own outputs)
-  template <typename F> void for_each_vertex(std::size_t n, F&& f) const {
-    const std::size_t threads = std::clamp<std::size_t>(n / 512, 1, static_cast<std::size_t>(thread_count()));
+  // for them (`grain` at least each); each i is independent (its own outputs)
+  template <typename F> void for_each_vertex(std::size_t n, std::size_t grain, F&& f) const {
+    const std::size_t threads = std::clamp<std::size_t>(n / grain, 1, static_cast<std::size_t>(thread_count()));
     const auto chunk = [&](std::size_t k) {
       for (std::size_t i = n * k / threads; i < n * (k + 1) / threads; ++i) f(i);
     };
@@ -519,7 +519,7 @@ class Rasterizer {
     const bool per_vertex = shade_ && !fx_.has(kPerFragment);
     verts_.resize(m.positions.size());
     if (mk == VertexMistake::light_vector_per_vertex) light_vecs_.assign(m.positions.size() * L_.lights.size(), dvec3(0.0));
-    for_each_vertex(m.positions.size(), [&](std::size_t i) {
+    for_each_vertex(m.positions.size(), 512, [&](std::size_t i) {
       VertexOut& v = verts_[i];
       const dvec4 p(m.positions[i], 1.0);
       v.clip = mvp * p;
@@ -588,7 +588,9 @@ class Rasterizer {
     const dmat3 nm = normal_matrix(frame_.model);
     const bool per_vertex = !fx_.has(kPerFragment);
     out.resize(m.positions.size());
-    for_each_vertex(m.positions.size(), [&](std::size_t i) {
+    // (a vertex's bands cost about half a microsecond, ten times its double stage: threads from 128
+    // vertices on; a sphere of 561 had taken a tenth of its per-fragment image on one)
+    for_each_vertex(m.positions.size(), 64, [&](std::size_t i) {
       VertexBand<R>& v = out[i];
       const auto in3 = [](const dvec3& x) { return Vec3<B>(B::input(x.x), B::input(x.y), B::input(x.z)); };
       v.world_pos = transform(frame_.model, in3(m.positions[i]), 1.0, B::input);
@@ -671,6 +673,18 @@ class Rasterizer {
 
   void triangle(std::uint32_t prim, WinVertex a, WinVertex b, WinVertex c, RowBand& rb) {
     const std::uint32_t tri = rb.next_tri++;
+    // The rows the triangle may reach, from its snapped corners: none of this thread's, and it is
+    // done (every thread walks every triangle: on a fine mesh most are another's)
+    const double margin = opt_.edge_margin_px * static_cast<double>(kSubpixel);
+    const auto px_lo = [&](std::int64_t lo) {
+      return static_cast<int>(std::floor((static_cast<double>(lo) - margin) / kSubpixel - 0.5));
+    };
+    const auto px_hi = [&](std::int64_t hi) {
+      return static_cast<int>(std::ceil((static_cast<double>(hi) + margin) / kSubpixel - 0.5));
+    };
+    const std::int64_t minY = std::min({a.Y, b.Y, c.Y}), maxY = std::max({a.Y, b.Y, c.Y});
+    const int y0 = std::max(rb.y0, px_lo(minY)), y1 = std::min(rb.y1 - 1, px_hi(maxY));
+    if (y0 > y1) return;  // not in this thread's rows
     // A GL that interpolates from vertices snapped to a coarse grid (vertex_snap_px): the same
     // snap here, and whether binary32 window coordinates might have rounded the other way
     bool snap_unsure = false;
@@ -722,21 +736,11 @@ class Rasterizer {
                   : std::array<std::int64_t, 4>{p1.X, p1.Y, p0.X, p0.Y};
       E.side = fwd ? 1 : -1;
     }
-    const double margin = opt_.edge_margin_px * static_cast<double>(kSubpixel);
     // E / len (rounded) compares with the margin as E with margin len, once E is a few ULPs past it
     // (a margin below zero, which no caller sets, always takes the division)
     for (Edge& E : e) E.far = margin >= 0.0 ? margin * E.len * (1.0 + 0x1p-50) : HUGE_VAL;
-    std::int64_t minX = std::min({a.X, b.X, c.X}), maxX = std::max({a.X, b.X, c.X});
-    std::int64_t minY = std::min({a.Y, b.Y, c.Y}), maxY = std::max({a.Y, b.Y, c.Y});
-    const auto px_lo = [&](std::int64_t lo) {
-      return static_cast<int>(std::floor((static_cast<double>(lo) - margin) / kSubpixel - 0.5));
-    };
-    const auto px_hi = [&](std::int64_t hi) {
-      return static_cast<int>(std::ceil((static_cast<double>(hi) + margin) / kSubpixel - 0.5));
-    };
+    const std::int64_t minX = std::min({a.X, b.X, c.X}), maxX = std::max({a.X, b.X, c.X});
     const int x0 = std::max(0, px_lo(minX)), x1 = std::min(s_.width - 1, px_hi(maxX));
-    const int y0 = std::max(rb.y0, px_lo(minY)), y1 = std::min(rb.y1 - 1, px_hi(maxY));
-    if (y0 > y1) return;  // not in this thread's rows
     // Barycentrics from the unsnapped positions
     const double area_f = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
     const double inv_area = 1.0 / area_f;
@@ -746,16 +750,16 @@ class Rasterizer {
     // barycentric by that much times (sum of edge lengths) / (2 area); perspective correction
     // scales it by the spread of 1/w; the arithmetic adds a few ULPs of 1.
     const double win_err = 2.0 * 0x1p-24 * std::max(s_.width, s_.height);
-    const double perimeter = std::hypot(b.x - a.x, b.y - a.y) + std::hypot(c.x - b.x, c.y - b.y) +
-                             std::hypot(a.x - c.x, a.y - c.y);
+    const double side_ab = std::hypot(b.x - a.x, b.y - a.y), side_bc = std::hypot(c.x - b.x, c.y - b.y),
+                 side_ca = std::hypot(a.x - c.x, a.y - c.y);
+    const double perimeter = side_ab + side_bc + side_ca;
     const double w_lo = std::min({a.inv_w, b.inv_w, c.inv_w}), w_hi = std::max({a.inv_w, b.inv_w, c.inv_w});
     double db = win_err * 2.0 * perimeter / std::abs(area_f) * (w_hi / w_lo) + 16.0 * 0x1p-24;
     // llvmpipe (as most rasterizers) evaluates each attribute's plane a0 + dadx x + dady y from
     // the window origin in binary32, so its rounding error is a few ULPs of the largest term,
     // not of the result: for 1/w that is kappa times the value; for an attribute, its spread
     // over the triangle times `reach`, the pixel's distance from the origin in altitudes.
-    const double longest = std::max({std::hypot(b.x - a.x, b.y - a.y), std::hypot(c.x - b.x, c.y - b.y),
-                                     std::hypot(a.x - c.x, a.y - c.y)});
+    const double longest = std::max({side_ab, side_bc, side_ca});
     const double altitude = std::abs(area_f) / longest;
     // A vertex whose snap is in doubt (above) may sit a whole snap, sqrt(2) of it in all, from
     // where it was snapped here; a move delta_j of each vertex v_j moves barycentric i at a point inside by
