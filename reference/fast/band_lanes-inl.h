@@ -605,6 +605,59 @@ void band_lanes(BandLaneBatch<R>& b) {
   }
 }
 
+// band_lanes.h's VertexTableJob: raster.cpp's transform, eye_relative and normalize_checked on
+// the vertices' bands, lane by lane (the same VBand operations as the kernel's, so band.h's)
+template <typename R>
+void vertex_table(const VertexTableJob<R>& job) {
+  using B = VBand<R>;
+  const DD d;
+  const std::size_t L = hn::Lanes(d);
+  alignas(64) double lo[kMaxLanes], hi[kMaxLanes], un[kMaxLanes];
+  for (std::size_t i0 = job.begin; i0 < job.end; i0 += L) {
+    const std::size_t m = std::min(L, job.end - i0);
+    // (the last vector's lanes past `end` repeat its last vertex; they are not written)
+    const auto input = [&](std::size_t k) {
+      for (std::size_t j = 0; j < L; ++j) {
+        const double* in = job.inputs + 12 * (i0 + std::min(j, m - 1)) + 2 * k;
+        lo[j] = in[0], hi[j] = in[1];
+      }
+      return B(hn::Load(d, lo), hn::Load(d, hi), none());
+    };
+    const V3<R> p(input(0), input(1), input(2)), n(input(3), input(4), input(5));
+    const auto transform = [](const Band<R>(*mtx)[3], bool translate, const V3<R>& x) {
+      B r[3];
+      for (int row = 0; row < 3; ++row) {
+        B acc = B(mtx[0][row]) * x.x + B(mtx[1][row]) * x.y + B(mtx[2][row]) * x.z;
+        if (translate) acc = acc + B(mtx[3][row]);
+        r[row] = acc;
+      }
+      return V3<R>(r[0], r[1], r[2]);
+    };
+    V3<R> pos = transform(job.model, true, p);
+    if (job.eye_relative) {
+      B* c[3] = {&pos.x, &pos.y, &pos.z};
+      for (int k = 0; k < 3; ++k) *c[k] = c[k]->widened(R::add, hn::Abs(hn::Sub(c[k]->mid(), S(job.eye[k]))));
+    }
+    const V3<R> raw = transform(job.normal, false, n);
+    g_flags = LaneFlags{};
+    V3<R> unit;
+    normalize_checked(raw, unit);
+    const V3<R>* attr[3] = {&pos, &unit, &raw};
+    const int first[3] = {kLaneAttrP, kLaneAttrN, kLaneAttrNRaw};
+    for (int a = 0; a < 3; ++a) {
+      const B* comp[3] = {&attr[a]->x, &attr[a]->y, &attr[a]->z};
+      for (int k = 0; k < 3; ++k) {
+        hn::Store(comp[k]->lo, d, lo), hn::Store(comp[k]->hi, d, hi);
+        hn::Store(hn::IfThenElse(comp[k]->undef, S(1.0), S(0.0)), d, un);
+        for (std::size_t j = 0; j < m; ++j) {
+          double* o = job.table + 3 * (kLaneAttrs * (i0 + j) + static_cast<std::size_t>(first[a] + k));
+          o[0] = lo[j], o[1] = hi[j], o[2] = un[j];
+        }
+      }
+    }
+  }
+}
+
 void min_max(const double* a, const double* b, double* lo, double* hi, std::size_t n) {
   const DD d;
   const std::size_t L = hn::Lanes(d);
@@ -628,7 +681,11 @@ const BandLanes& SHADECHECK_LANES_ENTRY() {
                                &band_lanes<MediumpLooseRules>,
                                hwy::TargetName(HWY_TARGET),
                                static_cast<int>(hn::Lanes(DD())),
-                               &min_max};
+                               &min_max,
+                               &vertex_table<HighpRules>,
+                               &vertex_table<LooseRules>,
+                               &vertex_table<MediumpRules>,
+                               &vertex_table<MediumpLooseRules>};
   return lanes;
 }
 

@@ -499,11 +499,14 @@ class Rasterizer {
   // f(i) for i in [0, n), in contiguous chunks over the threads where n is large enough to pay
   // for them (`grain` at least each); each i is independent (its own outputs)
   template <typename F> void for_each_vertex(std::size_t n, std::size_t grain, F&& f) const {
+    for_each_chunk(n, grain, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) f(i);
+    });
+  }
+  // f(begin, end) for each thread's contiguous chunk of [0, n), as for_each_vertex
+  template <typename F> void for_each_chunk(std::size_t n, std::size_t grain, F&& f) const {
     const std::size_t threads = std::clamp<std::size_t>(n / grain, 1, static_cast<std::size_t>(thread_count()));
-    const auto chunk = [&](std::size_t k) {
-      for (std::size_t i = n * k / threads; i < n * (k + 1) / threads; ++i) f(i);
-    };
-    crew_.run(threads, chunk);
+    crew_.run(threads, [&](std::size_t k) { f(n * k / threads, n * (k + 1) / threads); });
   }
 
   // 1. Vertex stage
@@ -554,8 +557,8 @@ class Rasterizer {
       raw_normals_differ_ = hi > 0.0 && (hi - lo) > 1e-6 * hi;
     }
     if (bands_) {
-      vertex_bands(vt_, Lt_, kernel_t_);
-      if (opt_.loose) vertex_bands(vl_, Ll_, kernel_l_);  // left to demand: made by complete_loose's render
+      vertex_bands(vt_, table_t_, Lt_, kernel_t_);
+      if (opt_.loose) vertex_bands(vl_, table_l_, Ll_, kernel_l_);  // left to demand: made by complete_loose's render
     }
   }
 
@@ -581,18 +584,53 @@ class Rasterizer {
     return kernel_(L, material_for(s_, V3(color.r, color.g, color.b), exact), to_v3(p), to_v3(n));
   }
 
+  // The vertices' bands in rules R: `out`, and where the per-fragment bands go to the lanes, the
+  // lanes' table of them (`table`, lane_vertices' layout), made on the lanes too (its position and
+  // normals: band_lanes.h, VertexTableJob; the same bits); `out` then holds the colour and the
+  // alpha alone, which is all that the lanes' resolve reads of it
   template <typename R>
-  void vertex_bands(std::vector<VertexBand<R>>& out, const LightingT<Band<R>>& L, KernelFn<Band<R>> kernel) {
+  void vertex_bands(std::vector<VertexBand<R>>& out, std::vector<double>& table, const LightingT<Band<R>>& L,
+                    KernelFn<Band<R>> kernel) {
     using B = Band<R>;
     const Mesh& m = s_.mesh;
     const dmat3 nm = normal_matrix(frame_.model);
     const bool per_vertex = !fx_.has(kPerFragment);
-    out.resize(m.positions.size());
+    const std::size_t n = m.positions.size();
+    out.resize(n);
+    const VertexTableFn<R> lanes = opt_.band_lanes && !per_vertex ? vertex_table_fn<R>(*opt_.band_lanes) : nullptr;
+    VertexTableJob<R> job;
+    std::vector<double> inputs;
+    if (lanes) {
+      table.resize(3 * kLaneAttrs * n);
+      inputs.resize(12 * n);
+      for (int c = 0; c < 4; ++c)
+        for (int row = 0; row < 3; ++row) {
+          job.model[c][row] = B::input(frame_.model[c][row]);
+          if (c < 3) job.normal[c][row] = B::input(nm[c][row]);
+        }
+      job.eye_relative = !opt_.eye_space;
+      for (int k = 0; k < 3; ++k) job.eye[k] = frame_.camera.eye[k];
+      job.inputs = inputs.data();
+      job.table = table.data();
+    }
     // (a vertex's bands cost about half a microsecond, ten times its double stage: threads from 128
     // vertices on; a sphere of 561 had taken a tenth of its per-fragment image on one)
-    for_each_vertex(m.positions.size(), 64, [&](std::size_t i) {
+    for_each_vertex(n, 64, [&](std::size_t i) {
       VertexBand<R>& v = out[i];
       const auto in3 = [](const dvec3& x) { return Vec3<B>(B::input(x.x), B::input(x.y), B::input(x.z)); };
+      if (lanes) {  // the inputs, the colour and the alpha here; the rest on the lanes, below
+        const dvec3 pn[2] = {m.positions[i], i < m.normals.size() ? m.normals[i] : dvec3(0.0)};
+        for (int k = 0; k < 6; ++k) {
+          const B b = B::input(pn[k / 3][k % 3]);
+          inputs[12 * i + 2 * static_cast<std::size_t>(k)] = b.lo, inputs[12 * i + 2 * static_cast<std::size_t>(k) + 1] = b.hi;
+        }
+        const dvec4 c = verts_[i].color;
+        v.color = in3(dvec3(c));
+        v.alpha = s_.material.base_from_vertex ? B::input(c.a) : B::input(s_.material.alpha);
+        double* o = &table[3 * (kLaneAttrs * i + kLaneAttrColor)];
+        for (const B* b : {&v.color.x, &v.color.y, &v.color.z}) *o++ = b->lo, *o++ = b->hi, *o++ = b->undef ? 1.0 : 0.0;
+        return;
+      }
       v.world_pos = transform(frame_.model, in3(m.positions[i]), 1.0, B::input);
       if (!opt_.eye_space) v.world_pos = eye_relative(v.world_pos, frame_.camera.eye);
       const Vec3<B> raw = transform(nm, in3(i < m.normals.size() ? m.normals[i] : dvec3(0.0)), 0.0, B::input);
@@ -606,6 +644,12 @@ class Rasterizer {
         if (fx_.has(kTwoSided)) v.back = kernel(L, material_for(s_, v.color, B::input), v.world_pos, -v.world_normal).total();
       }
     });
+    if (lanes)
+      for_each_chunk(n, 64, [&](std::size_t begin, std::size_t end) {
+        VertexTableJob<R> part = job;
+        part.begin = begin, part.end = end;
+        lanes(part);
+      });
   }
 
   // 2.-5. Clip, project, snap, and find the pixels each piece may cover
@@ -1307,8 +1351,8 @@ class Rasterizer {
                              light_vecs_.empty();
     std::vector<double> lanes_vt, lanes_vl, lanes_vv;
     if (use_lanes) {
-      lanes_vt = lane_vertices(vt_);
-      if (opt_.loose) lanes_vl = lane_vertices(vl_);
+      lanes_vt = table_t_.empty() ? lane_vertices(vt_) : std::move(table_t_);
+      if (opt_.loose) lanes_vl = table_l_.empty() ? lane_vertices(vl_) : std::move(table_l_);
     }
     if (value_lanes) {
       lanes_vv.resize(static_cast<std::size_t>(kValueStride) * verts_.size());
@@ -1558,6 +1602,7 @@ class Rasterizer {
   std::vector<dvec3> light_vecs_;  // VertexMistake::light_vector_per_vertex: per vertex, per light
   std::vector<VertexBand<TR>> vt_;
   std::vector<VertexBand<LR>> vl_;
+  std::vector<double> table_t_, table_l_;  // their lanes' tables, where vertex_bands made them on the lanes
   std::vector<RowBand> rows_;       // per thread: its rows, and the entries of their pixels
   std::vector<std::int32_t> heads_;  // per pixel: its last entry in its rows' band, or -1
   Plane z_sure_;                     // per pixel: the nearest depth of the entries sure to cover it so far

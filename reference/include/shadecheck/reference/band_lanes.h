@@ -73,6 +73,25 @@ struct BandLaneBatch {
 
 template <typename R> using BandLaneFn = void (*)(BandLaneBatch<R>&);
 
+// The per-fragment vertices' table above (BandLaneBatch::vertices) made on the lanes, as the
+// rasterizer's scalar vertex stage makes it (vertex_bands, then its lane_vertices), bit for bit:
+// for the vertices [begin, end), the position M p (moved by one rounding at its distance from the
+// eye where `eye_relative`), the raw normal N n and that normalised; each from the binary32
+// inputs in `inputs` (per vertex 12 doubles: the position's x, y, z and then the normal's, each as
+// Band::input's lo and hi) and the matrices' entries as the shader receives them (Band::input of
+// M[column][row], N[column][row]). The colour's entries of the table are not written.
+template <typename R>
+struct VertexTableJob {
+  std::size_t begin = 0, end = 0;
+  const double* inputs = nullptr;
+  Band<R> model[4][3];
+  Band<R> normal[3][3];
+  bool eye_relative = false;
+  double eye[3] = {0.0, 0.0, 0.0};
+  double* table = nullptr;
+};
+template <typename R> using VertexTableFn = void (*)(const VertexTableJob<R>&);
+
 struct BandLanes {
   BandLaneFn<HighpRules> highp = nullptr;
   BandLaneFn<LooseRules> loose = nullptr;
@@ -83,6 +102,11 @@ struct BandLanes {
   // The kernel's minimum and maximum of a[i] and b[i], for i < n (std::min(a, b) and std::max(a,
   // b) bit for bit, NaNs and signed zeros included), for the tests
   void (*min_max)(const double* a, const double* b, double* lo, double* hi, std::size_t n) = nullptr;
+  // The vertices' table (VertexTableJob), per rules
+  VertexTableFn<HighpRules> table_highp = nullptr;
+  VertexTableFn<LooseRules> table_loose = nullptr;
+  VertexTableFn<MediumpRules> table_mediump = nullptr;
+  VertexTableFn<MediumpLooseRules> table_mediump_loose = nullptr;
 };
 
 template <typename R> BandLaneFn<R> band_lane_fn(const BandLanes& t) {
@@ -90,6 +114,12 @@ template <typename R> BandLaneFn<R> band_lane_fn(const BandLanes& t) {
   else if constexpr (std::is_same_v<R, LooseRules>) return t.loose;
   else if constexpr (std::is_same_v<R, MediumpRules>) return t.mediump;
   else return t.mediump_loose;
+}
+template <typename R> VertexTableFn<R> vertex_table_fn(const BandLanes& t) {
+  if constexpr (std::is_same_v<R, HighpRules>) return t.table_highp;
+  else if constexpr (std::is_same_v<R, LooseRules>) return t.table_loose;
+  else if constexpr (std::is_same_v<R, MediumpRules>) return t.table_mediump;
+  else return t.table_mediump_loose;
 }
 
 // The lanes of this build (shadecheck::fast): the widest target the CPU supports
