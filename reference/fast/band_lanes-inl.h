@@ -642,6 +642,40 @@ void vertex_table(const VertexTableJob<R>& job) {
     g_flags = LaneFlags{};
     V3<R> unit;
     normalize_checked(raw, unit);
+    if (job.lighting) {  // per vertex: the lit colour of each side (of the bands, only their marks of undefined)
+      const LightingT<B> lighting = convert_lighting<B>(*job.lighting, [](const Band<R>& x) { return B(x); });
+      const KernelFn<B> kernel = kernel_for<B>(job.mask);
+      MaterialT<B> mat;
+      const MaterialT<Band<R>>& jm = job.material;
+      mat.ka = {B(jm.ka.x), B(jm.ka.y), B(jm.ka.z)};
+      mat.kd = {B(jm.kd.x), B(jm.kd.y), B(jm.kd.z)};
+      mat.ks = {B(jm.ks.x), B(jm.ks.y), B(jm.ks.z)};
+      mat.shininess = B(jm.shininess);
+      if (job.base_from_vertex) {
+        const auto colour = [&](std::size_t k) {
+          for (std::size_t j = 0; j < L; ++j) {
+            const double* in = job.colours + 6 * (i0 + std::min(j, m - 1)) + 2 * k;
+            lo[j] = in[0], hi[j] = in[1];
+          }
+          return B(hn::Load(d, lo), hn::Load(d, hi), none());
+        };
+        mat.ka = mat.kd = V3<R>(colour(0), colour(1), colour(2));
+      }
+      for (int side = 0; side < (job.two_sided ? 2 : 1); ++side) {
+        g_flags = LaneFlags{};
+        const V3<R> rgb = kernel(lighting, mat, pos, side == 0 ? unit : -unit).total();
+        const B* comp[3] = {&rgb.x, &rgb.y, &rgb.z};
+        for (int k = 0; k < 3; ++k) {
+          hn::Store(comp[k]->lo, d, lo), hn::Store(comp[k]->hi, d, hi);
+          hn::Store(hn::IfThenElse(comp[k]->undef, S(1.0), S(0.0)), d, un);
+          for (std::size_t j = 0; j < m; ++j) {
+            double* o = job.lit + 18 * (i0 + j) + 9 * static_cast<std::size_t>(side) + 3 * static_cast<std::size_t>(k);
+            o[0] = lo[j], o[1] = hi[j], o[2] = un[j];
+          }
+        }
+      }
+      continue;
+    }
     const V3<R>* attr[3] = {&pos, &unit, &raw};
     const int first[3] = {kLaneAttrP, kLaneAttrN, kLaneAttrNRaw};
     for (int a = 0; a < 3; ++a) {

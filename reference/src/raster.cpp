@@ -597,11 +597,24 @@ class Rasterizer {
     const bool per_vertex = !fx_.has(kPerFragment);
     const std::size_t n = m.positions.size();
     out.resize(n);
-    const VertexTableFn<R> lanes = opt_.band_lanes && !per_vertex ? vertex_table_fn<R>(*opt_.band_lanes) : nullptr;
+    const VertexTableFn<R> lanes = opt_.band_lanes ? vertex_table_fn<R>(*opt_.band_lanes) : nullptr;
     VertexTableJob<R> job;
-    std::vector<double> inputs;
+    std::vector<double> inputs, colours, lit;
     if (lanes) {
-      table.resize(3 * kLaneAttrs * n);
+      if (per_vertex) {  // the lit colours of the vertices, not the pixels' table
+        colours.resize(6 * n);
+        lit.resize(18 * n);
+        job.lighting = &L;
+        job.mask = fx_.mask;
+        job.material = material_for(s_, Vec3<B>(B(0.0)), B::input);
+        job.base_from_vertex = s_.material.base_from_vertex;
+        job.two_sided = fx_.has(kTwoSided);
+        job.colours = colours.data();
+        job.lit = lit.data();
+      } else {
+        table.resize(3 * kLaneAttrs * n);
+        job.table = table.data();
+      }
       inputs.resize(12 * n);
       for (int c = 0; c < 4; ++c)
         for (int row = 0; row < 3; ++row) {
@@ -611,7 +624,6 @@ class Rasterizer {
       job.eye_relative = !opt_.eye_space;
       for (int k = 0; k < 3; ++k) job.eye[k] = frame_.camera.eye[k];
       job.inputs = inputs.data();
-      job.table = table.data();
     }
     // (a vertex's bands cost about half a microsecond, ten times its double stage: threads from 128
     // vertices on; a sphere of 561 had taken a tenth of its per-fragment image on one)
@@ -627,6 +639,11 @@ class Rasterizer {
         const dvec4 c = verts_[i].color;
         v.color = in3(dvec3(c));
         v.alpha = s_.material.base_from_vertex ? B::input(c.a) : B::input(s_.material.alpha);
+        if (per_vertex) {
+          double* o = &colours[6 * i];
+          for (const B* b : {&v.color.x, &v.color.y, &v.color.z}) *o++ = b->lo, *o++ = b->hi;
+          return;
+        }
         double* o = &table[3 * (kLaneAttrs * i + kLaneAttrColor)];
         for (const B* b : {&v.color.x, &v.color.y, &v.color.z}) *o++ = b->lo, *o++ = b->hi, *o++ = b->undef ? 1.0 : 0.0;
         return;
@@ -644,12 +661,20 @@ class Rasterizer {
         if (fx_.has(kTwoSided)) v.back = kernel(L, material_for(s_, v.color, B::input), v.world_pos, -v.world_normal).total();
       }
     });
-    if (lanes)
-      for_each_chunk(n, 64, [&](std::size_t begin, std::size_t end) {
-        VertexTableJob<R> part = job;
-        part.begin = begin, part.end = end;
-        lanes(part);
-      });
+    if (!lanes) return;
+    for_each_chunk(n, 64, [&](std::size_t begin, std::size_t end) {
+      VertexTableJob<R> part = job;
+      part.begin = begin, part.end = end;
+      lanes(part);
+    });
+    if (!per_vertex) return;
+    for (std::size_t i = 0; i < n; ++i) {  // the lit colours, as Bands (of which vertex_band reads the bounds and marks of undefined)
+      Vec3<B>* side[2] = {&out[i].front, &out[i].back};
+      for (int k = 0; k < (job.two_sided ? 2 : 1); ++k) {
+        const double* o = &lit[18 * i + 9 * static_cast<std::size_t>(k)];
+        *side[k] = Vec3<B>(B(o[0], o[1], o[2] != 0.0), B(o[3], o[4], o[5] != 0.0), B(o[6], o[7], o[8] != 0.0));
+      }
+    }
   }
 
   // 2.-5. Clip, project, snap, and find the pixels each piece may cover

@@ -128,8 +128,7 @@ TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
   for (const CaseSpec& c : suite.cases) {
     const bool pf = ref::derive_effects(c.scene).has(ref::kPerFragment);
     per_fragment += pf;
-    for (const bool mediump : {false, true}) {
-      if (mediump && !pf) continue;  // per-vertex bands never reach the lanes
+    for (const bool mediump : {false, true}) {  // (per vertex too: the vertices' lit colours are the lanes')
       ref::Expected lanes = expected_image(c, mediump), scalar = expected_image(c, mediump, true);
       EXPECT_EQ(first_difference(lanes, scalar), "") << c.name << (mediump ? " (mediump)" : "");
       if (mediump) continue;
@@ -179,9 +178,10 @@ TEST(BandLanes, EveryLibraryCaseGetsTheScalarPathsImageBitForBit) {
 
 // The lanes are compiled for several targets (on x86-64: the baseline, AVX2, AVX-512) and the
 // widest the CPU supports is taken: every other one this CPU runs gives the same image bit for
-// bit, for every per-fragment case of the library (the lanes' only users), under highp and
-// mediump rules, with both bands everywhere (both rules' kernels), and as the runner computes
-// it (the tight band alone, the value on the lanes too)
+// bit, for every case of the library (per fragment: the pixels' bands and their vertices'; per
+// vertex: the vertices' lit colours), under highp and mediump rules, with both bands everywhere
+// (both rules' kernels), and as the runner computes it (the tight band alone, the value on the
+// lanes too)
 TEST(BandLanes, EveryTargetTheCpuRunsGivesTheSameImageOnEveryLibraryCase) {
   const std::vector<const ref::BandLanes*>& targets = ref::band_lane_targets();
   ASSERT_FALSE(targets.empty());
@@ -192,9 +192,9 @@ TEST(BandLanes, EveryTargetTheCpuRunsGivesTheSameImageOnEveryLibraryCase) {
   for (const ref::BandLanes* t : targets) names += std::string(names.empty() ? "" : ", ") + t->target;
   if (targets.size() == 1) GTEST_SKIP() << "this CPU runs one target of the lanes only (" << names << ")";
   const Suite suite = load_suite({SHADECHECK_SOURCE_DIR "/cases"});
-  int compared = 0;
+  int compared = 0, per_vertex = 0;
   for (const CaseSpec& c : suite.cases) {
-    if (!ref::derive_effects(c.scene).has(ref::kPerFragment)) continue;
+    per_vertex += !ref::derive_effects(c.scene).has(ref::kPerFragment);
     for (const bool mediump : {false, true})
       for (const bool runners : {false, true}) {
         ref::RasterOptions o = reference_options(c, mediump, false, 0.0, runners);
@@ -208,7 +208,8 @@ TEST(BandLanes, EveryTargetTheCpuRunsGivesTheSameImageOnEveryLibraryCase) {
         }
       }
   }
-  EXPECT_GE(compared, 200);
+  EXPECT_GE(compared, 400);
+  EXPECT_GE(per_vertex, 20);
   std::printf("lanes: %d images compared over the targets %s\n", compared, names.c_str());
 }
 

@@ -80,6 +80,10 @@ template <typename R> using BandLaneFn = void (*)(BandLaneBatch<R>&);
 // inputs in `inputs` (per vertex 12 doubles: the position's x, y, z and then the normal's, each as
 // Band::input's lo and hi) and the matrices' entries as the shader receives them (Band::input of
 // M[column][row], N[column][row]). The colour's entries of the table are not written.
+// Per vertex (`lighting` set, `table` null): the lit colour's bands instead, the kernel's total at
+// the normalised normal (and at its negation where `two_sided`), from the colour's inputs
+// (`colours`: per vertex its R, G, B as Band::input's lo and hi), into `lit`: per vertex and side
+// (front, back), per channel, lo, hi and undef (1 or 0).
 template <typename R>
 struct VertexTableJob {
   std::size_t begin = 0, end = 0;
@@ -89,6 +93,12 @@ struct VertexTableJob {
   bool eye_relative = false;
   double eye[3] = {0.0, 0.0, 0.0};
   double* table = nullptr;
+  const LightingT<Band<R>>* lighting = nullptr;
+  std::uint32_t mask = 0;
+  MaterialT<Band<R>> material;  // ka and kd are replaced by the colour where base_from_vertex
+  bool base_from_vertex = false, two_sided = false;
+  const double* colours = nullptr;
+  double* lit = nullptr;
 };
 template <typename R> using VertexTableFn = void (*)(const VertexTableJob<R>&);
 
