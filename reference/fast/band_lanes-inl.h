@@ -606,13 +606,27 @@ void band_lanes(BandLaneBatch<R>& b) {
 }
 
 // band_lanes.h's VertexTableJob: raster.cpp's transform, eye_relative and normalize_checked on
-// the vertices' bands, lane by lane (the same VBand operations as the kernel's, so band.h's)
+// the vertices' bands and, per vertex, the kernel there, lane by lane (the same VBand operations
+// as the pixels' kernel, so band.h's)
 template <typename R>
 void vertex_table(const VertexTableJob<R>& job) {
   using B = VBand<R>;
   const DD d;
   const std::size_t L = hn::Lanes(d);
   alignas(64) double lo[kMaxLanes], hi[kMaxLanes], un[kMaxLanes];
+  // Per vertex: the lighting, the kernel and the material (its colour per vertex, below)
+  LightingT<B> lighting;
+  KernelFn<B> kernel = nullptr;
+  MaterialT<B> material;
+  if (job.lighting) {
+    lighting = convert_lighting<B>(*job.lighting, [](const Band<R>& x) { return B(x); });
+    kernel = kernel_for<B>(job.mask);
+    const MaterialT<Band<R>>& jm = job.material;
+    material.ka = {B(jm.ka.x), B(jm.ka.y), B(jm.ka.z)};
+    material.kd = {B(jm.kd.x), B(jm.kd.y), B(jm.kd.z)};
+    material.ks = {B(jm.ks.x), B(jm.ks.y), B(jm.ks.z)};
+    material.shininess = B(jm.shininess);
+  }
   for (std::size_t i0 = job.begin; i0 < job.end; i0 += L) {
     const std::size_t m = std::min(L, job.end - i0);
     // (the last vector's lanes past `end` repeat its last vertex; they are not written)
@@ -642,15 +656,8 @@ void vertex_table(const VertexTableJob<R>& job) {
     g_flags = LaneFlags{};
     V3<R> unit;
     normalize_checked(raw, unit);
-    if (job.lighting) {  // per vertex: the lit colour of each side (of the bands, only their marks of undefined)
-      const LightingT<B> lighting = convert_lighting<B>(*job.lighting, [](const Band<R>& x) { return B(x); });
-      const KernelFn<B> kernel = kernel_for<B>(job.mask);
-      MaterialT<B> mat;
-      const MaterialT<Band<R>>& jm = job.material;
-      mat.ka = {B(jm.ka.x), B(jm.ka.y), B(jm.ka.z)};
-      mat.kd = {B(jm.kd.x), B(jm.kd.y), B(jm.kd.z)};
-      mat.ks = {B(jm.ks.x), B(jm.ks.y), B(jm.ks.z)};
-      mat.shininess = B(jm.shininess);
+    if (kernel) {  // per vertex: the lit colour of each side (of the bands, only their marks of undefined)
+      MaterialT<B> mat = material;
       if (job.base_from_vertex) {
         const auto colour = [&](std::size_t k) {
           for (std::size_t j = 0; j < L; ++j) {

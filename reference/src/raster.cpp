@@ -584,10 +584,11 @@ class Rasterizer {
     return kernel_(L, material_for(s_, V3(color.r, color.g, color.b), exact), to_v3(p), to_v3(n));
   }
 
-  // The vertices' bands in rules R: `out`, and where the per-fragment bands go to the lanes, the
-  // lanes' table of them (`table`, lane_vertices' layout), made on the lanes too (its position and
-  // normals: band_lanes.h, VertexTableJob; the same bits); `out` then holds the colour and the
-  // alpha alone, which is all that the lanes' resolve reads of it
+  // The vertices' bands in rules R, into `out`; where the lanes are given, what the resolve reads
+  // of them is made there (band_lanes.h, VertexTableJob; the same bits): per fragment the pixels'
+  // lanes' table (`table`, lane_vertices' layout: position and normals from the lanes, the colour
+  // from here), per vertex the lit colours of both sides. `out` then holds the colour and the
+  // alpha, and per vertex the lit colours; the rest of it is left as it was made (unread)
   template <typename R>
   void vertex_bands(std::vector<VertexBand<R>>& out, std::vector<double>& table, const LightingT<Band<R>>& L,
                     KernelFn<Band<R>> kernel) {
